@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.16)
+project(ciscal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CISCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CISCAL_BUILD_BENCH "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.0 REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+
+# Warnings for the project's own targets only.
+add_library(ciscal_warnings INTERFACE)
+target_compile_options(ciscal_warnings INTERFACE -Wall -Wextra)
+
+add_subdirectory(core)
+add_subdirectory(solvers)
+add_subdirectory(apps)
+
+if(CISCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CISCAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Install and export so that find_package(ciscal) works.
+include(CMakePackageConfigHelpers)
+install(TARGETS ciscal_core ciscal_solvers ciscal_warnings
+        EXPORT ciscalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core solvers
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT ciscalTargets NAMESPACE ciscal::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ciscal)
+configure_package_config_file(cmake/ciscalConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/ciscalConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ciscal)
+write_basic_package_version_file(
+  ${CMAKE_CURRENT_BINARY_DIR}/ciscalConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ciscalConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/ciscalConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ciscal)

@@ -1,0 +1,27 @@
+#include "apps/app_main.h"
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <iostream>
+
+#include "core/error.h"
+
+namespace ciscal {
+
+int AppMain(int argc, char** argv, const std::string& usage,
+            const std::function<int(const std::vector<std::string>&)>& body) {
+  gflags::SetUsageMessage(usage);
+  gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return body(args);
+  } catch (const InputError& error) {
+    std::cerr << "error: " << error.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace ciscal

@@ -1,0 +1,19 @@
+#ifndef CISCAL_APPS_APP_MAIN_H_
+#define CISCAL_APPS_APP_MAIN_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ciscal {
+
+// Shared entry point of the command-line programs: parses gflags (with
+// `usage` as the --help text), starts glog logging to stderr, runs `body`
+// with the positional arguments, and turns an InputError into a one-line
+// "error: ..." message and exit status 1.
+int AppMain(int argc, char** argv, const std::string& usage,
+            const std::function<int(const std::vector<std::string>&)>& body);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_APPS_APP_MAIN_H_

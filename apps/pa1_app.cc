@@ -1,0 +1,133 @@
+// pa1_app: the PA1 pipeline on one data set (distortion calibration, EM and
+// optical pivot calibration), written in the course's output1 format.
+
+#include <gflags/gflags.h>
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+
+#include "apps/app_main.h"
+#include "core/error.h"
+#include "core/pa1_io.h"
+#include "solvers/pa1_pipeline.h"
+
+DEFINE_string(output_dir, "OUTPUT",
+              "Folder for <name>-output1.txt; created if missing.");
+DEFINE_string(registration, "horn",
+              "Point-set registration used throughout: horn (unit "
+              "quaternions) or svd (Arun/Umeyama).");
+DEFINE_double(min_rotation_deg, 15.0,
+              "Smallest rotation spread (largest angle between two frames' "
+              "orientations) a pivot recording must show.");
+
+namespace ciscal {
+namespace {
+
+bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+void MakeDirectory(const std::string& dir) {
+  struct stat info;
+  if (stat(dir.c_str(), &info) == 0) {
+    if (!S_ISDIR(info.st_mode)) {
+      throw InputError(dir + ": exists and is not a folder");
+    }
+    return;
+  }
+  if (mkdir(dir.c_str(), 0755) != 0) {
+    throw InputError(dir + ": cannot create the output folder");
+  }
+}
+
+void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
+  std::printf(
+      "%-13s post %9.3f %9.3f %9.3f   residual RMS %.3f mm, "
+      "rotation spread %.1f deg\n",
+      label, post.x(), post.y(), post.z(), pivot.rms_mm,
+      pivot.rotation_spread_deg);
+}
+
+// Error report against the course's expected output1.
+void PrintReport(const Output1& ours, const Output1& expected) {
+  std::printf("Against %s:\n", "the expected output1");
+  std::printf("  EM post       error %.4f mm\n",
+              (ours.em_post - expected.em_post).norm());
+  std::printf("  optical post  error %.4f mm\n",
+              (ours.opt_post - expected.opt_post).norm());
+  if (ours.c_expected.size() != expected.c_expected.size() ||
+      ours.c_expected[0].size() != expected.c_expected[0].size()) {
+    std::printf("  C_expected    sizes differ, not compared\n");
+    return;
+  }
+  double max_error = 0.0, sum_squares = 0.0;
+  int count = 0;
+  for (size_t k = 0; k < ours.c_expected.size(); ++k) {
+    const PointErrors e = ComparePoints(ours.c_expected[k].points(),
+                                        expected.c_expected[k].points());
+    max_error = std::max(max_error, e.max);
+    sum_squares += e.rms * e.rms * ours.c_expected[k].size();
+    count += ours.c_expected[k].size();
+  }
+  std::printf("  C_expected    max %.4f mm, RMS %.4f mm over %d points\n",
+              max_error, std::sqrt(sum_squares / count), count);
+}
+
+int Run(const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    throw InputError(
+        "expected one file root, e.g. pa1_app data/synth-a "
+        "(see --help)");
+  }
+  const std::clock_t start = std::clock();
+  const std::string& root = args[0];
+  const Pa1Input input = ReadPa1Input(root);
+  PivotOptions options;
+  options.min_rotation_deg = FLAGS_min_rotation_deg;
+  const Pa1Result result =
+      RunPa1(input, ParseRegistrationMethod(FLAGS_registration), options);
+
+  MakeDirectory(FLAGS_output_dir);
+  const std::string out_path =
+      FLAGS_output_dir + "/" + BaseName(root) + "-output1.txt";
+  WriteOutput1(out_path, result.output);
+  const double cpu_ms = 1000.0 * (std::clock() - start) / CLOCKS_PER_SEC;
+
+  std::printf("%s -> %s (registration %s, %.1f ms CPU)\n", root.c_str(),
+              out_path.c_str(), FLAGS_registration.c_str(), cpu_ms);
+  PrintPost("EM probe", result.output.em_post, result.em_pivot);
+  PrintPost("Optical probe", result.output.opt_post, result.opt_pivot);
+  const std::string expected_path = root + "-output1.txt";
+  if (FileExists(expected_path)) {
+    PrintReport(result.output, ReadOutput1(expected_path));
+  }
+  const std::string auxiliary_path = root + "-auxilliary1.txt";
+  if (FileExists(auxiliary_path)) {
+    const Auxiliary truth = ReadAuxiliary(auxiliary_path);
+    if (truth.em_post_actual) {
+      std::printf("  EM post       vs true post %.4f mm\n",
+                  (result.output.em_post - *truth.em_post_actual).norm());
+    }
+    if (truth.opt_post_actual) {
+      std::printf("  optical post  vs true post %.4f mm\n",
+                  (result.output.opt_post - *truth.opt_post_actual).norm());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace ciscal
+
+int main(int argc, char** argv) {
+  return ciscal::AppMain(
+      argc, argv,
+      "Runs the PA1 pipeline on one data set.\n"
+      "Usage: pa1_app <fileroot> [--output_dir=DIR] [--registration=horn|svd]\n"
+      "Reads <fileroot>-calbody.txt, -calreadings.txt, -empivot.txt and "
+      "-optpivot.txt, writes DIR/<name>-output1.txt (EM post, optical post in "
+      "EM base coordinates, C_expected per frame) and, when "
+      "<fileroot>-output1.txt exists, prints the errors against it.",
+      ciscal::Run);
+}

@@ -1,0 +1,246 @@
+#include "core/pa1_io.h"
+
+#include <glog/logging.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+
+#include "core/error.h"
+#include "core/text_reader.h"
+
+namespace ciscal {
+namespace {
+
+// Counts are bounded by TextReader::kMaxCount, so they fit an int.
+int ToInt(long long count) { return static_cast<int>(count); }
+
+std::string FormatPoint(const Vec3& p) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof(buffer), "%8.2f, %8.2f, %8.2f\n", p.x(), p.y(),
+                p.z());
+  return buffer;
+}
+
+void AppendPoints(const PointCloud& cloud, std::string* out) {
+  for (int i = 0; i < cloud.size(); ++i) *out += FormatPoint(cloud.point(i));
+}
+
+std::string Header(const std::vector<long long>& counts,
+                   const std::string& path) {
+  std::string header;
+  for (long long count : counts) header += std::to_string(count) + ", ";
+  return header + BaseName(path) + "\n";
+}
+
+// Checks that every frame holds the same number of markers as the first.
+template <typename Frame, typename Getter>
+int CommonSize(const std::vector<Frame>& frames, Getter getter) {
+  if (frames.empty()) return 0;
+  const int size = getter(frames[0]).size();
+  for (const Frame& frame : frames) CHECK_EQ(getter(frame).size(), size);
+  return size;
+}
+
+}  // namespace
+
+std::string BaseName(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+CalBody ReadCalBody(const std::string& path) {
+  TextReader reader(path);
+  const auto n = reader.ReadHeader(3, "N_D, N_A, N_C, NAME");
+  reader.ExpectPoints(n[0] + n[1] + n[2], "N_D + N_A + N_C");
+  CalBody body;
+  body.em_base_optical = reader.ReadPoints(ToInt(n[0]), "d_i");
+  body.object_optical = reader.ReadPoints(ToInt(n[1]), "a_i");
+  body.object_em = reader.ReadPoints(ToInt(n[2]), "c_i");
+  reader.ExpectEnd("the c_i");
+  return body;
+}
+
+std::vector<CalFrame> ReadCalReadings(const std::string& path) {
+  TextReader reader(path);
+  const auto n = reader.ReadHeader(4, "N_D, N_A, N_C, N_frames, NAME");
+  reader.ExpectPoints((n[0] + n[1] + n[2]) * n[3],
+                      "(N_D + N_A + N_C) * N_frames");
+  std::vector<CalFrame> frames(n[3]);
+  for (CalFrame& frame : frames) {
+    frame.em_base_optical = reader.ReadPoints(ToInt(n[0]), "D_i");
+    frame.object_optical = reader.ReadPoints(ToInt(n[1]), "A_i");
+    frame.object_em = reader.ReadPoints(ToInt(n[2]), "C_i");
+  }
+  reader.ExpectEnd("the last frame");
+  return frames;
+}
+
+EmPivot ReadEmPivot(const std::string& path) {
+  TextReader reader(path);
+  const auto n = reader.ReadHeader(2, "N_G, N_frames, NAME");
+  reader.ExpectPoints(n[0] * n[1], "N_G * N_frames");
+  EmPivot pivot;
+  pivot.frames.resize(n[1]);
+  for (PointCloud& frame : pivot.frames) {
+    frame = reader.ReadPoints(ToInt(n[0]), "G_j");
+  }
+  reader.ExpectEnd("the last frame");
+  return pivot;
+}
+
+std::vector<OptFrame> ReadOptPivot(const std::string& path) {
+  TextReader reader(path);
+  const auto n = reader.ReadHeader(3, "N_D, N_H, N_frames, NAME");
+  reader.ExpectPoints((n[0] + n[1]) * n[2], "(N_D + N_H) * N_frames");
+  std::vector<OptFrame> frames(n[2]);
+  for (OptFrame& frame : frames) {
+    frame.em_base_optical = reader.ReadPoints(ToInt(n[0]), "D_i");
+    frame.probe_optical = reader.ReadPoints(ToInt(n[1]), "H_j");
+  }
+  reader.ExpectEnd("the last frame");
+  return frames;
+}
+
+Output1 ReadOutput1(const std::string& path) {
+  TextReader reader(path);
+  const auto n = reader.ReadHeader(2, "N_C, N_frames, NAME");
+  reader.ExpectPoints(2 + n[0] * n[1], "2 posts + N_C * N_frames");
+  Output1 output;
+  output.em_post = reader.ReadPoint("EM post");
+  output.opt_post = reader.ReadPoint("optical post");
+  output.c_expected.resize(n[1]);
+  for (PointCloud& frame : output.c_expected) {
+    frame = reader.ReadPoints(ToInt(n[0]), "C_i expected");
+  }
+  reader.ExpectEnd("the last frame");
+  return output;
+}
+
+Auxiliary ReadAuxiliary(const std::string& path) {
+  TextReader reader(path);
+  // e.g. "EM pivot post actual position =   191.72,   200.48,   198.22"
+  static const std::regex kPostLine(
+      R"(^\s*(EM|Optical) pivot post (actual|est)\s+position\s*=(.*)$)");
+  Auxiliary auxiliary;
+  std::string line;
+  while (reader.NextLine(&line)) {
+    std::smatch match;
+    if (!std::regex_match(line, match, kPostLine)) continue;
+    const std::vector<std::string> fields = SplitAndTrim(match[3].str(), ',');
+    Vec3 post;
+    if (fields.size() != 3 || !ParseFiniteDouble(fields[0], &post.x()) ||
+        !ParseFiniteDouble(fields[1], &post.y()) ||
+        !ParseFiniteDouble(fields[2], &post.z())) {
+      reader.Fail("expected \"... position = x, y, z\"");
+    }
+    const bool em = match[1] == "EM";
+    const bool actual = match[2] == "actual";
+    std::optional<Vec3>& slot =
+        em ? (actual ? auxiliary.em_post_actual : auxiliary.em_post_estimated)
+           : (actual ? auxiliary.opt_post_actual
+                     : auxiliary.opt_post_estimated);
+    slot = post;
+  }
+  return auxiliary;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& content) {
+  std::string temp = path + ".tmp.XXXXXX";
+  const int fd = mkstemp(temp.data());
+  if (fd < 0) throw InputError(path + ": cannot create file");
+  const bool written = write(fd, content.data(), content.size()) ==
+                       static_cast<ssize_t>(content.size());
+  const bool closed = close(fd) == 0;
+  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
+    std::remove(temp.c_str());
+    throw InputError(path + ": cannot write file");
+  }
+}
+
+void WriteCalBody(const std::string& path, const CalBody& body) {
+  std::string out = Header({body.em_base_optical.size(),
+                            body.object_optical.size(), body.object_em.size()},
+                           path);
+  AppendPoints(body.em_base_optical, &out);
+  AppendPoints(body.object_optical, &out);
+  AppendPoints(body.object_em, &out);
+  WriteFileAtomically(path, out);
+}
+
+void WriteCalReadings(const std::string& path,
+                      const std::vector<CalFrame>& frames) {
+  const auto d = [](const CalFrame& f) -> const PointCloud& {
+    return f.em_base_optical;
+  };
+  const auto a = [](const CalFrame& f) -> const PointCloud& {
+    return f.object_optical;
+  };
+  const auto c = [](const CalFrame& f) -> const PointCloud& {
+    return f.object_em;
+  };
+  std::string out =
+      Header({CommonSize(frames, d), CommonSize(frames, a),
+              CommonSize(frames, c), static_cast<long long>(frames.size())},
+             path);
+  for (const CalFrame& frame : frames) {
+    AppendPoints(frame.em_base_optical, &out);
+    AppendPoints(frame.object_optical, &out);
+    AppendPoints(frame.object_em, &out);
+  }
+  WriteFileAtomically(path, out);
+}
+
+void WriteEmPivot(const std::string& path, const EmPivot& pivot) {
+  const auto g = [](const PointCloud& f) -> const PointCloud& { return f; };
+  std::string out = Header({CommonSize(pivot.frames, g),
+                            static_cast<long long>(pivot.frames.size())},
+                           path);
+  for (const PointCloud& frame : pivot.frames) AppendPoints(frame, &out);
+  WriteFileAtomically(path, out);
+}
+
+void WriteOptPivot(const std::string& path,
+                   const std::vector<OptFrame>& frames) {
+  const auto d = [](const OptFrame& f) -> const PointCloud& {
+    return f.em_base_optical;
+  };
+  const auto h = [](const OptFrame& f) -> const PointCloud& {
+    return f.probe_optical;
+  };
+  std::string out = Header({CommonSize(frames, d), CommonSize(frames, h),
+                            static_cast<long long>(frames.size())},
+                           path);
+  for (const OptFrame& frame : frames) {
+    AppendPoints(frame.em_base_optical, &out);
+    AppendPoints(frame.probe_optical, &out);
+  }
+  WriteFileAtomically(path, out);
+}
+
+void WriteOutput1(const std::string& path, const Output1& output) {
+  const auto c = [](const PointCloud& f) -> const PointCloud& { return f; };
+  std::string out = Header({CommonSize(output.c_expected, c),
+                            static_cast<long long>(output.c_expected.size())},
+                           path);
+  out += FormatPoint(output.em_post);
+  out += FormatPoint(output.opt_post);
+  for (const PointCloud& frame : output.c_expected) AppendPoints(frame, &out);
+  WriteFileAtomically(path, out);
+}
+
+void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {
+  std::string out = BaseName(path) + "\n";
+  const auto line = [&out](const char* label, const std::optional<Vec3>& p) {
+    if (p) out += std::string(label) + " position = " + FormatPoint(*p);
+  };
+  line("EM pivot post actual", auxiliary.em_post_actual);
+  line("EM pivot post est   ", auxiliary.em_post_estimated);
+  line("Optical pivot post actual", auxiliary.opt_post_actual);
+  line("Optical pivot post est   ", auxiliary.opt_post_estimated);
+  WriteFileAtomically(path, out);
+}
+
+}  // namespace ciscal

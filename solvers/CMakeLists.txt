@@ -1,0 +1,14 @@
+add_library(ciscal_solvers
+  horn_registration.cc
+  pa1_pipeline.cc
+  pivot_algebraic.cc
+  probe_poses.cc
+  registration.cc
+  registration_input.cc
+  svd_registration.cc
+)
+add_library(ciscal::solvers ALIAS ciscal_solvers)
+set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)
+target_link_libraries(ciscal_solvers
+  PUBLIC ciscal_core Ceres::ceres
+  PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)

@@ -1,0 +1,103 @@
+#include "solvers/pivot_algebraic.h"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace ciscal {
+namespace {
+
+// Smallest singular value of the stacked system, relative to the largest,
+// below which the tip or post is unobservable (rotation about one axis).
+constexpr double kMinConditionRatio = 1e-6;
+
+std::string Format(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+}  // namespace
+
+double RotationSpreadDeg(const std::vector<Rigid3>& poses) {
+  // angle = acos((trace(Ri^T Rj) - 1) / 2); the largest angle has the
+  // smallest trace.
+  double min_trace = 3.0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    for (size_t j = i + 1; j < poses.size(); ++j) {
+      const double trace =
+          (poses[i].linear().cwiseProduct(poses[j].linear())).sum();
+      min_trace = std::min(min_trace, trace);
+    }
+  }
+  const double c = std::clamp((min_trace - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+double CheckPivotPoses(const std::vector<Rigid3>& poses,
+                       const PivotOptions& options) {
+  if (static_cast<int>(poses.size()) < options.min_frames) {
+    throw InputError("pivot calibration needs at least " +
+                     std::to_string(options.min_frames) + " frames, got " +
+                     std::to_string(poses.size()));
+  }
+  const double spread = RotationSpreadDeg(poses);
+  if (spread < options.min_rotation_deg) {
+    throw InputError(
+        "too little rotation for pivot calibration: the probe turned through " +
+        Format("%.2f", spread) + " degrees at most, at least " +
+        Format("%.1f", options.min_rotation_deg) +
+        " are needed (pivot the tool further about its tip)");
+  }
+  return spread;
+}
+
+void ComputePivotResiduals(const std::vector<Rigid3>& poses,
+                           PivotResult* result) {
+  result->frame_residuals_mm.clear();
+  double sum_squares = 0.0;
+  result->max_mm = 0.0;
+  for (const Rigid3& pose : poses) {
+    const double r = (pose * result->tip - result->post).norm();
+    result->frame_residuals_mm.push_back(r);
+    sum_squares += r * r;
+    result->max_mm = std::max(result->max_mm, r);
+  }
+  result->rms_mm = poses.empty() ? 0.0 : std::sqrt(sum_squares / poses.size());
+}
+
+PivotResult SolvePivotAlgebraic(const std::vector<Rigid3>& poses,
+                                const PivotOptions& options) {
+  const double spread = CheckPivotPoses(poses, options);
+  const int n = static_cast<int>(poses.size());
+  Eigen::MatrixXd a(3 * n, 6);
+  Eigen::VectorXd b(3 * n);
+  for (int k = 0; k < n; ++k) {
+    a.block<3, 3>(3 * k, 0) = poses[k].linear();
+    a.block<3, 3>(3 * k, 3) = -Eigen::Matrix3d::Identity();
+    b.segment<3>(3 * k) = -poses[k].translation();
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
+      a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& singular = svd.singularValues();
+  if (singular[5] < kMinConditionRatio * singular[0]) {
+    throw InputError(
+        "pivot calibration is degenerate: the rotations share one axis, so "
+        "the tip's position along it cannot be found (smallest/largest "
+        "singular value " +
+        Format("%.2e", singular[5] / singular[0]) +
+        "); pivot the tool in two directions");
+  }
+  const Eigen::VectorXd x = svd.solve(b);
+  PivotResult result;
+  result.tip = x.head<3>();
+  result.post = x.tail<3>();
+  result.rotation_spread_deg = spread;
+  ComputePivotResiduals(poses, &result);
+  return result;
+}
+
+}  // namespace ciscal

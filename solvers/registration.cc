@@ -1,0 +1,26 @@
+#include "solvers/registration.h"
+
+#include "core/error.h"
+#include "solvers/horn_registration.h"
+#include "solvers/svd_registration.h"
+
+namespace ciscal {
+
+RegistrationMethod ParseRegistrationMethod(const std::string& name) {
+  if (name == "horn") return RegistrationMethod::kHorn;
+  if (name == "svd") return RegistrationMethod::kSvd;
+  throw InputError("unknown registration method \"" + name +
+                   "\"; valid: horn, svd");
+}
+
+const char* RegistrationMethodName(RegistrationMethod method) {
+  return method == RegistrationMethod::kHorn ? "horn" : "svd";
+}
+
+Rigid3 Register(RegistrationMethod method, const PointCloud& from,
+                const PointCloud& to) {
+  return method == RegistrationMethod::kHorn ? RegisterHorn(from, to)
+                                             : RegisterSvd(from, to);
+}
+
+}  // namespace ciscal

@@ -1,0 +1,75 @@
+#include "solvers/pa1_pipeline.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/synthetic.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+Pa1Input InputOf(const Pa1Dataset& data) {
+  return Pa1Input{data.calbody, data.calreadings, data.empivot, data.optpivot};
+}
+
+TEST(Pa1Pipeline, NoiseFreeDataGivesTheTruth) {
+  Rng rng(42);
+  const Pa1Dataset data = GeneratePa1Dataset(Pa1Scenario{}, &rng);
+  for (RegistrationMethod method :
+       {RegistrationMethod::kHorn, RegistrationMethod::kSvd}) {
+    const Pa1Result result = RunPa1(InputOf(data), method);
+    EXPECT_LT((result.output.em_post - data.truth.em_post).norm(), 1e-8);
+    EXPECT_LT((result.output.opt_post - data.truth.opt_post).norm(), 1e-8);
+    ASSERT_EQ(result.output.c_expected.size(), data.truth.c_expected.size());
+    for (size_t k = 0; k < data.truth.c_expected.size(); ++k) {
+      EXPECT_LT((result.output.c_expected[k].points() -
+                 data.truth.c_expected[k].points())
+                    .norm(),
+                1e-8);
+    }
+  }
+}
+
+TEST(Pa1Pipeline, OpticalPostNeedsTheCalbodysEmBaseMarkers) {
+  // The seed report's bug: taking the EM base frame from the first frame's
+  // centroid of D instead of the calbody's d. With an EM base that moves
+  // between frames, that frame is not the EM base frame and the post is off.
+  Rng rng(43);
+  const Pa1Dataset data = GeneratePa1Dataset(Pa1Scenario{}, &rng);
+  std::vector<PointCloud> wrong_frames;
+  const PointCloud first_centered = data.optpivot[0].em_base_optical.Centered();
+  for (const OptFrame& frame : data.optpivot) {
+    const Rigid3 f_d = Register(RegistrationMethod::kHorn, first_centered,
+                                frame.em_base_optical);
+    wrong_frames.push_back(frame.probe_optical.Transformed(f_d.inverse()));
+  }
+  const PivotResult wrong =
+      CalibrateMarkerPivot(wrong_frames, RegistrationMethod::kHorn);
+  const PivotResult right =
+      CalibrateMarkerPivot(OpticalProbeInEmBase(data.calbody, data.optpivot,
+                                                RegistrationMethod::kHorn),
+                           RegistrationMethod::kHorn);
+  EXPECT_LT((right.post - data.truth.opt_post).norm(), 1e-8);
+  EXPECT_GT((wrong.post - data.truth.opt_post).norm(), 50.0);
+}
+
+TEST(Pa1Pipeline, ReadRefusesMismatchedMarkerCounts) {
+  Rng rng(44);
+  Pa1Dataset data = GeneratePa1Dataset(Pa1Scenario{}, &rng);
+  TempDir dir;
+  const std::string root = dir.path() + "/s";
+  Eigen::Matrix3Xd fewer = data.calbody.object_em.points().leftCols(20);
+  data.calbody.object_em = PointCloud(fewer);
+  WriteCalBody(root + "-calbody.txt", data.calbody);
+  WriteCalReadings(root + "-calreadings.txt", data.calreadings);
+  WriteEmPivot(root + "-empivot.txt", data.empivot);
+  WriteOptPivot(root + "-optpivot.txt", data.optpivot);
+  EXPECT_THAT([&] { ReadPa1Input(root); },
+              testing::ThrowsMessage<InputError>(testing::HasSubstr(
+                  "calreadings.txt N_C has 27 markers, the calbody 20")));
+}
+
+}  // namespace
+}  // namespace ciscal

@@ -1,0 +1,51 @@
+#include "tests/test_support.h"
+
+#include <glog/logging.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ciscal {
+
+TempDir::TempDir() {
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / "ciscal_test.XXXXXX").string();
+  CHECK(mkdtemp(pattern.data()) != nullptr) << "cannot create " << pattern;
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+std::string TempDir::Write(const std::string& name,
+                           const std::string& content) const {
+  const std::string full = path_ + "/" + name;
+  std::ofstream(full, std::ios::binary) << content;
+  return full;
+}
+
+std::string ReadFileToString(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  CHECK(file) << "cannot open " << path;
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return buffer.str();
+}
+
+bool PathExists(const std::string& path) {
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
+
+std::string CourseDataDir() {
+  const char* env = std::getenv("CISCAL_DATA_DIR");
+  const std::string dir = env != nullptr ? env : CISCAL_DATA_DIR_DEFAULT;
+  return PathExists(dir) ? dir : "";
+}
+
+}  // namespace ciscal

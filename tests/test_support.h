@@ -1,0 +1,33 @@
+#ifndef CISCAL_TESTS_TEST_SUPPORT_H_
+#define CISCAL_TESTS_TEST_SUPPORT_H_
+
+#include <string>
+
+namespace ciscal {
+
+// A fresh temporary folder, removed with its contents when destroyed.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::string& path() const { return path_; }
+  // Writes `content` to path()/name and returns the full path.
+  std::string Write(const std::string& name, const std::string& content) const;
+
+ private:
+  std::string path_;
+};
+
+std::string ReadFileToString(const std::string& path);
+bool PathExists(const std::string& path);
+
+// The course's PA1 data folder: $CISCAL_DATA_DIR, or ../shared/data/pa1
+// beside the project. Empty when it does not exist.
+std::string CourseDataDir();
+
+}  // namespace ciscal
+
+#endif  // CISCAL_TESTS_TEST_SUPPORT_H_

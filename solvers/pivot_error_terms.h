@@ -1,0 +1,85 @@
+#ifndef CISCAL_SOLVERS_PIVOT_ERROR_TERMS_H_
+#define CISCAL_SOLVERS_PIVOT_ERROR_TERMS_H_
+
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/rotation.h>
+
+#include "core/point_cloud.h"
+
+namespace ciscal {
+
+// Pose-level pivot residual of one frame: r = F_k tip - post, with F_k the
+// probe's (fixed) pose. Parameters: tip (3), post (3).
+class PivotPoseErrorTerm {
+ public:
+  explicit PivotPoseErrorTerm(const Rigid3& pose)
+      : rotation_(pose.linear()), translation_(pose.translation()) {}
+
+  template <typename T>
+  bool operator()(const T* const tip, const T* const post, T* residual) const {
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(tip);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(post);
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
+    r = rotation_.cast<T>() * t + translation_.cast<T>() - p;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const Rigid3& pose) {
+    return new ceres::AutoDiffCostFunction<PivotPoseErrorTerm, 3, 3, 3>(
+        new PivotPoseErrorTerm(pose));
+  }
+
+ private:
+  const Eigen::Matrix3d rotation_;
+  const Vec3 translation_;
+};
+
+// Marker-level pivot residuals of one frame k (see pivot_joint.h): for every
+// marker j,
+//   r_j = G_kj - (R(q_k) h_j + post),   h_j = g_j - tip,
+// stacked into 3n residuals so that a robust loss acts on the whole frame.
+// Parameter blocks, in order: q_k [w, x, y, z] (4), h_0 .. h_{n-1} (3 each),
+// post (3).
+class PivotMarkerFrameErrorTerm {
+ public:
+  explicit PivotMarkerFrameErrorTerm(const PointCloud& markers)
+      : markers_(markers) {}
+
+  template <typename T>
+  bool operator()(T const* const* parameters, T* residuals) const {
+    const int n = markers_.size();
+    const T* rotation = parameters[0];
+    const T* post = parameters[n + 1];
+    for (int j = 0; j < n; ++j) {
+      T rotated[3];
+      ceres::QuaternionRotatePoint(rotation, parameters[1 + j], rotated);
+      for (int i = 0; i < 3; ++i) {
+        residuals[3 * j + i] =
+            T(markers_.points()(i, j)) - (rotated[i] + post[i]);
+      }
+    }
+    return true;
+  }
+
+  static ceres::CostFunction* Create(const PointCloud& markers) {
+    auto* cost =
+        new ceres::DynamicAutoDiffCostFunction<PivotMarkerFrameErrorTerm,
+                                               kStride>(
+            new PivotMarkerFrameErrorTerm(markers));
+    cost->AddParameterBlock(4);
+    for (int j = 0; j < markers.size(); ++j) cost->AddParameterBlock(3);
+    cost->AddParameterBlock(3);
+    cost->SetNumResiduals(3 * markers.size());
+    return cost;
+  }
+
+ private:
+  // Derivatives evaluated per pass; the blocks are small.
+  static constexpr int kStride = 10;
+  const PointCloud markers_;
+};
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_PIVOT_ERROR_TERMS_H_

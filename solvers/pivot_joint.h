@@ -1,0 +1,48 @@
+#ifndef CISCAL_SOLVERS_PIVOT_JOINT_H_
+#define CISCAL_SOLVERS_PIVOT_JOINT_H_
+
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/pivot_algebraic.h"
+#include "solvers/pivot_estimate.h"
+#include "solvers/probe_poses.h"
+#include "solvers/refine_options.h"
+
+namespace ciscal {
+
+// Marker-level joint maximum-likelihood pivot calibration. Every marker j of
+// every frame k is observed as
+//   G_kj = R_k (g_j - tip) + post + noise,
+// i.e. the frame's translation is fixed by the pivot constraint
+// F_k tip = post; the frames' rotations R_k, the probe geometry g_j, the tip
+// and the post are estimated together. Under isotropic Gaussian marker noise
+// this is the maximum-likelihood estimate (the two-step methods first fit
+// each pose, then the pivot, and do not use the constraint while fitting).
+//
+// Gauge: the residual only depends on h_j = g_j - tip and on R_k, and is
+// unchanged by (R_k, h_j) -> (R_k Q^T, Q h_j) for any rotation Q. The problem
+// is solved in (R_k, h_j, post), which removes the translation freedom, and
+// the rotation freedom is fixed by holding R_0 = I constant (the probe's axes
+// are the tracker's axes in the first frame, as in PA1). The probe origin is
+// then put at the markers' centroid, again as in PA1: tip = -mean_j h_j and
+// g_j = h_j + tip. The post does not depend on the gauge. So J^T J is
+// regular and ceres::Covariance needs no pseudo-inverse.
+//
+// The robust loss acts per frame on the frame's mean squared marker residual
+// (built with scale c sqrt(n_markers), see ScaledLossOptions), so
+// `options.loss.scale_mm` is the RMS marker distance at which a frame starts
+// to be down-weighted. sigma^2, when estimated, is the sum of squared
+// residuals of the frames not rejected over 3 n K' - 3 K' - 3 n.
+//
+// Starts from `initial_poses` (EstimateProbePoses) and `initial` (the
+// algebraic pivot on those poses). Throws InputError on bad loss options or
+// frames with differing marker counts.
+PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
+                               const ProbePoses& initial_poses,
+                               const PivotResult& initial,
+                               const RefineOptions& options = {});
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_PIVOT_JOINT_H_

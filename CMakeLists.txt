@@ -36,7 +36,7 @@ endif()
 
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
-install(TARGETS ciscal_core ciscal_solvers ciscal_warnings
+install(TARGETS ciscal_core ciscal_solvers
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

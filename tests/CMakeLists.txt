@@ -30,3 +30,10 @@ target_compile_definitions(pa1_app_test PRIVATE
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pa1_app_test pa1_app synth_app)
+
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)

@@ -3,9 +3,21 @@ target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
   PRIVATE ciscal_warnings)
 
+# Flags and reports shared by the pivot calibration apps.
+add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)
+target_link_libraries(ciscal_pivot_cli
+  PUBLIC ciscal_app_main ciscal_solvers
+  PRIVATE ciscal_warnings)
+
 foreach(app pa1_app synth_app)
   add_executable(${app} ${app}.cc)
   target_link_libraries(${app} PRIVATE ciscal_app_main ciscal_solvers
                         ciscal_warnings)
+  install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+
+foreach(app pivot_app compare_app)
+  add_executable(${app} ${app}.cc)
+  target_link_libraries(${app} PRIVATE ciscal_pivot_cli ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

@@ -1,0 +1,126 @@
+// compare_app: every pivot calibration method on one data set, side by side.
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "apps/app_main.h"
+#include "apps/pivot_input.h"
+#include "apps/pivot_report.h"
+#include "core/error.h"
+#include "core/text_reader.h"
+#include "solvers/robust_loss.h"
+
+DEFINE_string(losses, "trivial,huber,softl1,cauchy,arctan,tolerant,tukey",
+              "Comma-separated robust losses to run with each Ceres model.");
+DEFINE_int32(timing_runs, 5,
+             "Each method runs this many times; the median time is shown.");
+
+namespace ciscal {
+namespace {
+
+struct Row {
+  std::string name;
+  PivotEstimate estimate;
+  double milliseconds = 0.0;
+};
+
+// Runs `method` FLAGS_timing_runs times and keeps the median wall time.
+Row RunMethod(const std::string& name, const PivotInput& input,
+              PivotMethod method, const RefineOptions& refine,
+              RegistrationMethod registration) {
+  Row row;
+  row.name = name;
+  std::vector<double> times;
+  for (int i = 0; i < FLAGS_timing_runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    row.estimate = EstimatePivot(input.frames, method, refine,
+                                 PivotOptionsFromFlags(), registration);
+    times.push_back(std::chrono::duration<double, std::milli>(
+                        std::chrono::steady_clock::now() - start)
+                        .count());
+  }
+  std::nth_element(times.begin(), times.begin() + times.size() / 2,
+                   times.end());
+  row.milliseconds = times[times.size() / 2];
+  return row;
+}
+
+void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
+  std::printf("\n%s (%s, %zu frames)\n", input.label.c_str(),
+              input.source.c_str(), input.frames.size());
+  std::printf("%-18s %28s %28s %8s %8s %8s %5s %8s", "method", "post (mm)",
+              "tip (mm)", "RMS", "post sd", "post r95", "rej", "time ms");
+  if (input.true_post) std::printf(" %9s", "error mm");
+  std::printf("\n");
+  for (const Row& row : rows) {
+    const PivotEstimate& e = row.estimate;
+    const Vec3& p = e.pivot.post;
+    const Vec3& t = e.pivot.tip;
+    const double post_sd =
+        e.post.valid ? std::sqrt(e.post.covariance.trace()) : NAN;
+    std::printf(
+        "%-18s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f %8.4f "
+        "%5zu %8.3f",
+        row.name.c_str(), p.x(), p.y(), p.z(), t.x(), t.y(), t.z(),
+        e.pivot.rms_mm, post_sd, PostRadius95(e), e.rejected_frames.size(),
+        row.milliseconds);
+    if (input.true_post) std::printf(" %9.4f", (p - *input.true_post).norm());
+    std::printf("\n");
+  }
+}
+
+int Run(const std::vector<std::string>& args) {
+  if (args.size() > 1) {
+    throw InputError("expected at most one file root (see --help)");
+  }
+  if (FLAGS_timing_runs < 1) throw InputError("--timing_runs must be >= 1");
+  const RegistrationMethod registration = RegistrationFromFlags();
+  const std::vector<PivotInput> inputs =
+      args.empty() ? std::vector<PivotInput>{PivotInputFromFlags(registration)}
+                   : PivotInputsFromFileRoot(args[0], registration);
+  std::vector<std::string> losses;
+  for (const std::string& loss : SplitAndTrim(FLAGS_losses, ',')) {
+    losses.push_back(loss);
+  }
+  const RefineOptions base = RefineOptionsFromFlags();
+  std::printf(
+      "post sd: sqrt(trace) of the post covariance; post r95: its 95%% "
+      "ellipsoid's largest semi-axis; rej: frames the robust loss "
+      "rejected; loss scale %.3g mm\n",
+      base.loss.scale_mm);
+  for (const PivotInput& input : inputs) {
+    std::vector<Row> rows;
+    rows.push_back(RunMethod("horn (closed form)", input,
+                             PivotMethod::kAlgebraic, base, registration));
+    for (PivotMethod model : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+      for (const std::string& loss : losses) {
+        RefineOptions refine = base;
+        refine.loss.name = loss;
+        rows.push_back(
+            RunMethod(std::string(PivotMethodName(model)) + " " + loss, input,
+                      model, refine, registration));
+      }
+    }
+    PrintTable(input, rows);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace ciscal
+
+int main(int argc, char** argv) {
+  return ciscal::AppMain(
+      argc, argv,
+      "Runs every pivot calibration method on one data set and prints a "
+      "table: post, tip, residual RMS, post standard deviation, run time, "
+      "and the error against the true post when an auxiliary file gives "
+      "it.\n"
+      "Usage: compare_app <fileroot>   (both probes of a PA1 data set)\n"
+      "       compare_app --empivot=FILE | --optpivot=FILE --calbody=FILE",
+      ciscal::Run);
+}

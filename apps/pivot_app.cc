@@ -1,0 +1,76 @@
+// pivot_app: pivot calibration of one tracked probe, closed form or refined
+// with Ceres, with its uncertainty and a quality report.
+
+#include <gflags/gflags.h>
+
+#include <iostream>
+
+#include "apps/app_main.h"
+#include "apps/pivot_input.h"
+#include "apps/pivot_report.h"
+#include "core/error.h"
+
+DEFINE_string(method, "ceres",
+              "horn: the closed form (Horn per frame, algebraic pivot); "
+              "ceres: refines it with the --model below.");
+DEFINE_string(model, "markers",
+              "Ceres model: pose (sum_k rho(|F_k tip - post|^2) over the "
+              "per-frame poses) or markers (joint maximum likelihood over "
+              "the raw markers).");
+DEFINE_string(format, "text", "Output: text (for people) or json.");
+
+namespace ciscal {
+namespace {
+
+PivotRun RunFromFlags() {
+  PivotRun run;
+  run.registration = RegistrationFromFlags();
+  run.refine = RefineOptionsFromFlags();
+  if (FLAGS_method == "horn") {
+    run.method = "horn";
+    run.model = PivotMethod::kAlgebraic;
+  } else if (FLAGS_method == "ceres") {
+    run.method = "ceres";
+    if (FLAGS_model != "pose" && FLAGS_model != "markers") {
+      throw InputError("unknown --model \"" + FLAGS_model +
+                       "\"; valid: pose, markers");
+    }
+    run.model = ParsePivotMethod(FLAGS_model);
+  } else {
+    throw InputError("unknown --method \"" + FLAGS_method +
+                     "\"; valid: horn, ceres");
+  }
+  if (FLAGS_format != "text" && FLAGS_format != "json") {
+    throw InputError("unknown --format \"" + FLAGS_format +
+                     "\"; valid: text, json");
+  }
+  return run;
+}
+
+int Run(const std::vector<std::string>& args) {
+  if (!args.empty()) {
+    throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
+  }
+  const PivotRun run = RunFromFlags();
+  const PivotInput input = PivotInputFromFlags(run.registration);
+  const PivotEstimate estimate =
+      EstimatePivot(input.frames, run.model, run.refine,
+                    PivotOptionsFromFlags(), run.registration);
+  std::cout << (FLAGS_format == "json" ? PivotReportJson(input, run, estimate)
+                                       : PivotReportText(input, run, estimate));
+  return 0;
+}
+
+}  // namespace
+}  // namespace ciscal
+
+int main(int argc, char** argv) {
+  return ciscal::AppMain(
+      argc, argv,
+      "Pivot calibration of a tracked probe: the tip in the probe frame and "
+      "the post in the tracker frame, with their uncertainty.\n"
+      "Usage: pivot_app --empivot=FILE | --optpivot=FILE --calbody=FILE\n"
+      "       [--method=horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
+      "       [--loss_scale=MM] [--format=text|json]",
+      ciscal::Run);
+}

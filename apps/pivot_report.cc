@@ -1,0 +1,187 @@
+#include "apps/pivot_report.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <sstream>
+
+#include "solvers/robust_loss.h"
+
+namespace ciscal {
+namespace {
+
+std::string Printf(const char* format, ...)
+    __attribute__((format(printf, 1, 2)));
+std::string Printf(const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof(buffer), format, args);
+  va_end(args);
+  return buffer;
+}
+
+std::string Triple(const Vec3& v) {
+  return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
+}
+
+std::string ModelDescription(const PivotRun& run) {
+  switch (run.model) {
+    case PivotMethod::kAlgebraic:
+      return "closed form (Horn per frame, algebraic least-squares pivot)";
+    case PivotMethod::kPose:
+      return "Ceres pose model sum_k rho(|F_k tip - post|^2), loss " +
+             run.refine.loss.name;
+    case PivotMethod::kMarkers:
+      return "Ceres joint marker model (maximum likelihood), loss " +
+             run.refine.loss.name;
+  }
+  return "";
+}
+
+std::string JsonNumber(double value) {
+  if (!std::isfinite(value)) return "null";
+  return Printf("%.10g", value);
+}
+
+std::string JsonArray(const Vec3& v) {
+  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " +
+         JsonNumber(v.z()) + "]";
+}
+
+template <typename Container>
+std::string JsonList(const Container& values) {
+  std::string out = "[";
+  for (size_t i = 0; i < values.size(); ++i) {
+    out += (i ? ", " : "") + JsonNumber(values[i]);
+  }
+  return out + "]";
+}
+
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += Printf("\\u%04x", c);
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string RejectedList(const std::vector<int>& frames) {
+  if (frames.empty()) return "none";
+  std::string out;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    out += (i ? " " : "") + std::to_string(frames[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+double PostRadius95(const PivotEstimate& estimate) {
+  return estimate.post.valid ? estimate.post.semi_axes_95_mm.maxCoeff() : NAN;
+}
+
+std::string PivotReportText(const PivotInput& input, const PivotRun& run,
+                            const PivotEstimate& estimate) {
+  const PivotResult& pivot = estimate.pivot;
+  std::ostringstream out;
+  out << input.label << " from " << input.source << "\n";
+  out << "method   " << run.method << ": " << ModelDescription(run) << "\n";
+  out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
+  if (estimate.post.valid) {
+    out << "  sigma  " << Triple(estimate.post.sigma_mm)
+        << "  mm; 95% ellipsoid semi-axes "
+        << Printf("%.4f %.4f %.4f mm", estimate.post.semi_axes_95_mm.x(),
+                  estimate.post.semi_axes_95_mm.y(),
+                  estimate.post.semi_axes_95_mm.z())
+        << "\n";
+  }
+  out << "tip      " << Triple(pivot.tip)
+      << "  mm (probe frame: first frame's marker centroid)\n";
+  if (estimate.tip.valid) {
+    out << "  sigma  " << Triple(estimate.tip.sigma_mm) << "  mm\n";
+  }
+  if (input.true_post) {
+    out << "true post" << Triple(*input.true_post) << "  error "
+        << Printf("%.4f mm", (pivot.post - *input.true_post).norm()) << "\n";
+  }
+  const int num_frames = static_cast<int>(pivot.frame_residuals_mm.size());
+  const int rejected = static_cast<int>(estimate.rejected_frames.size());
+  out << "quality  " << num_frames - rejected << " frames used, " << rejected
+      << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
+      << Printf("; rotation spread %.1f deg", pivot.rotation_spread_deg)
+      << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
+                pivot.max_mm)
+      << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
+      << Printf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
+                estimate.noise_estimated ? "estimated" : "given")
+      << "\n";
+  if (run.model != PivotMethod::kAlgebraic) {
+    out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
+                  estimate.solver.iterations, estimate.solver.initial_cost,
+                  estimate.solver.final_cost,
+                  estimate.solver.usable ? "usable" : "NOT usable");
+  }
+  return out.str();
+}
+
+std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
+                            const PivotEstimate& estimate) {
+  const PivotResult& pivot = estimate.pivot;
+  std::ostringstream out;
+  out << "{\n";
+  const auto field = [&out](const std::string& name, const std::string& value,
+                            bool last = false) {
+    out << "  " << JsonString(name) << ": " << value << (last ? "\n" : ",\n");
+  };
+  field("method", JsonString(run.method));
+  field("model", JsonString(PivotMethodName(run.model)));
+  field("loss", JsonString(run.model == PivotMethod::kAlgebraic
+                               ? "trivial"
+                               : run.refine.loss.name));
+  field("loss_scale_mm", JsonNumber(run.refine.loss.scale_mm));
+  field("registration", JsonString(RegistrationMethodName(run.registration)));
+  field("probe", JsonString(input.label));
+  field("input", JsonString(input.source));
+  field("frames", std::to_string(pivot.frame_residuals_mm.size()));
+  field("tip", JsonArray(pivot.tip));
+  field("post", JsonArray(pivot.post));
+  field("tip_sigma_mm",
+        estimate.tip.valid ? JsonArray(estimate.tip.sigma_mm) : "null");
+  field("post_sigma_mm",
+        estimate.post.valid ? JsonArray(estimate.post.sigma_mm) : "null");
+  field("post_semi_axes_95_mm", estimate.post.valid
+                                    ? JsonArray(estimate.post.semi_axes_95_mm)
+                                    : "null");
+  field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
+  field("rms_mm", JsonNumber(pivot.rms_mm));
+  field("max_mm", JsonNumber(pivot.max_mm));
+  field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));
+  field("noise_sigma_mm", JsonNumber(estimate.noise_sigma_mm));
+  field("noise_estimated", estimate.noise_estimated ? "true" : "false");
+  field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
+  field("rejected_frames", JsonList(estimate.rejected_frames));
+  if (input.true_post) {
+    field("true_post", JsonArray(*input.true_post));
+    field("post_error_mm", JsonNumber((pivot.post - *input.true_post).norm()));
+  }
+  field("iterations", std::to_string(estimate.solver.iterations));
+  field("initial_cost", JsonNumber(estimate.solver.initial_cost));
+  field("final_cost", JsonNumber(estimate.solver.final_cost));
+  field("usable",
+        estimate.solver.usable || run.model == PivotMethod::kAlgebraic
+            ? "true"
+            : "false",
+        /*last=*/true);
+  out << "}\n";
+  return out.str();
+}
+
+}  // namespace ciscal

@@ -1,0 +1,34 @@
+#ifndef CISCAL_APPS_PIVOT_REPORT_H_
+#define CISCAL_APPS_PIVOT_REPORT_H_
+
+#include <string>
+
+#include "apps/pivot_input.h"
+#include "solvers/pivot_estimate.h"
+
+namespace ciscal {
+
+// What was asked for, printed beside the estimate.
+struct PivotRun {
+  const char* method;  // "horn" (closed form) or "ceres"
+  PivotMethod model;
+  RefineOptions refine;
+  RegistrationMethod registration;
+};
+
+// The estimate for people: tip, post, their uncertainty, and a quality
+// report (frames used and rejected, rotation spread, residual RMS and
+// maximum, the post's 95% radius) to tell a good recording from a bad one.
+std::string PivotReportText(const PivotInput& input, const PivotRun& run,
+                            const PivotEstimate& estimate);
+
+// The estimate as one JSON object (lengths in mm).
+std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
+                            const PivotEstimate& estimate);
+
+// The radius of the post's 95% confidence ellipsoid (its largest semi-axis).
+double PostRadius95(const PivotEstimate& estimate);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_APPS_PIVOT_REPORT_H_

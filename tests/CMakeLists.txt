@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
-add_library(ciscal_test_support STATIC test_support.cc)
+add_library(ciscal_test_support STATIC app_runner.cc test_support.cc)
 target_link_libraries(ciscal_test_support
   PUBLIC ciscal_solvers GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
@@ -19,7 +19,8 @@ foreach(test
     pa1_pipeline_test
     synthetic_test
     pa1_course_data_test
-    pa1_app_test)
+    pa1_app_test
+    pivot_app_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)
@@ -30,6 +31,11 @@ target_compile_definitions(pa1_app_test PRIVATE
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pa1_app_test pa1_app synth_app)
+target_compile_definitions(pivot_app_test PRIVATE
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>"
+  CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
+add_dependencies(pivot_app_test pivot_app compare_app synth_app)
 
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}

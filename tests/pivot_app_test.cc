@@ -1,0 +1,137 @@
+// pivot_app and compare_app as a user runs them.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <regex>
+
+#include "core/pa1_io.h"
+#include "tests/app_runner.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+using testing::HasSubstr;
+
+// The 3 numbers of `"key": [x, y, z]` in a JSON text.
+Vec3 JsonVec3(const std::string& json, const std::string& key) {
+  const std::regex pattern("\"" + key +
+                           "\": \\[([^,\\]]+), ([^,\\]]+), ([^,\\]]+)\\]");
+  std::smatch match;
+  if (!std::regex_search(json, match, pattern)) {
+    ADD_FAILURE() << "no " << key << " in " << json;
+    return Vec3::Constant(NAN);
+  }
+  return Vec3(std::stod(match[1]), std::stod(match[2]), std::stod(match[3]));
+}
+
+class PivotAppTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = dir_.path() + "/s";
+    const RunResult synth =
+        RunCommand(std::string(CISCAL_SYNTH_APP) +
+                   " --seed=5 --em_noise=0.3 --optical_noise=0.05"
+                   " --pivot_frames=20 --out_root=" +
+                   root_);
+    ASSERT_EQ(synth.exit_code, 0) << synth.output;
+    truth_ = ReadAuxiliary(root_ + "-auxilliary1.txt");
+  }
+  RunResult Pivot(const std::string& args) const {
+    return RunCommand(std::string(CISCAL_PIVOT_APP) + " " + args);
+  }
+  std::string Em() const { return "--empivot=" + root_ + "-empivot.txt"; }
+  TempDir dir_;
+  std::string root_;
+  Auxiliary truth_;
+};
+
+TEST_F(PivotAppTest, JsonHasTheDocumentedFieldsForEveryMethod) {
+  for (const std::string method :
+       {"--method=horn", "--method=ceres --model=pose",
+        "--method=ceres --model=markers --loss=huber --loss_scale=2"}) {
+    SCOPED_TRACE(method);
+    const RunResult run = Pivot(Em() + " " + method + " --format=json");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const std::string& json = run.stdout_text;
+    EXPECT_THAT(json, testing::StartsWith("{"));
+    for (const char* key : {"\"method\"", "\"tip\"", "\"post\"", "\"rms_mm\"",
+                            "\"post_sigma_mm\"", "\"rejected_frames\""}) {
+      EXPECT_THAT(json, HasSubstr(key));
+    }
+    const Vec3 post = JsonVec3(json, "post");
+    EXPECT_LT((post - *truth_.em_post_actual).norm(), 1.5);
+    const Vec3 sigma = JsonVec3(json, "post_sigma_mm");
+    EXPECT_GT(sigma.minCoeff(), 0.0);
+    EXPECT_LT(sigma.maxCoeff(), 2.0);
+  }
+}
+
+TEST_F(PivotAppTest, OpticalRecordingNeedsTheCalbody) {
+  const std::string opt = "--optpivot=" + root_ + "-optpivot.txt";
+  RunResult run = Pivot(opt);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("--optpivot needs --calbody"));
+  run = Pivot(opt + " --calbody=" + root_ + "-calbody.txt --format=json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_LT(
+      (JsonVec3(run.stdout_text, "post") - *truth_.opt_post_actual).norm(),
+      0.3);
+}
+
+TEST_F(PivotAppTest, TextReportHasTheQualityLine) {
+  const RunResult run = Pivot(Em());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("frames used"));
+  EXPECT_THAT(run.output, HasSubstr("rotation spread"));
+  EXPECT_THAT(run.output, HasSubstr("post 95% radius"));
+}
+
+TEST_F(PivotAppTest, RefusesBadFlagsAndInputs) {
+  const struct {
+    std::string args;
+    std::string message;
+  } cases[] = {
+      {"", "give exactly one recording"},
+      {Em() + " --method=icp", "valid: horn, ceres"},
+      {Em() + " --model=sphere", "valid: pose, markers"},
+      {Em() + " --format=xml", "valid: text, json"},
+      {Em() + " --loss=bogus", "tukey"},
+      {Em() + " --loss=huber --loss_scale=-1", "scale"},
+      {"--empivot=" + dir_.path() + "/missing.txt", "missing.txt: cannot open"},
+      {Em() + " --min_rotation_deg=400", "too little rotation"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const RunResult run = Pivot(c.args);
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    EXPECT_THAT(run.output, HasSubstr(c.message));
+  }
+}
+
+TEST_F(PivotAppTest, TruncatedFileNamesFileAndLine) {
+  const std::string text = ReadFileToString(root_ + "-empivot.txt");
+  const std::string cut =
+      dir_.Write("cut-empivot.txt", text.substr(0, text.size() * 2 / 3));
+  const RunResult run = Pivot("--empivot=" + cut);
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr(cut + ":"));
+}
+
+TEST_F(PivotAppTest, CompareAppTabulatesEveryMethodWithTheTruth) {
+  const RunResult run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " +
+                                   root_ + " --timing_runs=1");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("EM probe"));
+  EXPECT_THAT(run.output, HasSubstr("optical probe"));
+  EXPECT_THAT(run.output, HasSubstr("error mm"));
+  for (const char* row : {"horn (closed form)", "pose trivial", "pose tukey",
+                          "markers trivial", "markers cauchy"}) {
+    EXPECT_THAT(run.output, HasSubstr(row));
+  }
+}
+
+}  // namespace
+}  // namespace ciscal

@@ -1,10 +1,14 @@
 add_library(ciscal_solvers
+  ceres_solve.cc
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc
+  point_uncertainty.cc
   probe_poses.cc
   registration.cc
   registration_input.cc
+  registration_refine.cc
+  robust_loss.cc
   svd_registration.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)

@@ -1,0 +1,46 @@
+#include "solvers/ceres_solve.h"
+
+#include <ceres/covariance.h>
+#include <ceres/solver.h>
+
+namespace ciscal {
+
+SolverStats SolveProblem(const RefineOptions& options,
+                         ceres::Problem* problem) {
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = 1e-14;
+  solver_options.gradient_tolerance = 1e-14;
+  solver_options.parameter_tolerance = 1e-14;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, problem, &summary);
+  SolverStats stats;
+  stats.initial_cost = summary.initial_cost;
+  stats.final_cost = summary.final_cost;
+  stats.iterations =
+      summary.num_successful_steps + summary.num_unsuccessful_steps;
+  stats.usable = summary.IsSolutionUsable();
+  stats.report = summary.BriefReport();
+  return stats;
+}
+
+bool ParameterCovariance(const std::vector<const double*>& blocks,
+                         ceres::Problem* problem, Eigen::MatrixXd* covariance) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.num_threads = 1;
+  ceres::Covariance estimator(covariance_options);
+  if (!estimator.Compute(blocks, problem)) return false;
+  int size = 0;
+  for (const double* block : blocks) size += problem->ParameterBlockSize(block);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
+      row_major(size, size);
+  if (!estimator.GetCovarianceMatrix(blocks, row_major.data())) return false;
+  *covariance = row_major;
+  return true;
+}
+
+}  // namespace ciscal

@@ -1,0 +1,29 @@
+#ifndef CISCAL_SOLVERS_CERES_SOLVE_H_
+#define CISCAL_SOLVERS_CERES_SOLVE_H_
+
+#include <ceres/problem.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "solvers/refine_options.h"
+
+namespace ciscal {
+
+// Solves a small refinement problem (dense QR, Levenberg-Marquardt, tight
+// tolerances so that a least-squares refinement reaches the closed-form
+// optimum to ~1e-12, single thread) and reports what the solver did.
+SolverStats SolveProblem(const RefineOptions& options, ceres::Problem* problem);
+
+// The joint covariance (J^T J)^-1 of the listed Euclidean parameter blocks at
+// the current parameter values, robust weights included, assuming unit
+// residual covariance: multiply by sigma^2 for residuals in mm, which is the
+// same as whitening them by 1/sigma first. Uses DENSE_SVD so that a rank
+// deficiency is detected rather than hidden; returns false if J^T J is
+// singular (an unobservable direction) and leaves `covariance` untouched.
+bool ParameterCovariance(const std::vector<const double*>& blocks,
+                         ceres::Problem* problem, Eigen::MatrixXd* covariance);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_CERES_SOLVE_H_

@@ -3,6 +3,10 @@ add_library(ciscal_solvers
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc
+  pivot_algebraic_uncertainty.cc
+  pivot_estimate.cc
+  pivot_joint.cc
+  pivot_pose_refine.cc
   point_uncertainty.cc
   probe_poses.cc
   registration.cc

@@ -21,7 +21,9 @@ foreach(test
     pa1_course_data_test
     pa1_app_test
     robust_loss_test
-    registration_refine_test)
+    registration_refine_test
+    pivot_refine_test
+    pivot_course_data_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

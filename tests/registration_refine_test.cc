@@ -1,6 +1,5 @@
 #include "solvers/registration_refine.h"
 
-#include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,6 +12,7 @@
 #include "core/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/registration_error_term.h"
+#include "tests/jacobian_check.h"
 
 namespace ciscal {
 namespace {
@@ -168,14 +168,9 @@ TEST(RegistrationErrorTerm, AutodiffJacobianMatchesNumeric) {
   const Eigen::Quaterniond q(RandomRotation(&rng));
   double rotation[4] = {q.w(), q.x(), q.y(), q.z()};
   double translation[3] = {5.0, -7.0, 11.0};
-  const double* parameters[] = {rotation, translation};
   ceres::QuaternionManifold quaternion_manifold;
-  const std::vector<const ceres::Manifold*> manifolds = {&quaternion_manifold,
-                                                         nullptr};
-  const ceres::GradientChecker checker(cost.get(), &manifolds,
-                                       ceres::NumericDiffOptions());
-  ceres::GradientChecker::ProbeResults results;
-  EXPECT_TRUE(checker.Probe(parameters, 1e-7, &results)) << results.error_log;
+  EXPECT_TRUE(JacobiansMatchNumeric(*cost, {&quaternion_manifold, nullptr},
+                                    {rotation, translation}, 1e-7));
 }
 
 }  // namespace

@@ -99,6 +99,43 @@ TEST(PivotAlgebraicUncertainty, UsesAGivenNoiseLevel) {
   EXPECT_TRUE(given.post.sigma_mm.isApprox(ratio * estimated.post.sigma_mm));
 }
 
+TEST(PivotPoseRefine, NoCovarianceWhenRotationsShareOneAxis) {
+  // Spinning about one axis leaves the tip's position along it free: J^T J
+  // is singular and the covariance is reported as unavailable, not made up.
+  std::vector<Rigid3> poses;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Matrix3d spin =
+        Eigen::AngleAxisd(0.3 * k, Vec3::UnitZ()).toRotationMatrix();
+    poses.push_back(MakeRigid(spin, Vec3(200.0, 200.0, 50.0)));
+  }
+  PivotResult start;
+  start.tip = Vec3(1.0, 2.0, -100.0);
+  start.post = Vec3(201.0, 202.0, 10.0);
+  const PivotEstimate refined = RefinePivotPoses(poses, start);
+  EXPECT_FALSE(refined.post.valid);
+  EXPECT_FALSE(refined.tip.valid);
+}
+
+TEST(PivotRefinements, UseAGivenNoiseLevel) {
+  const ClosedForm c = SolveClosedForm(9, 0.5);
+  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+    SCOPED_TRACE(PivotMethodName(method));
+    RefineOptions given;
+    given.noise_sigma_mm = 0.5;
+    const PivotEstimate estimated = EstimatePivot(c.rec.frames, method);
+    const PivotEstimate fixed = EstimatePivot(c.rec.frames, method, given);
+    EXPECT_TRUE(estimated.noise_estimated);
+    EXPECT_FALSE(fixed.noise_estimated);
+    EXPECT_EQ(fixed.noise_sigma_mm, 0.5);
+    EXPECT_TRUE(fixed.post.sigma_mm.isApprox(
+        0.5 / estimated.noise_sigma_mm * estimated.post.sigma_mm, 1e-6));
+  }
+  // The marker model's estimate of the marker noise is close to the truth.
+  const PivotEstimate joint =
+      EstimatePivot(c.rec.frames, PivotMethod::kMarkers);
+  EXPECT_NEAR(joint.noise_sigma_mm, 0.5, 0.1);
+}
+
 TEST(PivotJoint, ExactOnNoiseFreeMarkersWithThePa1Gauge) {
   const PivotRecording rec = Record(5, 0.0);
   const PivotEstimate joint = EstimatePivot(rec.frames, PivotMethod::kMarkers);

@@ -39,6 +39,8 @@ bool ParameterCovariance(const std::vector<const double*>& blocks,
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
       row_major(size, size);
   if (!estimator.GetCovarianceMatrix(blocks, row_major.data())) return false;
+  // A zero Jacobian (every block rejected) passes the rank test as 0/0.
+  if (!row_major.allFinite()) return false;
   *covariance = row_major;
   return true;
 }

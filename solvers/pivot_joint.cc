@@ -15,6 +15,9 @@
 namespace ciscal {
 namespace {
 
+// Fewer frames than this leave the pivot undetermined.
+constexpr int kMinKeptFrames = 3;
+
 using Quaternion = std::array<double, 4>;  // [w, x, y, z], Ceres' order
 
 Quaternion ToCeres(const Eigen::Matrix3d& rotation) {
@@ -120,12 +123,17 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
     all_squares += s;
     if (RobustWeight(loss_view, s) < kRejectedWeight) {
       estimate.rejected_frames.push_back(k);
+      // A rejected frame says (almost) nothing about its own rotation; a
+      // redescending loss gives it a zero Jacobian, which would make J^T J
+      // singular. Its rotation is a nuisance: hold it for the covariance.
+      problem.SetParameterBlockConstant(rotations[k].data());
     } else {
       inlier_squares += s;
       ++inliers;
     }
   }
   estimate.pivot.rms_mm = std::sqrt(all_squares / (n * num_frames));
+  CheckKept(options.loss, "frames", inliers, num_frames, kMinKeptFrames);
   estimate.noise_estimated = options.noise_sigma_mm <= 0.0;
   const int dof = 3 * n * inliers - 3 * inliers - 3 * n;
   estimate.noise_sigma_mm = estimate.noise_estimated

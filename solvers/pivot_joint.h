@@ -35,9 +35,14 @@ namespace ciscal {
 // to be down-weighted. sigma^2, when estimated, is the sum of squared
 // residuals of the frames not rejected over 3 n K' - 3 K' - 3 n.
 //
+// The covariances of tip and post come from ceres::Covariance over h_j and
+// post at the solution (robust weights included; the rotations of rejected
+// frames, which carry no information, are held fixed), scaled by sigma^2.
+//
 // Starts from `initial_poses` (EstimateProbePoses) and `initial` (the
-// algebraic pivot on those poses). Throws InputError on bad loss options or
-// frames with differing marker counts.
+// algebraic pivot on those poses). Throws InputError on bad loss options,
+// frames with differing marker counts, or a loss that rejected all but two
+// frames or more (CheckKept).
 PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
                                const ProbePoses& initial_poses,
                                const PivotResult& initial,

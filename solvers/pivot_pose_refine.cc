@@ -9,6 +9,13 @@
 #include "solvers/pivot_error_terms.h"
 
 namespace ciscal {
+namespace {
+
+// Fewer frames than this leave tip and post undetermined (two frames give
+// six equations for six unknowns and no residual to estimate noise from).
+constexpr int kMinKeptFrames = 3;
+
+}  // namespace
 
 PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const PivotResult& initial,
@@ -40,6 +47,8 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
       ++inliers;
     }
   }
+  CheckKept(options.loss, "frames", inliers, static_cast<int>(poses.size()),
+            kMinKeptFrames);
   estimate.noise_estimated = options.noise_sigma_mm <= 0.0;
   estimate.noise_sigma_mm =
       estimate.noise_estimated

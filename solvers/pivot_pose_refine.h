@@ -18,7 +18,8 @@ namespace ciscal {
 // SolvePivotAlgebraic's result). The covariances of tip and post come from
 // ceres::Covariance at the solution (robust weights included), scaled by
 // sigma^2 (given, or |r|^2 / (3K' - 6) over the K' frames not rejected).
-// Throws InputError on bad loss options.
+// Throws InputError on bad loss options, or when the loss rejected all but
+// two frames or more (CheckKept).
 PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const PivotResult& initial,
                                const RefineOptions& options = {});

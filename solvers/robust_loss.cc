@@ -1,6 +1,7 @@
 #include "solvers/robust_loss.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 
@@ -65,6 +66,19 @@ double RobustWeight(const ceres::LossFunction* loss, double squared_norm) {
   double rho_zero[3];
   loss->Evaluate(0.0, rho_zero);
   return rho[1] / rho_zero[1];
+}
+
+void CheckKept(const LossOptions& loss, const std::string& what, int kept,
+               int total, int min_kept) {
+  if (kept >= min_kept) return;
+  char scale[32];
+  std::snprintf(scale, sizeof(scale), "%g", loss.scale_mm);
+  throw InputError("the " + loss.name + " loss with scale " + scale +
+                   " mm rejected " + std::to_string(total - kept) + " of " +
+                   std::to_string(total) + " " + what +
+                   ", leaving fewer than " + std::to_string(min_kept) +
+                   "; the scale is too small for these residuals, choose a "
+                   "larger one");
 }
 
 }  // namespace ciscal

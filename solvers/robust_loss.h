@@ -55,6 +55,12 @@ double RobustWeight(const ceres::LossFunction* loss, double squared_norm);
 // with s) reject nothing.
 constexpr double kRejectedWeight = 0.5;
 
+// Throws InputError when the loss rejected so many of `total` residual blocks
+// (`what`, e.g. "frames") that fewer than `min_kept` remain: the scale is too
+// small for the data, and the estimate would rest on (almost) nothing.
+void CheckKept(const LossOptions& loss, const std::string& what, int kept,
+               int total, int min_kept);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_SOLVERS_ROBUST_LOSS_H_

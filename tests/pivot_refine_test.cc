@@ -177,6 +177,33 @@ TEST(PivotJoint, ResultDoesNotDependOnTheInitialProbeFrame) {
   EXPECT_TRUE(a.post.covariance.isApprox(b.post.covariance, 1e-4));
 }
 
+TEST(PivotJoint, RedescendingLossKeepsTheCovariance) {
+  // Tukey gives slipped frames a zero Jacobian; their rotations must not
+  // make the post's covariance singular.
+  const PivotRecording rec = Record(12, 0.1, 0.2);
+  RefineOptions options;
+  options.loss = {"tukey", 2.0, 1.0};
+  const PivotEstimate joint =
+      EstimatePivot(rec.frames, PivotMethod::kMarkers, options);
+  EXPECT_EQ(joint.rejected_frames, rec.outlier_frames);
+  ASSERT_TRUE(joint.post.valid);
+  EXPECT_LT(MahalanobisSquared(joint.post, joint.pivot.post - rec.post),
+            kChiSquare3Dof95 * 3.0);
+}
+
+TEST(PivotRefinements, RefuseALossThatRejectsAlmostEveryFrame) {
+  const PivotRecording rec = Record(13, 0.5);
+  RefineOptions options;
+  options.loss = {"tukey", 0.01, 1.0};
+  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+    SCOPED_TRACE(PivotMethodName(method));
+    EXPECT_THAT([&] { EstimatePivot(rec.frames, method, options); },
+                testing::ThrowsMessage<InputError>(HasSubstr(
+                    "tukey loss with scale 0.01 mm rejected 12 of 12 frames, "
+                    "leaving fewer than 3")));
+  }
+}
+
 TEST(PivotJoint, RefusesFramesWithADifferentMarkerCount) {
   ClosedForm c = SolveClosedForm(7, 0.1);
   c.rec.frames[4] = PointCloud(c.rec.frames[4].points().leftCols(5));

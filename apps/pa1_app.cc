@@ -12,6 +12,8 @@
 #include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
+#include "solvers/distortion_correction.h"
+#include "solvers/distortion_fit.h"
 #include "solvers/pa1_pipeline.h"
 
 DEFINE_string(output_dir, "OUTPUT",
@@ -22,6 +24,14 @@ DEFINE_string(registration, "horn",
 DEFINE_double(min_rotation_deg, 15.0,
               "Smallest rotation spread (largest angle between two frames' "
               "orientations) a pivot recording must show.");
+
+DEFINE_bool(correct_distortion, false,
+            "Fit an EM distortion correction (Bernstein polynomial, degree "
+            "and ridge by leave-one-frame-out cross-validation) to the "
+            "calibration frames, correct the EM pivot markers with it and "
+            "write the corrected EM post.");
+DEFINE_int32(distortion_max_degree, 5,
+             "Highest polynomial degree tried by --correct_distortion.");
 
 namespace ciscal {
 namespace {
@@ -47,6 +57,17 @@ void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
       "rotation spread %.1f deg\n",
       label, post.x(), post.y(), post.z(), pivot.rms_mm,
       pivot.rotation_spread_deg);
+}
+
+void PrintDistortionFit(const DistortionFit& fit) {
+  std::printf(
+      "Distortion fit on %d frames, %d points: degree %d, ridge %.0e, %d "
+      "coefficients\n"
+      "  |C - C_expected| RMS %.4f mm uncorrected, %.4f mm fitted, %.4f mm "
+      "cross-validated\n",
+      fit.num_frames, fit.num_points, fit.degree, fit.ridge,
+      fit.num_coefficients, fit.uncorrected_rms_mm, fit.fit_rms_mm,
+      fit.cv_rms_mm);
 }
 
 // Error report against the course's expected output1.
@@ -85,8 +106,21 @@ int Run(const std::vector<std::string>& args) {
   const Pa1Input input = ReadPa1Input(root);
   PivotOptions options;
   options.min_rotation_deg = FLAGS_min_rotation_deg;
-  const Pa1Result result =
-      RunPa1(input, ParseRegistrationMethod(FLAGS_registration), options);
+  const RegistrationMethod method = ParseRegistrationMethod(FLAGS_registration);
+  Pa1Result result = RunPa1(input, method, options);
+  const Vec3 uncorrected_em_post = result.output.em_post;
+  const PivotResult uncorrected_em_pivot = result.em_pivot;
+  DistortionFit fit;
+  CorrectedFrames corrected;
+  if (FLAGS_correct_distortion) {
+    DistortionOptions distortion_options;
+    distortion_options.max_degree = FLAGS_distortion_max_degree;
+    fit = FitDistortionFromCalibration(input.calbody, input.calreadings, method,
+                                       distortion_options);
+    corrected = CorrectDistortion(fit.model, input.empivot.frames);
+    result.em_pivot = CalibrateMarkerPivot(corrected.frames, method, options);
+    result.output.em_post = result.em_pivot.post;
+  }
 
   MakeDirectory(FLAGS_output_dir);
   const std::string out_path =
@@ -96,8 +130,18 @@ int Run(const std::vector<std::string>& args) {
 
   std::printf("%s -> %s (registration %s, %.1f ms CPU)\n", root.c_str(),
               out_path.c_str(), FLAGS_registration.c_str(), cpu_ms);
-  PrintPost("EM probe", result.output.em_post, result.em_pivot);
+  PrintPost("EM probe", uncorrected_em_post, uncorrected_em_pivot);
+  if (FLAGS_correct_distortion) {
+    PrintPost("EM corrected", result.output.em_post, result.em_pivot);
+  }
   PrintPost("Optical probe", result.output.opt_post, result.opt_pivot);
+  if (FLAGS_correct_distortion) {
+    PrintDistortionFit(fit);
+    std::printf(
+        "  EM pivot markers outside the calibration volume: %d of %d, up to "
+        "%.1f mm\n",
+        corrected.num_outside, corrected.num_points, corrected.max_outside_mm);
+  }
   const std::string expected_path = root + "-output1.txt";
   if (FileExists(expected_path)) {
     PrintReport(result.output, ReadOutput1(expected_path));
@@ -107,7 +151,11 @@ int Run(const std::vector<std::string>& args) {
     const Auxiliary truth = ReadAuxiliary(auxiliary_path);
     if (truth.em_post_actual) {
       std::printf("  EM post       vs true post %.4f mm\n",
-                  (result.output.em_post - *truth.em_post_actual).norm());
+                  (uncorrected_em_post - *truth.em_post_actual).norm());
+      if (FLAGS_correct_distortion) {
+        std::printf("  EM corrected  vs true post %.4f mm\n",
+                    (result.output.em_post - *truth.em_post_actual).norm());
+      }
     }
     if (truth.opt_post_actual) {
       std::printf("  optical post  vs true post %.4f mm\n",
@@ -124,7 +172,8 @@ int main(int argc, char** argv) {
   return ciscal::AppMain(
       argc, argv,
       "Runs the PA1 pipeline on one data set.\n"
-      "Usage: pa1_app <fileroot> [--output_dir=DIR] [--registration=horn|svd]\n"
+      "Usage: pa1_app <fileroot> [--output_dir=DIR] [--registration=horn|svd] "
+      "[--correct_distortion]\n"
       "Reads <fileroot>-calbody.txt, -calreadings.txt, -empivot.txt and "
       "-optpivot.txt, writes DIR/<name>-output1.txt (EM post, optical post in "
       "EM base coordinates, C_expected per frame) and, when "

@@ -1,4 +1,7 @@
 add_library(ciscal_solvers
+  bernstein_distortion.cc
+  distortion_correction.cc
+  distortion_fit.cc
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc

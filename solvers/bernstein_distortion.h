@@ -1,0 +1,72 @@
+#ifndef CISCAL_SOLVERS_BERNSTEIN_DISTORTION_H_
+#define CISCAL_SOLVERS_BERNSTEIN_DISTORTION_H_
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/point_cloud.h"
+
+namespace ciscal {
+
+// An axis-aligned box: the volume a distortion model was fitted in.
+struct Box3 {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+};
+
+// The smallest box holding every point of every frame (frames not empty).
+Box3 BoundingBox(const std::vector<PointCloud>& frames);
+// Distance from `p` to the box, 0 inside.
+double DistanceOutside(const Box3& box, const Vec3& p);
+
+// EM distortion as a tensor-product Bernstein polynomial of degree n on the
+// box scaled to [0,1]^3 (u = (x - box.min) / (box.max - box.min) per axis):
+//   true(x) = x + sum_{i,j,k=0..n} c_ijk B_i^n(u_x) B_j^n(u_y) B_k^n(u_z),
+//   B_i^n(u) = C(n,i) u^i (1-u)^(n-i),
+// so zero coefficients are the identity map, which the ridge penalty pulls
+// toward. The course's method for EM tracker distortion (R. H. Taylor,
+// CIS I programming assignments 1-2; Bernstein approximation as in
+// Farin, "Curves and Surfaces for CAGD", 2002). Outside the box the
+// polynomial is extrapolated.
+struct BernsteinDistortion {
+  Box3 box;
+  int degree = 0;
+  // One row per basis function (index (i*(n+1)+j)*(n+1)+k), one column per
+  // coordinate (mm). Empty: no correction.
+  Eigen::MatrixX3d coefficients;
+
+  int NumCoefficients() const { return static_cast<int>(coefficients.size()); }
+  // The corrected (true) positions of measured points.
+  Eigen::Matrix3Xd Correct(const Eigen::Matrix3Xd& measured) const;
+};
+
+// The basis at each point (one row per column of `points`), (n+1)^3 columns.
+Eigen::MatrixXd BernsteinDesignMatrix(const Box3& box, int degree,
+                                      const Eigen::Matrix3Xd& points);
+
+// The normal equations of the least-squares fit of the displacement
+// (expected - measured) on a set of point pairs; they add over frames.
+struct DistortionNormalEquations {
+  Eigen::MatrixXd gram;  // A^T A
+  Eigen::MatrixX3d rhs;  // A^T (expected - measured)
+  int num_points = 0;
+
+  DistortionNormalEquations& operator+=(const DistortionNormalEquations& o);
+  DistortionNormalEquations operator-(const DistortionNormalEquations& o) const;
+};
+
+DistortionNormalEquations BernsteinNormalEquations(
+    const Box3& box, int degree, const Eigen::Matrix3Xd& measured,
+    const Eigen::Matrix3Xd& expected);
+
+// Ridge-regularised least squares toward the identity map:
+//   min_c (1/N) sum |A c - (expected - measured)|^2 + ridge |c|^2,
+// with N the number of points, so `ridge` does not scale with the data.
+// `ridge` must be positive (degree 5 has more coefficients than a course
+// data set has points).
+Eigen::MatrixX3d SolveBernsteinDistortion(
+    const DistortionNormalEquations& equations, double ridge);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_BERNSTEIN_DISTORTION_H_

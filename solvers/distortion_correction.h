@@ -1,0 +1,28 @@
+#ifndef CISCAL_SOLVERS_DISTORTION_CORRECTION_H_
+#define CISCAL_SOLVERS_DISTORTION_CORRECTION_H_
+
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/bernstein_distortion.h"
+
+namespace ciscal {
+
+struct CorrectedFrames {
+  std::vector<PointCloud> frames;  // true(x) of every measured point
+  int num_points = 0;
+  // Points outside the model's fitted box, where the polynomial is
+  // extrapolated, and the largest distance of one from the box (mm).
+  int num_outside = 0;
+  double max_outside_mm = 0.0;
+};
+
+// Applies `model` to every point of every frame (e.g. an EM pivot
+// recording's markers, before the pivot calibration). Logs a single warning
+// when points fall outside the fitted box.
+CorrectedFrames CorrectDistortion(const BernsteinDistortion& model,
+                                  const std::vector<PointCloud>& frames);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_DISTORTION_CORRECTION_H_

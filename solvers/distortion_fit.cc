@@ -1,0 +1,176 @@
+#include "solvers/distortion_fit.h"
+
+#include <glog/logging.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "solvers/pa1_pipeline.h"
+
+namespace ciscal {
+namespace {
+
+double SquaredError(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  return (a - b).squaredNorm();
+}
+
+// Leave-one-frame-out statistics from the per-frame mean squared errors.
+DistortionCandidate MakeCandidate(int degree, double ridge,
+                                  const std::vector<double>& sum_squares,
+                                  const std::vector<int>& counts) {
+  const int k = static_cast<int>(sum_squares.size());
+  double total = 0.0, mean_of_means = 0.0;
+  int points = 0;
+  for (int f = 0; f < k; ++f) {
+    total += sum_squares[f];
+    points += counts[f];
+    mean_of_means += sum_squares[f] / counts[f] / k;
+  }
+  double variance = 0.0;
+  for (int f = 0; f < k; ++f) {
+    const double d = sum_squares[f] / counts[f] - mean_of_means;
+    variance += d * d / (k - 1);
+  }
+  return {degree, ridge, std::sqrt(total / points), std::sqrt(variance / k)};
+}
+
+void CheckInput(const std::vector<PointCloud>& measured,
+                const std::vector<PointCloud>& expected,
+                const DistortionOptions& options) {
+  CHECK_GE(options.min_degree, 1);
+  CHECK_GE(options.max_degree, options.min_degree);
+  CHECK(!options.ridges.empty());
+  CHECK_GE(options.min_frames, 2);
+  CHECK_EQ(measured.size(), expected.size());
+  const int frames = static_cast<int>(measured.size());
+  if (frames < options.min_frames) {
+    throw InputError("distortion fit needs at least " +
+                     std::to_string(options.min_frames) +
+                     " calibration frames for leave-one-frame-out "
+                     "cross-validation, got " +
+                     std::to_string(frames));
+  }
+  int points = 0;
+  for (int f = 0; f < frames; ++f) {
+    if (measured[f].size() != expected[f].size() || measured[f].empty()) {
+      throw InputError("distortion fit: frame " + std::to_string(f) + " has " +
+                       std::to_string(measured[f].size()) + " measured and " +
+                       std::to_string(expected[f].size()) +
+                       " expected points; they must agree and not be empty");
+    }
+    points += measured[f].size();
+  }
+  const int m = options.min_degree + 1;
+  if (points < m * m * m) {
+    throw InputError("distortion fit of degree " +
+                     std::to_string(options.min_degree) + " needs at least " +
+                     std::to_string(m * m * m) + " point pairs, got " +
+                     std::to_string(points));
+  }
+  const Vec3 extent = BoundingBox(measured).max - BoundingBox(measured).min;
+  if (extent.minCoeff() <= 0.0) {
+    throw InputError(
+        "distortion fit: the measured points span no volume (bounding box "
+        "extent " +
+        std::to_string(extent.x()) + " x " + std::to_string(extent.y()) +
+        " x " + std::to_string(extent.z()) +
+        " mm); the calibration object must be moved in all three directions");
+  }
+}
+
+}  // namespace
+
+DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
+                            const std::vector<PointCloud>& expected,
+                            const DistortionOptions& options) {
+  CheckInput(measured, expected, options);
+  const int frames = static_cast<int>(measured.size());
+  const Box3 box = BoundingBox(measured);
+  DistortionFit fit;
+  fit.num_frames = frames;
+
+  std::vector<double> identity_errors(frames);
+  std::vector<int> counts(frames);
+  for (int f = 0; f < frames; ++f) {
+    identity_errors[f] =
+        SquaredError(measured[f].points(), expected[f].points());
+    counts[f] = measured[f].size();
+    fit.num_points += counts[f];
+  }
+  fit.candidates.push_back(MakeCandidate(0, 0.0, identity_errors, counts));
+  fit.uncorrected_rms_mm = fit.candidates[0].cv_rms_mm;
+
+  // Per degree: each frame's normal equations once; a fold is the total
+  // minus the held-out frame.
+  std::vector<DistortionNormalEquations> totals;
+  for (int degree = options.min_degree; degree <= options.max_degree;
+       ++degree) {
+    std::vector<DistortionNormalEquations> per_frame;
+    DistortionNormalEquations total;
+    for (int f = 0; f < frames; ++f) {
+      per_frame.push_back(BernsteinNormalEquations(
+          box, degree, measured[f].points(), expected[f].points()));
+      total += per_frame.back();
+    }
+    totals.push_back(total);
+    for (auto ridge = options.ridges.rbegin(); ridge != options.ridges.rend();
+         ++ridge) {
+      std::vector<double> held_out(frames);
+      for (int f = 0; f < frames; ++f) {
+        BernsteinDistortion model{box, degree, {}};
+        model.coefficients =
+            SolveBernsteinDistortion(total - per_frame[f], *ridge);
+        held_out[f] = SquaredError(model.Correct(measured[f].points()),
+                                   expected[f].points());
+      }
+      fit.candidates.push_back(MakeCandidate(degree, *ridge, held_out, counts));
+    }
+  }
+
+  const DistortionCandidate* best = &fit.candidates[0];
+  for (const DistortionCandidate& c : fit.candidates) {
+    if (c.cv_rms_mm < best->cv_rms_mm) best = &c;
+  }
+  const double threshold =
+      best->cv_rms_mm * best->cv_rms_mm +
+      options.standard_errors * best->cv_standard_error_mm2;
+  const DistortionCandidate* chosen = best;
+  for (const DistortionCandidate& c : fit.candidates) {
+    if (c.cv_rms_mm * c.cv_rms_mm <= threshold) {
+      chosen = &c;
+      break;
+    }
+  }
+
+  fit.degree = chosen->degree;
+  fit.ridge = chosen->ridge;
+  fit.cv_rms_mm = chosen->cv_rms_mm;
+  fit.model.box = box;
+  fit.model.degree = chosen->degree;
+  if (chosen->degree > 0) {
+    fit.model.coefficients = SolveBernsteinDistortion(
+        totals[chosen->degree - options.min_degree], chosen->ridge);
+  }
+  fit.num_coefficients = fit.model.NumCoefficients();
+  double sum_squares = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    sum_squares += SquaredError(fit.model.Correct(measured[f].points()),
+                                expected[f].points());
+  }
+  fit.fit_rms_mm = std::sqrt(sum_squares / fit.num_points);
+  return fit;
+}
+
+DistortionFit FitDistortionFromCalibration(const CalBody& calbody,
+                                           const std::vector<CalFrame>& frames,
+                                           RegistrationMethod method,
+                                           const DistortionOptions& options) {
+  std::vector<PointCloud> measured;
+  measured.reserve(frames.size());
+  for (const CalFrame& frame : frames) measured.push_back(frame.object_em);
+  return FitDistortion(measured, ComputeCExpected(calbody, frames, method),
+                       options);
+}
+
+}  // namespace ciscal

@@ -1,0 +1,68 @@
+#ifndef CISCAL_SOLVERS_DISTORTION_FIT_H_
+#define CISCAL_SOLVERS_DISTORTION_FIT_H_
+
+#include <vector>
+
+#include "core/pa1_io.h"
+#include "solvers/bernstein_distortion.h"
+#include "solvers/registration.h"
+
+namespace ciscal {
+
+struct DistortionOptions {
+  int min_degree = 1;
+  int max_degree = 5;
+  // Ridge weights tried at every degree (see SolveBernsteinDistortion).
+  std::vector<double> ridges = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5,
+                                1e-4, 1e-3, 1e-2, 1e-1};
+  // The simplest candidate whose cross-validated mean squared error is within
+  // this many standard errors of the best one is chosen ("one standard error
+  // rule", Hastie, Tibshirani, Friedman, "The Elements of Statistical
+  // Learning", 2009, sec. 7.10); 0 takes the minimum.
+  double standard_errors = 1.0;
+  int min_frames = 3;  // leave-one-frame-out needs several frames
+};
+
+// One (degree, ridge) pair and its leave-one-frame-out residual. The
+// identity map (no correction) is the candidate of degree 0.
+struct DistortionCandidate {
+  int degree = 0;
+  double ridge = 0.0;
+  double cv_rms_mm = 0.0;
+  double cv_standard_error_mm2 = 0.0;  // of the mean squared error
+};
+
+struct DistortionFit {
+  BernsteinDistortion model;  // refitted on all frames; empty if degree 0
+  int degree = 0;             // 0: no correction beats the identity
+  double ridge = 0.0;
+  int num_coefficients = 0;  // per coordinate times 3
+  int num_frames = 0;
+  int num_points = 0;
+  double uncorrected_rms_mm = 0.0;  // |measured - expected| RMS
+  double cv_rms_mm = 0.0;           // chosen candidate, held-out frames
+  double fit_rms_mm = 0.0;          // |model(measured) - expected| RMS
+  // Every candidate, simplest first: the identity, then by degree and, within
+  // a degree, from the strongest ridge to the weakest.
+  std::vector<DistortionCandidate> candidates;
+};
+
+// Fits a BernsteinDistortion (on the bounding box of `measured`) to the pairs
+// (measured[k], expected[k]) of every frame k, choosing degree and ridge by
+// leave-one-frame-out cross-validation with the one-standard-error rule, so
+// that pure noise yields the identity. Throws InputError when the frames are
+// too few, disagree in size, have fewer points than the lowest degree's
+// coefficients, or span a flat box.
+DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
+                            const std::vector<PointCloud>& expected,
+                            const DistortionOptions& options = {});
+
+// FitDistortion on a PA1 calibration: measured C of each calreadings frame
+// against C_expected = F_D^-1 F_A c (ComputeCExpected).
+DistortionFit FitDistortionFromCalibration(
+    const CalBody& calbody, const std::vector<CalFrame>& frames,
+    RegistrationMethod method, const DistortionOptions& options = {});
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_DISTORTION_FIT_H_

@@ -19,7 +19,10 @@ foreach(test
     pa1_pipeline_test
     synthetic_test
     pa1_course_data_test
-    pa1_app_test)
+    pa1_app_test
+    bernstein_distortion_test
+    distortion_fit_test
+    distortion_course_data_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

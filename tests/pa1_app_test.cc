@@ -94,10 +94,72 @@ TEST_F(Pa1AppTest, MissingFileRootAndBadFlags) {
   EXPECT_THAT(run.output, HasSubstr("expected one file root"));
 }
 
+TEST_F(Pa1AppTest, CorrectDistortionReportsTheFitAndBothPosts) {
+  const std::string out = dir_.path() + "/out";
+  const RunResult run = RunCommand(
+      Pa1App("'" + root_ + "' --correct_distortion --output_dir=" + out));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("EM probe      post"));
+  EXPECT_THAT(run.output, HasSubstr("EM corrected  post"));
+  EXPECT_THAT(run.output, HasSubstr("Distortion fit on 8 frames, 216 points"));
+  EXPECT_THAT(run.output, HasSubstr("cross-validated"));
+  EXPECT_THAT(run.output, HasSubstr("EM corrected  vs true post"));
+  EXPECT_TRUE(PathExists(out + "/s-output1.txt"));
+}
+
+TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewCalibrationFrames) {
+  const std::string few = dir_.path() + "/few";
+  ASSERT_EQ(RunCommand(std::string(CISCAL_SYNTH_APP) +
+                       " --cal_frames=2 --out_root=" + few)
+                .exit_code,
+            0);
+  const std::string out = dir_.path() + "/out";
+  RunResult run =
+      RunCommand(Pa1App(few + " --correct_distortion --output_dir=" + out));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output,
+              HasSubstr("error: distortion fit needs at least 3 calibration "
+                        "frames"));
+  EXPECT_FALSE(PathExists(out + "/few-output1.txt"));
+  // Without the flag two frames are enough, as before.
+  run = RunCommand(Pa1App(few + " --output_dir=" + out));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, testing::Not(HasSubstr("EM corrected")));
+}
+
+TEST(Pa1AppCourseTest, CorrectDistortionWritesTheCorrectedEmPost) {
+  const std::string data = CourseDataDir();
+  if (data.empty()) GTEST_SKIP() << "course data not found (CISCAL_DATA_DIR)";
+  const std::string root = data + "/pa1-debug-c";
+  const Vec3 truth =
+      ReadAuxiliary(root + "-auxilliary1.txt").em_post_actual.value();
+  TempDir dir;
+  const std::string plain = dir.path() + "/plain",
+                    fixed = dir.path() + "/fixed";
+  RunResult run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
+                             " --output_dir=" + plain);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
+                   " --correct_distortion --output_dir=" + fixed);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // One warning for all the extrapolated markers, not one per marker.
+  EXPECT_THAT(run.output, HasSubstr("extrapolates 71 of 72 points"));
+  EXPECT_EQ(run.output.find("extrapolates"), run.output.rfind("extrapolates"));
+  const Output1 uncorrected = ReadOutput1(plain + "/pa1-debug-c-output1.txt");
+  const Output1 corrected = ReadOutput1(fixed + "/pa1-debug-c-output1.txt");
+  EXPECT_GT((uncorrected.em_post - truth).norm(), 3.0);
+  EXPECT_LT((corrected.em_post - truth).norm(), 1.0);
+  // The rest of the file does not depend on the EM correction.
+  EXPECT_EQ(corrected.opt_post, uncorrected.opt_post);
+  EXPECT_EQ(corrected.c_expected[0].points(),
+            uncorrected.c_expected[0].points());
+}
+
 TEST_F(Pa1AppTest, HelpExplainsTheFlags) {
   const RunResult run = RunCommand(Pa1App("--helpshort"));
   EXPECT_THAT(run.output, HasSubstr("-output_dir"));
   EXPECT_THAT(run.output, HasSubstr("-registration"));
+  EXPECT_THAT(run.output, HasSubstr("-correct_distortion"));
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ DEFINE_bool(correct_distortion, false,
             "calibration frames, correct the EM pivot markers with it and "
             "write the corrected EM post.");
 DEFINE_int32(distortion_max_degree, 5,
-             "Highest polynomial degree tried by --correct_distortion.");
+             "Highest polynomial degree (1..8) tried by "
+             "--correct_distortion.");
 
 namespace ciscal {
 namespace {
@@ -60,14 +61,20 @@ void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
 }
 
 void PrintDistortionFit(const DistortionFit& fit) {
+  std::printf("Distortion fit on %d frames, %d points: ", fit.num_frames,
+              fit.num_points);
+  if (fit.degree == 0) {
+    std::printf(
+        "no correction (no candidate is better than the identity by more than "
+        "the cross-validation's standard error)\n");
+  } else {
+    std::printf("degree %d, ridge %.0e, %d coefficients\n", fit.degree,
+                fit.ridge, fit.num_coefficients);
+  }
   std::printf(
-      "Distortion fit on %d frames, %d points: degree %d, ridge %.0e, %d "
-      "coefficients\n"
       "  |C - C_expected| RMS %.4f mm uncorrected, %.4f mm fitted, %.4f mm "
       "cross-validated\n",
-      fit.num_frames, fit.num_points, fit.degree, fit.ridge,
-      fit.num_coefficients, fit.uncorrected_rms_mm, fit.fit_rms_mm,
-      fit.cv_rms_mm);
+      fit.uncorrected_rms_mm, fit.fit_rms_mm, fit.cv_rms_mm);
 }
 
 // Error report against the course's expected output1.
@@ -113,6 +120,10 @@ int Run(const std::vector<std::string>& args) {
   DistortionFit fit;
   CorrectedFrames corrected;
   if (FLAGS_correct_distortion) {
+    if (FLAGS_distortion_max_degree < 1 || FLAGS_distortion_max_degree > 8) {
+      throw InputError("--distortion_max_degree must be between 1 and 8, got " +
+                       std::to_string(FLAGS_distortion_max_degree));
+    }
     DistortionOptions distortion_options;
     distortion_options.max_degree = FLAGS_distortion_max_degree;
     fit = FitDistortionFromCalibration(input.calbody, input.calreadings, method,

@@ -100,7 +100,7 @@ Eigen::MatrixX3d SolveBernsteinDistortion(
   CHECK_GT(equations.num_points, 0);
   Eigen::MatrixXd system = equations.gram;
   system.diagonal().array() += ridge * equations.num_points;
-  return system.ldlt().solve(equations.rhs);
+  return system.llt().solve(equations.rhs);  // positive definite
 }
 
 }  // namespace ciscal

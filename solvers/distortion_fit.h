@@ -36,7 +36,7 @@ struct DistortionFit {
   BernsteinDistortion model;  // refitted on all frames; empty if degree 0
   int degree = 0;             // 0: no correction beats the identity
   double ridge = 0.0;
-  int num_coefficients = 0;  // per coordinate times 3
+  int num_coefficients = 0;  // 3 (degree + 1)^3, 0 for the identity
   int num_frames = 0;
   int num_points = 0;
   double uncorrected_rms_mm = 0.0;  // |measured - expected| RMS

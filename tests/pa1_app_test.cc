@@ -107,7 +107,7 @@ TEST_F(Pa1AppTest, CorrectDistortionReportsTheFitAndBothPosts) {
   EXPECT_TRUE(PathExists(out + "/s-output1.txt"));
 }
 
-TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewCalibrationFrames) {
+TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewFramesAndBadDegree) {
   const std::string few = dir_.path() + "/few";
   ASSERT_EQ(RunCommand(std::string(CISCAL_SYNTH_APP) +
                        " --cal_frames=2 --out_root=" + few)
@@ -121,6 +121,10 @@ TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewCalibrationFrames) {
               HasSubstr("error: distortion fit needs at least 3 calibration "
                         "frames"));
   EXPECT_FALSE(PathExists(out + "/few-output1.txt"));
+  run = RunCommand(
+      Pa1App("'" + root_ + "' --correct_distortion --distortion_max_degree=0"));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("between 1 and 8, got 0"));
   // Without the flag two frames are enough, as before.
   run = RunCommand(Pa1App(few + " --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 0) << run.output;

@@ -10,8 +10,8 @@
 namespace ciscal {
 
 // A known, smooth EM field distortion for synthetic data:
-//   measured(x) = x + sum_m a_m s_x^p s_y^q s_z^r,  s = (x - center) /
-//   half_size,
+//   measured(x) = x + sum_m a_m s_x^p s_y^q s_z^r,
+//   s = (x - center) / half_size,
 // over the monomials m = (p, q, r) of total degree 0..degree.
 struct PolynomialDistortion {
   Vec3 center = Vec3::Zero();

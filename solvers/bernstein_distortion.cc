@@ -3,7 +3,6 @@
 #include <glog/logging.h>
 
 #include <Eigen/Cholesky>
-#include <algorithm>
 
 namespace ciscal {
 namespace {

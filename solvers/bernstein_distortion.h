@@ -24,9 +24,10 @@ double DistanceOutside(const Box3& box, const Vec3& p);
 //   true(x) = x + sum_{i,j,k=0..n} c_ijk B_i^n(u_x) B_j^n(u_y) B_k^n(u_z),
 //   B_i^n(u) = C(n,i) u^i (1-u)^(n-i),
 // so zero coefficients are the identity map, which the ridge penalty pulls
-// toward. The course's method for EM tracker distortion (R. H. Taylor,
-// CIS I programming assignments 1-2; Bernstein approximation as in
-// Farin, "Curves and Surfaces for CAGD", 2002). Outside the box the
+// toward. The CIS I course's method for EM tracker distortion (R. H. Taylor,
+// JHU, programming assignments 1-2); polynomial fits of this kind are
+// surveyed in V. Kindratenko, "A survey of electromagnetic position tracker
+// calibration techniques", Virtual Reality 5, 2000. Outside the box the
 // polynomial is extrapolated.
 struct BernsteinDistortion {
   Box3 box;

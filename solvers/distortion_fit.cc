@@ -68,7 +68,8 @@ void CheckInput(const std::vector<PointCloud>& measured,
                      std::to_string(m * m * m) + " point pairs, got " +
                      std::to_string(points));
   }
-  const Vec3 extent = BoundingBox(measured).max - BoundingBox(measured).min;
+  const Box3 box = BoundingBox(measured);
+  const Vec3 extent = box.max - box.min;
   if (extent.minCoeff() <= 0.0) {
     throw InputError(
         "distortion fit: the measured points span no volume (bounding box "

@@ -34,7 +34,7 @@ struct DistortionCandidate {
 
 struct DistortionFit {
   BernsteinDistortion model;  // refitted on all frames; empty if degree 0
-  int degree = 0;             // 0: no correction beats the identity
+  int degree = 0;             // 0: the identity (no correction) chosen
   double ridge = 0.0;
   int num_coefficients = 0;  // 3 (degree + 1)^3, 0 for the identity
   int num_frames = 0;

@@ -22,7 +22,8 @@ foreach(test
     pa1_app_test
     bernstein_distortion_test
     distortion_fit_test
-    distortion_course_data_test)
+    distortion_course_data_test
+    synthetic_distortion_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

@@ -6,6 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include "core/error.h"
 #include "core/synthetic.h"
 #include "core/synthetic_distortion.h"
@@ -133,6 +137,45 @@ TEST(DistortionFitTest, ReportsTheCandidatesSimplestFirst) {
   EXPECT_LT(fit.uncorrected_rms_mm, 1e-9);
   EXPECT_EQ(fit.num_frames, 8);
   EXPECT_EQ(fit.num_points, 8 * 27);
+}
+
+TEST(DistortionFitTest, ChoosesTheSimplestCandidateWithinOneStandardError) {
+  Rng rng(32);
+  Pa1Dataset data = GeneratePa1Dataset({}, &rng);
+  DistortEmMeasurements(DistortionOver(data.truth.c_expected, 2, 0.3, &rng),
+                        0.2, &rng, &data);
+  // A weak distortion against the noise, so the three rules differ.
+  size_t previous = std::numeric_limits<size_t>::max();
+  for (double standard_errors : {0.0, 1.0, 3.0}) {
+    SCOPED_TRACE(standard_errors);
+    DistortionOptions options;
+    options.max_degree = 3;
+    options.standard_errors = standard_errors;
+    const DistortionFit fit = FitDistortionFromCalibration(
+        data.calbody, data.calreadings, kHorn, options);
+    const DistortionCandidate* best = &fit.candidates[0];
+    for (const DistortionCandidate& c : fit.candidates) {
+      if (c.cv_rms_mm < best->cv_rms_mm) best = &c;
+    }
+    const double threshold = std::pow(best->cv_rms_mm, 2) +
+                             standard_errors * best->cv_standard_error_mm2;
+    size_t chosen = 0;
+    while (std::pow(fit.candidates[chosen].cv_rms_mm, 2) > threshold) {
+      ++chosen;
+    }
+    EXPECT_EQ(fit.degree, fit.candidates[chosen].degree);
+    EXPECT_EQ(fit.ridge, fit.candidates[chosen].ridge);
+    EXPECT_EQ(fit.cv_rms_mm, fit.candidates[chosen].cv_rms_mm);
+    if (standard_errors == 0.0) {
+      EXPECT_EQ(fit.cv_rms_mm, best->cv_rms_mm);
+    }
+    std::printf("%.0f standard errors: degree %d ridge %.0e cv %.4f mm\n",
+                standard_errors, fit.degree, fit.ridge, fit.cv_rms_mm);
+    EXPECT_GE(fit.degree, 1);
+    // More standard errors of tolerance: a simpler (earlier) candidate.
+    EXPECT_LE(chosen, previous);
+    previous = chosen;
+  }
 }
 
 std::vector<PointCloud> RandomFrames(int frames, int points, Rng* rng) {

@@ -78,9 +78,12 @@ DistortionNormalEquations& DistortionNormalEquations::operator+=(
   return *this;
 }
 
-DistortionNormalEquations DistortionNormalEquations::operator-(
-    const DistortionNormalEquations& o) const {
-  return {gram - o.gram, rhs - o.rhs, num_points - o.num_points};
+DistortionNormalEquations& DistortionNormalEquations::operator-=(
+    const DistortionNormalEquations& o) {
+  gram -= o.gram;
+  rhs -= o.rhs;
+  num_points -= o.num_points;
+  return *this;
 }
 
 DistortionNormalEquations BernsteinNormalEquations(
@@ -93,13 +96,22 @@ DistortionNormalEquations BernsteinNormalEquations(
           static_cast<int>(measured.cols())};
 }
 
-Eigen::MatrixX3d SolveBernsteinDistortion(
-    const DistortionNormalEquations& equations, double ridge) {
-  CHECK_GT(ridge, 0.0);
+std::vector<Eigen::MatrixX3d> SolveBernsteinDistortion(
+    const DistortionNormalEquations& equations,
+    const std::vector<double>& ridges) {
   CHECK_GT(equations.num_points, 0);
-  Eigen::MatrixXd system = equations.gram;
-  system.diagonal().array() += ridge * equations.num_points;
-  return system.llt().solve(equations.rhs);  // positive definite
+  // Reused across ridges: large allocations are slow to fault in.
+  Eigen::MatrixXd system(equations.gram.rows(), equations.gram.cols());
+  Eigen::LLT<Eigen::MatrixXd> llt(equations.gram.rows());
+  std::vector<Eigen::MatrixX3d> solutions;
+  solutions.reserve(ridges.size());
+  for (double ridge : ridges) {
+    CHECK_GT(ridge, 0.0);
+    system = equations.gram;
+    system.diagonal().array() += ridge * equations.num_points;
+    solutions.push_back(llt.compute(system).solve(equations.rhs));
+  }
+  return solutions;
 }
 
 }  // namespace ciscal

@@ -53,7 +53,7 @@ struct DistortionNormalEquations {
   int num_points = 0;
 
   DistortionNormalEquations& operator+=(const DistortionNormalEquations& o);
-  DistortionNormalEquations operator-(const DistortionNormalEquations& o) const;
+  DistortionNormalEquations& operator-=(const DistortionNormalEquations& o);
 };
 
 DistortionNormalEquations BernsteinNormalEquations(
@@ -63,10 +63,11 @@ DistortionNormalEquations BernsteinNormalEquations(
 // Ridge-regularised least squares toward the identity map:
 //   min_c (1/N) sum |A c - (expected - measured)|^2 + ridge |c|^2,
 // with N the number of points, so `ridge` does not scale with the data.
-// `ridge` must be positive (degree 5 has more coefficients than a course
-// data set has points).
-Eigen::MatrixX3d SolveBernsteinDistortion(
-    const DistortionNormalEquations& equations, double ridge);
+// One solution per ridge weight, all positive (degree 5 has more
+// coefficients than a course data set has points); the work space is shared.
+std::vector<Eigen::MatrixX3d> SolveBernsteinDistortion(
+    const DistortionNormalEquations& equations,
+    const std::vector<double>& ridges);
 
 }  // namespace ciscal
 

@@ -2,7 +2,9 @@
 
 #include <glog/logging.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "core/error.h"
@@ -102,31 +104,43 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
   fit.candidates.push_back(MakeCandidate(0, 0.0, identity_errors, counts));
   fit.uncorrected_rms_mm = fit.candidates[0].cv_rms_mm;
 
+  // Strongest ridge first, so that candidates go from simple to flexible.
+  std::vector<double> ridges = options.ridges;
+  std::sort(ridges.begin(), ridges.end(), std::greater<double>());
   // Per degree: each frame's normal equations once; a fold is the total
   // minus the held-out frame.
   std::vector<DistortionNormalEquations> totals;
   for (int degree = options.min_degree; degree <= options.max_degree;
        ++degree) {
     std::vector<DistortionNormalEquations> per_frame;
+    per_frame.reserve(frames);
     DistortionNormalEquations total;
     for (int f = 0; f < frames; ++f) {
       per_frame.push_back(BernsteinNormalEquations(
           box, degree, measured[f].points(), expected[f].points()));
       total += per_frame.back();
     }
-    totals.push_back(total);
-    for (auto ridge = options.ridges.rbegin(); ridge != options.ridges.rend();
-         ++ridge) {
-      std::vector<double> held_out(frames);
-      for (int f = 0; f < frames; ++f) {
-        BernsteinDistortion model{box, degree, {}};
-        model.coefficients =
-            SolveBernsteinDistortion(total - per_frame[f], *ridge);
-        held_out[f] = SquaredError(model.Correct(measured[f].points()),
-                                   expected[f].points());
+    // held_out[r][f]: squared error on frame f fitted without it, ridge r.
+    std::vector<std::vector<double>> held_out(ridges.size(),
+                                              std::vector<double>(frames));
+    DistortionNormalEquations fold;  // one buffer for every fold
+    BernsteinDistortion model{box, degree, {}};
+    for (int f = 0; f < frames; ++f) {
+      fold = total;
+      fold -= per_frame[f];
+      const std::vector<Eigen::MatrixX3d> solutions =
+          SolveBernsteinDistortion(fold, ridges);
+      for (size_t r = 0; r < ridges.size(); ++r) {
+        model.coefficients = solutions[r];
+        held_out[r][f] = SquaredError(model.Correct(measured[f].points()),
+                                      expected[f].points());
       }
-      fit.candidates.push_back(MakeCandidate(degree, *ridge, held_out, counts));
     }
+    for (size_t r = 0; r < ridges.size(); ++r) {
+      fit.candidates.push_back(
+          MakeCandidate(degree, ridges[r], held_out[r], counts));
+    }
+    totals.push_back(std::move(total));
   }
 
   const DistortionCandidate* best = &fit.candidates[0];
@@ -151,7 +165,7 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
   fit.model.degree = chosen->degree;
   if (chosen->degree > 0) {
     fit.model.coefficients = SolveBernsteinDistortion(
-        totals[chosen->degree - options.min_degree], chosen->ridge);
+        totals[chosen->degree - options.min_degree], {chosen->ridge})[0];
   }
   fit.num_coefficients = fit.model.NumCoefficients();
   double sum_squares = 0.0;

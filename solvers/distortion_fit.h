@@ -12,7 +12,8 @@ namespace ciscal {
 struct DistortionOptions {
   int min_degree = 1;
   int max_degree = 5;
-  // Ridge weights tried at every degree (see SolveBernsteinDistortion).
+  // Ridge weights tried at every degree (see SolveBernsteinDistortion), in
+  // any order.
   std::vector<double> ridges = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5,
                                 1e-4, 1e-3, 1e-2, 1e-1};
   // The simplest candidate whose cross-validated mean squared error is within

@@ -51,7 +51,7 @@ TEST(BernsteinDistortionTest, ReproducesAPolynomialOfItsDegreeExactly) {
   const BernsteinDistortion model{
       kBox, 2,
       SolveBernsteinDistortion(
-          BernsteinNormalEquations(kBox, 2, inside, expected), 1e-12)};
+          BernsteinNormalEquations(kBox, 2, inside, expected), {1e-12})[0]};
   EXPECT_EQ(model.NumCoefficients(), 27 * 3);
   const Eigen::Matrix3Xd far = RandomPoints(20, 60.0, &rng).points();
   EXPECT_LT((model.Correct(far) - far - displace(far)).cwiseAbs().maxCoeff(),
@@ -73,9 +73,12 @@ TEST(BernsteinDistortionTest, NormalEquationsAddOverFrames) {
   EXPECT_EQ(sum.num_points, 18);
   EXPECT_LT((sum.gram - direct.gram).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LT((sum.rhs - direct.rhs).cwiseAbs().maxCoeff(), 1e-9);
-  const DistortionNormalEquations back =
-      sum - BernsteinNormalEquations(kBox, 2, b, a);
-  EXPECT_EQ(back.num_points, 9);
+  sum -= BernsteinNormalEquations(kBox, 2, b, a);
+  const DistortionNormalEquations first =
+      BernsteinNormalEquations(kBox, 2, a, b);
+  EXPECT_EQ(sum.num_points, 9);
+  EXPECT_LT((sum.gram - first.gram).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((sum.rhs - first.rhs).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(DistortionCorrectionTest, CountsPointsOutsideTheBoxOnce) {

@@ -122,14 +122,16 @@ TEST(DistortionFitTest, ReportsTheCandidatesSimplestFirst) {
   const Pa1Dataset data = GeneratePa1Dataset({}, &rng);
   DistortionOptions options;
   options.max_degree = 3;
-  options.ridges = {1e-6, 1e-3};
+  options.ridges = {1e-6, 1e-3, 1e-4};  // in any order
   const DistortionFit fit = FitDistortionFromCalibration(
       data.calbody, data.calreadings, kHorn, options);
-  ASSERT_EQ(fit.candidates.size(), 1u + 3 * 2);
+  ASSERT_EQ(fit.candidates.size(), 1u + 3 * 3);
   EXPECT_EQ(fit.candidates[0].degree, 0);
   EXPECT_EQ(fit.candidates[1].degree, 1);
   EXPECT_EQ(fit.candidates[1].ridge, 1e-3);
-  EXPECT_EQ(fit.candidates[2].ridge, 1e-6);
+  EXPECT_EQ(fit.candidates[2].ridge, 1e-4);
+  EXPECT_EQ(fit.candidates[3].ridge, 1e-6);
+  EXPECT_EQ(fit.candidates[4].degree, 2);
   EXPECT_EQ(fit.candidates.back().degree, 3);
   // Noise-free and undistorted: C equals C_expected, nothing to correct.
   EXPECT_EQ(fit.degree, 0);

@@ -142,7 +142,8 @@ TEST(DistortionFitTest, ReportsTheCandidatesSimplestFirst) {
 }
 
 TEST(DistortionFitTest, ChoosesTheSimplestCandidateWithinOneStandardError) {
-  Rng rng(32);
+  constexpr int kSeed = 32;
+  Rng rng(kSeed);
   Pa1Dataset data = GeneratePa1Dataset({}, &rng);
   DistortEmMeasurements(DistortionOver(data.truth.c_expected, 2, 0.3, &rng),
                         0.2, &rng, &data);
@@ -171,8 +172,9 @@ TEST(DistortionFitTest, ChoosesTheSimplestCandidateWithinOneStandardError) {
     if (standard_errors == 0.0) {
       EXPECT_EQ(fit.cv_rms_mm, best->cv_rms_mm);
     }
-    std::printf("%.0f standard errors: degree %d ridge %.0e cv %.4f mm\n",
-                standard_errors, fit.degree, fit.ridge, fit.cv_rms_mm);
+    std::printf(
+        "seed %d, %.0f standard errors: degree %d ridge %.0e cv %.4f mm\n",
+        kSeed, standard_errors, fit.degree, fit.ridge, fit.cv_rms_mm);
     EXPECT_GE(fit.degree, 1);
     // More standard errors of tolerance: a simpler (earlier) candidate.
     EXPECT_LE(chosen, previous);

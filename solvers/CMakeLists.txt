@@ -1,5 +1,8 @@
 add_library(ciscal_solvers
+  bernstein_distortion.cc
   ceres_solve.cc
+  distortion_correction.cc
+  distortion_fit.cc
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc

@@ -24,7 +24,11 @@ foreach(test
     robust_loss_test
     registration_refine_test
     pivot_refine_test
-    pivot_course_data_test)
+    pivot_course_data_test
+    bernstein_distortion_test
+    distortion_fit_test
+    distortion_course_data_test
+    synthetic_distortion_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

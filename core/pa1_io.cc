@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/text_reader.h"
@@ -42,6 +42,29 @@ int CommonSize(const std::vector<Frame>& frames, Getter getter) {
   const int size = getter(frames[0]).size();
   for (const Frame& frame : frames) CHECK_EQ(getter(frame).size(), size);
   return size;
+}
+
+// The post that "<EM|Optical> pivot post <actual|est> position" names, or
+// nullptr when `label` is anything else. Plain word matching, not std::regex,
+// whose backtracking overflows the stack on long lines.
+std::optional<Vec3>* PostSlot(const std::string& label, Auxiliary* auxiliary) {
+  std::istringstream words(label);
+  std::string tracker, pivot, post, kind, position, extra;
+  if (!(words >> tracker >> pivot >> post >> kind >> position) ||
+      (words >> extra) || pivot != "pivot" || post != "post" ||
+      position != "position") {
+    return nullptr;
+  }
+  const bool actual = kind == "actual";
+  if (!actual && kind != "est") return nullptr;
+  if (tracker == "EM") {
+    return actual ? &auxiliary->em_post_actual : &auxiliary->em_post_estimated;
+  }
+  if (tracker == "Optical") {
+    return actual ? &auxiliary->opt_post_actual
+                  : &auxiliary->opt_post_estimated;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -121,28 +144,23 @@ Output1 ReadOutput1(const std::string& path) {
 
 Auxiliary ReadAuxiliary(const std::string& path) {
   TextReader reader(path);
-  // e.g. "EM pivot post actual position =   191.72,   200.48,   198.22"
-  static const std::regex kPostLine(
-      R"(^\s*(EM|Optical) pivot post (actual|est)\s+position\s*=(.*)$)");
+  // e.g. "EM pivot post actual position =   191.72,   200.48,   198.22"; the
+  // generator's other lines are free text.
   Auxiliary auxiliary;
+  bool found = false;
   std::string line;
   while (reader.NextLine(&line)) {
-    std::smatch match;
-    if (!std::regex_match(line, match, kPostLine)) continue;
-    const std::vector<std::string> fields = SplitAndTrim(match[3].str(), ',');
-    Vec3 post;
-    if (fields.size() != 3 || !ParseFiniteDouble(fields[0], &post.x()) ||
-        !ParseFiniteDouble(fields[1], &post.y()) ||
-        !ParseFiniteDouble(fields[2], &post.z())) {
-      reader.Fail("expected \"... position = x, y, z\"");
-    }
-    const bool em = match[1] == "EM";
-    const bool actual = match[2] == "actual";
-    std::optional<Vec3>& slot =
-        em ? (actual ? auxiliary.em_post_actual : auxiliary.em_post_estimated)
-           : (actual ? auxiliary.opt_post_actual
-                     : auxiliary.opt_post_estimated);
-    slot = post;
+    const size_t equals = line.find('=');
+    if (equals == std::string::npos) continue;
+    std::optional<Vec3>* slot = PostSlot(line.substr(0, equals), &auxiliary);
+    if (slot == nullptr) continue;
+    *slot = reader.ParsePoint(line.substr(equals + 1), "post position");
+    found = true;
+  }
+  if (!found) {
+    reader.Fail(
+        "expected a line \"EM|Optical pivot post actual|est position = x, "
+        "y, z\", found none");
   }
   return auxiliary;
 }

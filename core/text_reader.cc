@@ -1,8 +1,13 @@
 #include "core/text_reader.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -20,8 +25,31 @@ std::string Trim(const std::string& text) {
   return text.substr(begin, end - begin + 1);
 }
 
-bool IsBlank(const std::string& line) {
-  return line.find_first_not_of(kWhitespace) == std::string::npos;
+// Whether text[begin, end) holds only white space.
+bool IsBlank(const std::string& text, size_t begin, size_t end) {
+  for (size_t i = begin; i < end; ++i) {
+    if (std::memchr(kWhitespace, text[i], sizeof(kWhitespace) - 1) == nullptr) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool IsBlank(const std::string& line) { return IsBlank(line, 0, line.size()); }
+
+// The line starting at `begin` ends at the returned offset (its line end
+// excluded); *next is set to the start of the following line. A line ends at
+// LF, CRLF or a lone CR.
+size_t LineEnd(const std::string& text, size_t begin, size_t* next) {
+  const size_t end = text.find_first_of("\r\n", begin);
+  if (end == std::string::npos) {
+    *next = text.size();
+    return text.size();
+  }
+  const bool crlf =
+      text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n';
+  *next = end + (crlf ? 2 : 1);
+  return end;
 }
 
 // Splits a point line on commas or, when it has none, on white space.
@@ -34,15 +62,28 @@ std::vector<std::string> SplitFields(const std::string& line) {
   return fields;
 }
 
-// Shortens a line for an error message.
-std::string Excerpt(const std::string& line) {
-  constexpr size_t kMaxShown = 60;
-  std::string shown = Trim(line);
-  if (shown.size() > kMaxShown) shown = shown.substr(0, kMaxShown) + "...";
-  return "\"" + shown + "\"";
+bool StartsWith(const std::string& text, const char* prefix) {
+  return text.compare(0, std::strlen(prefix), prefix) == 0;
 }
 
 }  // namespace
+
+std::string QuoteForMessage(const std::string& text, size_t max_chars) {
+  const std::string trimmed = Trim(text);
+  std::string shown;
+  for (size_t i = 0; i < trimmed.size() && i < max_chars; ++i) {
+    const unsigned char c = trimmed[i];
+    if (c >= 0x20 && c < 0x7f) {
+      shown += static_cast<char>(c);
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02X", c);
+      shown += escaped;
+    }
+  }
+  if (trimmed.size() > max_chars) shown += "...";
+  return "\"" + shown + "\"";
+}
 
 std::vector<std::string> SplitAndTrim(const std::string& text, char separator) {
   std::vector<std::string> parts;
@@ -61,7 +102,9 @@ bool ParseFiniteDouble(const std::string& token, double* value) {
   errno = 0;
   char* end = nullptr;
   const double parsed = std::strtod(token.c_str(), &end);
-  if (end != token.c_str() + token.size() || errno == ERANGE ||
+  // ERANGE with a tiny result is underflow: the rounded value is right.
+  const bool overflow = errno == ERANGE && std::fabs(parsed) > DBL_MIN;
+  if (end != token.c_str() + token.size() || overflow ||
       !std::isfinite(parsed)) {
     return false;
   }
@@ -70,53 +113,81 @@ bool ParseFiniteDouble(const std::string& token, double* value) {
 }
 
 TextReader::TextReader(const std::string& path) : path_(path) {
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0) {
+    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) {
+    throw InputError(path + ": is a folder, expected a data file");
+  }
   std::ifstream file(path, std::ios::binary);
-  if (!file)
-    throw InputError(path + ": cannot open file (missing or unreadable)");
+  if (!file) {
+    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+  }
   file.seekg(0, std::ios::end);
   const std::streamoff size = file.tellg();
   if (size < 0) throw InputError(path + ": cannot read file");
-  if (size == 0) throw InputError(path + ": file is empty");
   if (size > kMaxFileBytes) {
     throw InputError(path + ": file is " + std::to_string(size) +
                      " bytes, more than the " + std::to_string(kMaxFileBytes) +
                      " a data file may have");
   }
   file.seekg(0);
-  std::string content(static_cast<size_t>(size), '\0');
-  if (!file.read(content.data(), size)) {
+  content_.resize(static_cast<size_t>(size));
+  if (!file.read(content_.data(), size)) {
     throw InputError(path + ": cannot read file");
   }
-  std::istringstream stream(content);
-  std::string line;
-  while (std::getline(stream, line)) {
-    if (line.find('\0') != std::string::npos) {
-      next_ = lines_.size();
-      Fail("binary data (a NUL byte); expected a text file");
-    }
-    lines_.push_back(std::move(line));
+  if (StartsWith(content_, "\xFF\xFE") || StartsWith(content_, "\xFE\xFF")) {
+    current_line_ = 1;
+    Fail("UTF-16 text; expected ASCII or UTF-8 (save it as plain text)");
   }
+  const size_t nul = content_.find('\0');
+  if (nul != std::string::npos) {
+    std::string line;
+    while (pos_ <= nul && NextLine(&line)) {
+    }
+    Fail("binary data (a NUL byte); expected a text file");
+  }
+  // A UTF-8 byte order mark, as some editors write, is not part of the data.
+  if (StartsWith(content_, "\xEF\xBB\xBF")) pos_ = 3;
 }
 
 void TextReader::Fail(const std::string& message) const {
-  throw InputError(path_ + ":" + std::to_string(next_ + 1) + ": " + message);
+  throw InputError(path_ + ":" + std::to_string(std::max(current_line_, 1LL)) +
+                   ": " + message);
 }
 
-long long TextReader::RemainingDataLines() const {
-  long long count = 0;
-  for (size_t i = next_; i < lines_.size(); ++i) count += !IsBlank(lines_[i]);
-  return count;
+bool TextReader::NextLine(std::string* line) {
+  if (pos_ >= content_.size()) return false;
+  size_t next = 0;
+  const size_t end = LineEnd(content_, pos_, &next);
+  line->assign(content_, pos_, end - pos_);
+  pos_ = next;
+  ++current_line_;
+  return true;
+}
+
+bool TextReader::NextDataLine(std::string* line) {
+  while (NextLine(line)) {
+    if (!IsBlank(*line)) return true;
+  }
+  return false;
 }
 
 std::vector<long long> TextReader::ReadHeader(int num_counts,
                                               const std::string& format) {
-  if (lines_.empty() || IsBlank(lines_[0])) {
+  std::string line;
+  if (!NextLine(&line)) {
+    Fail("the file is empty; expected a header \"" + format + "\"");
+  }
+  if (IsBlank(line)) {
     Fail("expected a header \"" + format + "\", found an empty line");
   }
-  const std::vector<std::string> fields = SplitAndTrim(lines_[0], ',');
+  const std::vector<std::string> fields = SplitAndTrim(line, ',');
   if (static_cast<int>(fields.size()) < num_counts ||
       static_cast<int>(fields.size()) > num_counts + 1) {
-    Fail("expected a header \"" + format + "\", found " + Excerpt(lines_[0]));
+    Fail("expected a header \"" + format + "\", found " +
+         QuoteForMessage(line));
   }
   std::vector<long long> counts;
   for (int i = 0; i < num_counts; ++i) {
@@ -124,26 +195,33 @@ std::vector<long long> TextReader::ReadHeader(int num_counts,
     errno = 0;
     char* end = nullptr;
     const long long count = std::strtoll(field.c_str(), &end, 10);
-    if (field.empty() || end != field.c_str() + field.size() ||
-        errno == ERANGE) {
+    if (field.empty() || end != field.c_str() + field.size()) {
       Fail("header field " + std::to_string(i + 1) + " of \"" + format +
-           "\" must be a whole number, found \"" + field + "\"");
+           "\" must be a whole number, found " + QuoteForMessage(field));
     }
-    if (count < 1 || count > kMaxCount) {
+    if (errno == ERANGE || count < 1 || count > kMaxCount) {
       Fail("header field " + std::to_string(i + 1) + " of \"" + format +
            "\" must be between 1 and " + std::to_string(kMaxCount) +
-           ", found " + field);
+           ", found " + QuoteForMessage(field));
     }
     counts.push_back(count);
   }
-  ++next_;
   return counts;
 }
 
 void TextReader::ExpectPoints(long long num_points, const std::string& what) {
-  const long long remaining = RemainingDataLines();
+  // Counts without moving the cursor, so nothing is read or allocated yet.
+  long long remaining = 0;
+  long long last_line = current_line_;
+  for (size_t pos = pos_; pos < content_.size();) {
+    size_t next = 0;
+    const size_t end = LineEnd(content_, pos, &next);
+    ++last_line;
+    remaining += !IsBlank(content_, pos, end);
+    pos = next;
+  }
   if (remaining < num_points) {
-    throw InputError(path_ + ":" + std::to_string(lines_.size()) +
+    throw InputError(path_ + ":" + std::to_string(std::max(last_line, 1LL)) +
                      ": the header announces " + std::to_string(num_points) +
                      " point lines (" + what + ") but the file has only " +
                      std::to_string(remaining) +
@@ -157,28 +235,33 @@ void TextReader::ExpectPoints(long long num_points, const std::string& what) {
   }
 }
 
-Vec3 TextReader::ReadPoint(const std::string& what) {
-  while (next_ < lines_.size() && IsBlank(lines_[next_])) ++next_;
-  if (next_ >= lines_.size()) {
-    Fail("expected a point \"x, y, z\" (" + what + "), found the end of file");
-  }
-  const std::string& line = lines_[next_];
-  const std::vector<std::string> fields = SplitFields(line);
+Vec3 TextReader::ParsePoint(const std::string& text,
+                            const std::string& what) const {
+  const std::vector<std::string> fields = SplitFields(text);
   if (fields.size() != 3) {
     Fail("expected 3 numbers \"x, y, z\" (" + what + "), found " +
-         std::to_string(fields.size()) + " fields in " + Excerpt(line));
+         std::to_string(fields.size()) + " fields in " + QuoteForMessage(text));
   }
   Vec3 point;
   for (int i = 0; i < 3; ++i) {
     if (!ParseFiniteDouble(fields[i], &point[i])) {
-      Fail("expected a finite number (" + what + "), found \"" +
-           (fields[i].size() > 40 ? fields[i].substr(0, 40) + "..."
-                                  : fields[i]) +
-           "\"");
+      Fail("expected a finite number (" + what + "), found " +
+           QuoteForMessage(fields[i], 40));
+    }
+    if (std::fabs(point[i]) > kMaxAbsCoordinate) {
+      Fail("expected a coordinate within +-1e9 mm (" + what + "), found " +
+           QuoteForMessage(fields[i], 40));
     }
   }
-  ++next_;
   return point;
+}
+
+Vec3 TextReader::ReadPoint(const std::string& what) {
+  std::string line;
+  if (!NextDataLine(&line)) {
+    Fail("expected a point \"x, y, z\" (" + what + "), found the end of file");
+  }
+  return ParsePoint(line, what);
 }
 
 PointCloud TextReader::ReadPoints(int n, const std::string& what) {
@@ -188,17 +271,11 @@ PointCloud TextReader::ReadPoints(int n, const std::string& what) {
 }
 
 void TextReader::ExpectEnd(const std::string& what) {
-  while (next_ < lines_.size() && IsBlank(lines_[next_])) ++next_;
-  if (next_ < lines_.size()) {
+  std::string line;
+  if (NextDataLine(&line)) {
     Fail("expected the end of file after " + what + ", found " +
-         Excerpt(lines_[next_]));
+         QuoteForMessage(line));
   }
-}
-
-bool TextReader::NextLine(std::string* line) {
-  if (next_ >= lines_.size()) return false;
-  *line = lines_[next_++];
-  return true;
 }
 
 }  // namespace ciscal

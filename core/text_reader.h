@@ -10,9 +10,10 @@
 namespace ciscal {
 
 // Reads a text file of the PA1 kind: a comma-separated header, then one 3D
-// point a line. Accepts LF or CRLF, tabs and extra spaces; points may be
-// separated by commas or by white space. Every problem throws InputError with
-// "file:line: what was expected".
+// point a line. Accepts LF, CRLF or CR line ends, a UTF-8 byte order mark,
+// tabs and extra spaces; points may be separated by commas or by white space.
+// Every problem throws InputError with "file:line: what was expected", on one
+// printable line (bytes outside printable ASCII are shown as \xNN).
 class TextReader {
  public:
   // The largest count a header may hold; far above any tracker recording and
@@ -20,9 +21,12 @@ class TextReader {
   static constexpr long long kMaxCount = 10'000'000;
   // Larger files are refused before reading.
   static constexpr long long kMaxFileBytes = 256LL << 20;
+  // Coordinates are millimetres; beyond 1000 km a value is no measurement,
+  // and its square would overflow the solvers' sums.
+  static constexpr double kMaxAbsCoordinate = 1e9;
 
-  // Reads the whole file; throws when it is missing, unreadable, empty,
-  // too large or binary.
+  // Reads the whole file; throws when it is missing, a folder, unreadable,
+  // too large, binary or UTF-16. An empty file is refused by ReadHeader.
   explicit TextReader(const std::string& path);
 
   const std::string& path() const { return path_; }
@@ -32,36 +36,47 @@ class TextReader {
   // "N_G, N_frames, NAME".
   std::vector<long long> ReadHeader(int num_counts, const std::string& format);
 
-  // Checks that `num_points` point lines remain before reading any of them,
-  // so that a wrong header count fails fast.
+  // Checks that exactly `num_points` point lines remain before reading any of
+  // them, so that a wrong header count fails fast, before allocating.
   void ExpectPoints(long long num_points, const std::string& what);
 
   // Reads `n` point lines as the columns of a 3xN matrix.
   PointCloud ReadPoints(int n, const std::string& what);
   Vec3 ReadPoint(const std::string& what);
 
+  // Parses "x, y, z" (or "x y z") from `text`, failing on the current line.
+  Vec3 ParsePoint(const std::string& text, const std::string& what) const;
+
   // Fails when anything but blank lines remains.
   void ExpectEnd(const std::string& what);
 
-  // Returns the remaining lines (for free-text files) without parsing them.
+  // Returns the next line without its line end (for free-text files); false
+  // at the end of the file.
   bool NextLine(std::string* line);
 
+  // Throws InputError "path:line: message" for the line read last.
   [[noreturn]] void Fail(const std::string& message) const;
 
  private:
-  // Lines left that hold more than white space.
-  long long RemainingDataLines() const;
+  // Like NextLine, skipping lines that hold only white space.
+  bool NextDataLine(std::string* line);
 
   std::string path_;
-  std::vector<std::string> lines_;
-  size_t next_ = 0;  // index of the next line to read
+  std::string content_;
+  size_t pos_ = 0;              // offset of the next unread line
+  long long current_line_ = 0;  // 1-based number of the line read last
 };
 
 // Parses a decimal number that must be finite; returns false otherwise.
+// Values too small for a double read as their rounded value (0).
 bool ParseFiniteDouble(const std::string& token, double* value);
 
 // Splits `text` on `separator` and trims white space (and CR) from each part.
 std::vector<std::string> SplitAndTrim(const std::string& text, char separator);
+
+// `text` trimmed, cut to `max_chars` and quoted, with bytes outside printable
+// ASCII shown as \xNN, for one-line error messages.
+std::string QuoteForMessage(const std::string& text, size_t max_chars = 60);
 
 }  // namespace ciscal
 

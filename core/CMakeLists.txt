@@ -1,5 +1,6 @@
 add_library(ciscal_core
   pa1_io.cc
+  pose_io.cc
   point_cloud.cc
   synthetic.cc
   text_reader.cc

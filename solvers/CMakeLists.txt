@@ -2,6 +2,7 @@ add_library(ciscal_solvers
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc
+  pose_quality.cc
   probe_poses.cc
   registration.cc
   registration_input.cc

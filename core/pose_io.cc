@@ -1,0 +1,714 @@
+#include "core/pose_io.h"
+
+#include <glog/logging.h>
+#include <sys/stat.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/pa1_io.h"
+#include "core/text_reader.h"
+
+namespace ciscal {
+namespace {
+
+constexpr char kCsvPoseColumns[][3] = {"Tx", "Ty", "Tz", "Q0",
+                                       "Qx", "Qy", "Qz"};
+
+std::string Lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(c));
+  return text;
+}
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string Join(const std::vector<std::string>& parts) {
+  std::string joined;
+  for (const std::string& part : parts) {
+    joined += (joined.empty() ? "" : ", ") + part;
+  }
+  return joined;
+}
+
+std::string FormatNumber(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// Parses the white-space separated numbers of `text` into *values; returns
+// an error message (empty on success) naming `what`.
+std::string ParseNumbers(const std::string& text, const std::string& what,
+                         std::vector<double>* values) {
+  values->clear();
+  std::istringstream tokens(text);
+  std::string token;
+  while (tokens >> token) {
+    double value = 0.0;
+    if (!ParseFiniteDouble(token, &value)) {
+      return "expected a finite number (" + what + "), found " +
+             QuoteForMessage(token, 40);
+    }
+    values->push_back(value);
+  }
+  return "";
+}
+
+// Checks that `m` is a rigid transform within kRigidTolerance; returns the
+// problem (empty when rigid) and sets *pose to it with its rotation made
+// exactly orthonormal.
+std::string ToRigid(const Eigen::Matrix4d& m, Rigid3* pose) {
+  const Eigen::RowVector4d last_row(0, 0, 0, 1);
+  const double row_error = (m.row(3) - last_row).cwiseAbs().maxCoeff();
+  if (row_error > kRigidTolerance) {
+    std::ostringstream row;
+    row << m.row(3);
+    return "not a rigid transform: the last row is " +
+           QuoteForMessage(row.str()) + ", expected 0 0 0 1";
+  }
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  const double orthonormal_error =
+      (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (orthonormal_error > kRigidTolerance) {
+    return "not a rigid transform: the rotation part is not orthonormal "
+           "(|R^T R - I| reaches " +
+           FormatNumber("%.3g", orthonormal_error) + ", tolerance " +
+           FormatNumber("%g", kRigidTolerance) + "; scaled or sheared?)";
+  }
+  if (r.determinant() < 0.0) {
+    return "not a rigid transform: the rotation part has determinant " +
+           FormatNumber("%.3g", r.determinant()) +
+           " (a reflection), expected +1";
+  }
+  const Vec3 t = m.topRightCorner<3, 1>();
+  if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
+    return "expected a translation within +-1e9 mm, found " +
+           FormatNumber("%.3g", t.cwiseAbs().maxCoeff());
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
+      r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  *pose = MakeRigid(svd.matrixU() * svd.matrixV().transpose(), t);
+  return "";
+}
+
+Eigen::Matrix4d FromValues(const std::vector<double>& values) {
+  CHECK_EQ(values.size(), 16u);
+  return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(
+      values.data());
+}
+
+std::string FormatMatrixRow(const Eigen::Matrix4d& m, int row) {
+  std::string text;
+  for (int col = 0; col < 4; ++col) {
+    char buffer[48];
+    std::snprintf(buffer, sizeof(buffer), "%s%.*f", col == 0 ? "" : " ",
+                  kMatrixDecimals, m(row, col));
+    text += buffer;
+  }
+  return text;
+}
+
+void AddPose(const Rigid3& pose, int frame_index, PoseRecording* recording) {
+  recording->poses.push_back(pose);
+  recording->frame_indices.push_back(frame_index);
+}
+
+// ---- matrices -------------------------------------------------------------
+
+// Appends the matrices of one file; `first_frame` numbers its first matrix.
+void ReadMatrixFile(const std::string& path, int first_frame,
+                    PoseRecording* recording) {
+  TextReader reader(path);
+  Eigen::Matrix4d m;
+  int row = 0;
+  int num_matrices = 0;
+  std::string line;
+  std::vector<double> values;
+  while (reader.NextLine(&line)) {
+    const std::string data = line.substr(0, line.find('#'));
+    const std::string matrix_name =
+        "matrix " + std::to_string(num_matrices + 1) + " of the file";
+    const std::string problem = ParseNumbers(
+        data, "row " + std::to_string(row + 1) + " of " + matrix_name, &values);
+    if (!problem.empty()) reader.Fail(problem);
+    if (values.empty()) continue;
+    if (row == 0 && values.size() == 16) {
+      m = FromValues(values);
+      row = 4;
+    } else if (values.size() == 4) {
+      m.row(row++) =
+          Eigen::RowVector4d(values[0], values[1], values[2], values[3]);
+    } else {
+      reader.Fail("expected 4 numbers (row " + std::to_string(row + 1) +
+                  " of " + matrix_name + ")" +
+                  (row == 0 ? " or 16 (a whole matrix, row-major)" : "") +
+                  ", found " + std::to_string(values.size()));
+    }
+    if (row < 4) continue;
+    Rigid3 pose;
+    const std::string rigid_problem = ToRigid(m, &pose);
+    if (!rigid_problem.empty()) {
+      reader.Fail(matrix_name + " (ending here) is " + rigid_problem);
+    }
+    AddPose(pose, first_frame + num_matrices, recording);
+    ++num_matrices;
+    row = 0;
+  }
+  if (row != 0) {
+    reader.Fail("matrix " + std::to_string(num_matrices + 1) + " ends after " +
+                std::to_string(row) +
+                " of its 4 rows (truncated?); expected 4 rows of 4 numbers");
+  }
+  if (num_matrices == 0) {
+    reader.Fail("no matrix in the file; expected 4 rows of 4 numbers");
+  }
+}
+
+bool IsBlankLine(const std::string& line) {
+  return line.find_first_not_of(" \t\r\n\v\f") == std::string::npos;
+}
+
+// `line` (one line, no line end) without leading and trailing white space.
+std::string TrimLine(const std::string& line) {
+  return SplitAndTrim(line, '\n')[0];
+}
+
+// ---- PLUS -----------------------------------------------------------------
+
+struct PlusField {
+  std::string value;
+  long long line = 0;
+};
+// Per transform name, per frame number.
+using PlusFields = std::map<std::string, std::map<int, PlusField>>;
+
+[[noreturn]] void FailAt(const std::string& source, long long line,
+                         const std::string& message) {
+  throw InputError(source + ":" + std::to_string(line) + ": " + message);
+}
+
+// The content of the file up to TextReader's size limit, raw: the header is
+// text, the image data after it may be anything.
+std::string ReadLeadingBytes(const std::string& path) {
+  struct stat info;
+  if (stat(path.c_str(), &info) != 0) {
+    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) {
+    throw InputError(path + ": is a folder, expected a PLUS sequence file");
+  }
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+  }
+  std::string content(static_cast<size_t>(std::min<long long>(
+                          info.st_size, TextReader::kMaxFileBytes)),
+                      '\0');
+  if (!file.read(content.data(),
+                 static_cast<std::streamsize>(content.size()))) {
+    throw InputError(path + ": cannot read file");
+  }
+  return content;
+}
+
+// Selects the transform to read among the names the file holds.
+std::string ChooseTransform(const std::string& source,
+                            const PlusFields& transforms,
+                            const std::string& requested) {
+  std::vector<std::string> names;
+  for (const auto& entry : transforms) names.push_back(entry.first);
+  if (names.empty()) {
+    throw InputError(source +
+                     ": no Seq_FrameNNNN_<From>To<To>Transform field; "
+                     "expected a PLUS tracked-frame sequence");
+  }
+  std::string name = requested;
+  if (EndsWith(name, "Transform")) name.resize(name.size() - 9);
+  if (name.empty()) {
+    if (names.size() == 1) return names[0];
+    throw InputError(source + ": the file holds " +
+                     std::to_string(names.size()) + " transforms (" +
+                     Join(names) + "); choose one (--transform=NAME)");
+  }
+  if (transforms.count(name) == 0) {
+    throw InputError(source + ": no transform named " +
+                     QuoteForMessage(requested) + "; the file holds " +
+                     Join(names));
+  }
+  return name;
+}
+
+// ---- CSV ------------------------------------------------------------------
+
+std::string Unquote(const std::string& field) {
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') {
+    return field.substr(1, field.size() - 2);
+  }
+  return field;
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields = SplitAndTrim(line, ',');
+  for (std::string& field : fields) field = Unquote(field);
+  return fields;
+}
+
+// Column positions the CSV reader uses; -1 when absent.
+struct CsvColumns {
+  int pose[7] = {-1, -1, -1, -1, -1, -1, -1};  // kCsvPoseColumns order
+  int error = -1;
+  int state = -1;
+  std::string state_name;  // as the header spells it
+  int needed = 0;          // fields a row must have
+};
+
+CsvColumns FindCsvColumns(const std::vector<std::string>& header,
+                          TextReader* reader) {
+  CsvColumns columns;
+  const auto assign = [&](int* slot, int index) {
+    if (*slot >= 0) {
+      reader->Fail("column " + QuoteForMessage(header[index]) +
+                   " appears twice (columns " + std::to_string(*slot + 1) +
+                   " and " + std::to_string(index + 1) +
+                   "); expected one tool per file");
+    }
+    *slot = index;
+    columns.needed = std::max(columns.needed, index + 1);
+  };
+  for (int i = 0; i < static_cast<int>(header.size()); ++i) {
+    const std::string name = Lower(header[i]);
+    for (int k = 0; k < 7; ++k) {
+      if (name == Lower(kCsvPoseColumns[k])) assign(&columns.pose[k], i);
+    }
+    if (name == "error" || name == "rms error") assign(&columns.error, i);
+    if (name == "state" || name == "status") {
+      assign(&columns.state, i);
+      columns.state_name = header[i];
+    }
+  }
+  std::vector<std::string> missing;
+  for (int k = 0; k < 7; ++k) {
+    if (columns.pose[k] < 0) missing.push_back(kCsvPoseColumns[k]);
+  }
+  if (!missing.empty()) {
+    reader->Fail("the header row has no column " + Join(missing) +
+                 "; expected Tx, Ty, Tz, Q0, Qx, Qy, Qz (any order and case)");
+  }
+  return columns;
+}
+
+// Parses one CSV data row; returns false when the row is to be skipped,
+// setting *reason.
+bool ParseCsvRow(const std::vector<std::string>& fields,
+                 const std::vector<std::string>& header,
+                 const CsvColumns& columns, const TextReader& reader,
+                 Rigid3* pose, double* error, std::string* reason) {
+  if (static_cast<int>(fields.size()) < columns.needed) {
+    reader.Fail("expected at least " + std::to_string(columns.needed) +
+                " comma-separated fields (up to column " +
+                QuoteForMessage(header[columns.needed - 1]) + "), found " +
+                std::to_string(fields.size()));
+  }
+  int num_empty = 0;
+  for (int k = 0; k < 7; ++k) num_empty += fields[columns.pose[k]].empty();
+  if (columns.state >= 0 && Lower(fields[columns.state]) == "missing") {
+    *reason = columns.state_name + " " + fields[columns.state];
+    return false;
+  }
+  if (num_empty == 7) {
+    *reason = "empty pose fields";
+    return false;
+  }
+  double v[7];
+  for (int k = 0; k < 7; ++k) {
+    const std::string& field = fields[columns.pose[k]];
+    if (!ParseFiniteDouble(field, &v[k])) {
+      reader.Fail(std::string("expected a number in column ") +
+                  kCsvPoseColumns[k] + ", found " +
+                  (field.empty() ? "an empty field while other pose fields "
+                                   "are filled"
+                                 : QuoteForMessage(field, 40)));
+    }
+  }
+  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (std::fabs(q.norm() - 1.0) > kRigidTolerance) {
+    reader.Fail(
+        "not a rigid rotation: the quaternion (Q0, Qx, Qy, Qz) has "
+        "norm " +
+        FormatNumber("%.6g", q.norm()) + ", expected 1 (within " +
+        FormatNumber("%g", kRigidTolerance) + ")");
+  }
+  const Vec3 t(v[0], v[1], v[2]);
+  if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
+    reader.Fail("expected a translation within +-1e9 mm, found " +
+                FormatNumber("%.3g", t.cwiseAbs().maxCoeff()));
+  }
+  *pose = MakeRigid(q.normalized().toRotationMatrix(), t);
+  if (columns.error >= 0) {
+    const std::string& field = fields[columns.error];
+    if (!ParseFiniteDouble(field, error) || *error < 0.0) {
+      reader.Fail("expected a non-negative number in column " +
+                  QuoteForMessage(header[columns.error]) + ", found " +
+                  QuoteForMessage(field, 40));
+    }
+  }
+  return true;
+}
+
+// ---- writers --------------------------------------------------------------
+
+// The recording's frames in order: for each frame index, the pose number or
+// -1 for a skipped frame.
+std::vector<std::pair<int, int>> FramesInOrder(const PoseRecording& recording) {
+  CHECK_EQ(recording.poses.size(), recording.frame_indices.size());
+  std::vector<std::pair<int, int>> frames;
+  for (size_t i = 0; i < recording.poses.size(); ++i) {
+    frames.emplace_back(recording.frame_indices[i], static_cast<int>(i));
+  }
+  for (const SkippedFrame& skipped : recording.skipped) {
+    frames.emplace_back(skipped.frame_index, -1);
+  }
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+}  // namespace
+
+PoseFormat ParsePoseFormat(const std::string& name) {
+  for (PoseFormat format : {PoseFormat::kAuto, PoseFormat::kMatrices,
+                            PoseFormat::kPlus, PoseFormat::kCsv}) {
+    if (name == PoseFormatName(format)) return format;
+  }
+  throw InputError("unknown pose format " + QuoteForMessage(name) +
+                   "; expected auto, matrices, plus or csv");
+}
+
+const char* PoseFormatName(PoseFormat format) {
+  switch (format) {
+    case PoseFormat::kAuto:
+      return "auto";
+    case PoseFormat::kMatrices:
+      return "matrices";
+    case PoseFormat::kPlus:
+      return "plus";
+    case PoseFormat::kCsv:
+      return "csv";
+  }
+  LOG(FATAL) << "unknown PoseFormat " << static_cast<int>(format);
+}
+
+PoseFormat DetectPoseFormat(const std::string& path) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    return PoseFormat::kMatrices;
+  }
+  const std::string name = Lower(path);
+  if (EndsWith(name, ".mha") || EndsWith(name, ".nrrd")) {
+    return PoseFormat::kPlus;
+  }
+  if (EndsWith(name, ".csv")) return PoseFormat::kCsv;
+  return PoseFormat::kMatrices;
+}
+
+PoseRecording MakePoseRecording(const std::vector<Rigid3>& poses) {
+  PoseRecording recording;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    AddPose(poses[i], static_cast<int>(i), &recording);
+  }
+  return recording;
+}
+
+std::string DescribeSkipped(const PoseRecording& recording) {
+  if (recording.skipped.empty()) return "";
+  std::map<std::string, int> counts;
+  for (const SkippedFrame& frame : recording.skipped) ++counts[frame.reason];
+  std::vector<std::string> parts;
+  for (const auto& [reason, count] : counts) {
+    parts.push_back(std::to_string(count) + " " + reason);
+  }
+  const size_t total = recording.poses.size() + recording.skipped.size();
+  return std::to_string(recording.skipped.size()) + " of " +
+         std::to_string(total) + " frames skipped: " + Join(parts);
+}
+
+PoseRecording ReadPoseRecording(const std::string& path,
+                                const PoseReadOptions& options) {
+  const PoseFormat format = options.format == PoseFormat::kAuto
+                                ? DetectPoseFormat(path)
+                                : options.format;
+  switch (format) {
+    case PoseFormat::kPlus:
+      return ReadPlusSequence(path, options.transform_name);
+    case PoseFormat::kCsv:
+      return ReadPoseCsv(path);
+    case PoseFormat::kAuto:
+    case PoseFormat::kMatrices:
+      break;
+  }
+  return ReadPoseMatrices(path);
+}
+
+PoseRecording ReadPoseMatrices(const std::string& path) {
+  PoseRecording recording;
+  recording.source = path;
+  recording.format = PoseFormat::kMatrices;
+  std::error_code error;
+  if (!std::filesystem::is_directory(path, error)) {
+    ReadMatrixFile(path, 0, &recording);
+    return recording;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name[0] != '.' && entry.is_regular_file()) {
+      files.push_back(entry.path().string());
+    }
+  }
+  if (error) {
+    throw InputError(path + ": cannot list the folder: " + error.message());
+  }
+  if (files.empty()) {
+    throw InputError(path +
+                     ": the folder holds no file; expected files of 4x4 "
+                     "matrices");
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& file : files) {
+    ReadMatrixFile(file, static_cast<int>(recording.poses.size()), &recording);
+  }
+  return recording;
+}
+
+PoseRecording ReadPlusSequence(const std::string& path,
+                               const std::string& transform_name) {
+  return ParsePlusSequenceHeader(path, ReadLeadingBytes(path), transform_name);
+}
+
+PoseRecording ParsePlusSequenceHeader(const std::string& source,
+                                      const std::string& header,
+                                      const std::string& transform_name) {
+  const bool nrrd = header.compare(0, 4, "NRRD") == 0;
+  PlusFields transforms, statuses;
+  std::set<int> frames;
+  long long line_number = 0;
+  // A UTF-8 byte order mark is not part of the first key.
+  size_t pos = header.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (pos < header.size()) {
+    size_t end = header.find('\n', pos);
+    if (end == std::string::npos) end = header.size();
+    std::string line = header.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find('\0') != std::string::npos) {
+      FailAt(source, line_number,
+             "binary data inside the header; expected text lines up to " +
+                 std::string(nrrd ? "a blank line" : "ElementDataFile"));
+    }
+    if (IsBlankLine(line)) {
+      if (nrrd) break;  // NRRD's header ends at the first blank line
+      continue;
+    }
+    if (line[0] == '#' || (nrrd && line_number == 1)) continue;
+    const size_t equals = line.find('=');
+    if (equals == std::string::npos) {
+      if (nrrd) continue;  // a NRRD "field: value" line
+      FailAt(source, line_number,
+             "expected \"Key = value\", found " + QuoteForMessage(line));
+    }
+    std::string key = TrimLine(line.substr(0, equals));
+    if (nrrd && !key.empty() && key.back() == ':') key.pop_back();  // ":="
+    const std::string value = TrimLine(line.substr(equals + 1));
+    if (key == "ElementDataFile") break;  // the image data follows
+    if (key.compare(0, 9, "Seq_Frame") != 0) continue;
+    const size_t underscore = key.find('_', 9);
+    const std::string digits = key.substr(9, underscore - 9);
+    if (underscore == std::string::npos || digits.empty() ||
+        digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      FailAt(source, line_number,
+             "expected a key Seq_FrameNNNN_<field>, found " +
+                 QuoteForMessage(key));
+    }
+    const int frame = std::stoi(digits);
+    frames.insert(frame);
+    const std::string field = key.substr(underscore + 1);
+    PlusFields* target = nullptr;
+    std::string name;
+    if (EndsWith(field, "TransformStatus")) {
+      target = &statuses;
+      name = field.substr(0, field.size() - 15);
+    } else if (EndsWith(field, "Transform")) {
+      target = &transforms;
+      name = field.substr(0, field.size() - 9);
+    }
+    if (target == nullptr || name.empty()) continue;
+    if (!(*target)[name].emplace(frame, PlusField{value, line_number}).second) {
+      FailAt(source, line_number,
+             "frame " + std::to_string(frame) + " has a second " + field +
+                 " field; expected one");
+    }
+  }
+
+  PoseRecording recording;
+  recording.source = source;
+  recording.format = PoseFormat::kPlus;
+  recording.transform_name =
+      ChooseTransform(source, transforms, transform_name);
+  const std::string field = recording.transform_name + "Transform";
+  const auto& matrices = transforms[recording.transform_name];
+  const auto& states = statuses[recording.transform_name];
+  std::vector<double> values;
+  for (int frame : frames) {
+    const auto matrix = matrices.find(frame);
+    const auto state = states.find(frame);
+    const bool has_status = state != states.end();
+    if (has_status && Lower(state->second.value) != "ok") {
+      recording.skipped.push_back(
+          {frame, "TransformStatus " + state->second.value});
+      continue;
+    }
+    if (matrix == matrices.end()) {
+      if (has_status) {
+        FailAt(source, state->second.line,
+               "frame " + std::to_string(frame) + " has status OK but no " +
+                   field + " field");
+      }
+      recording.skipped.push_back({frame, "no " + field});
+      continue;
+    }
+    const PlusField& text = matrix->second;
+    std::string problem = ParseNumbers(text.value, field, &values);
+    if (problem.empty() && values.size() != 16) {
+      problem = "expected 16 numbers (" + field + ", a 4x4 matrix row-major)" +
+                ", found " + std::to_string(values.size());
+    }
+    Rigid3 pose;
+    if (problem.empty()) problem = ToRigid(FromValues(values), &pose);
+    if (!problem.empty()) FailAt(source, text.line, problem);
+    AddPose(pose, frame, &recording);
+  }
+  return recording;
+}
+
+PoseRecording ReadPoseCsv(const std::string& path) {
+  TextReader reader(path);
+  std::string line;
+  if (!reader.NextLine(&line) || IsBlankLine(line)) {
+    reader.Fail(
+        "expected a header row naming Tx, Ty, Tz, Q0, Qx, Qy, Qz, found " +
+        (line.empty() ? std::string("nothing") : QuoteForMessage(line)));
+  }
+  const std::vector<std::string> header = SplitCsv(line);
+  const CsvColumns columns = FindCsvColumns(header, &reader);
+  PoseRecording recording;
+  recording.source = path;
+  recording.format = PoseFormat::kCsv;
+  int row = 0;
+  while (reader.NextLine(&line)) {
+    if (IsBlankLine(line)) continue;
+    Rigid3 pose;
+    double error = 0.0;
+    std::string reason;
+    if (ParseCsvRow(SplitCsv(line), header, columns, reader, &pose, &error,
+                    &reason)) {
+      AddPose(pose, row, &recording);
+      if (columns.error >= 0) recording.tracking_error_mm.push_back(error);
+    } else {
+      recording.skipped.push_back({row, reason});
+    }
+    ++row;
+  }
+  if (row == 0) reader.Fail("expected pose rows after the header row");
+  return recording;
+}
+
+void WritePoseMatrices(const std::string& path,
+                       const PoseRecording& recording) {
+  std::string out;
+  for (const Rigid3& pose : recording.poses) {
+    for (int row = 0; row < 4; ++row) {
+      out += FormatMatrixRow(pose.matrix(), row) + "\n";
+    }
+    out += "\n";
+  }
+  WriteFileAtomically(path, out);
+}
+
+void WritePlusSequence(const std::string& path, const PoseRecording& recording,
+                       const std::string& transform_name) {
+  const std::vector<std::pair<int, int>> frames = FramesInOrder(recording);
+  std::string out =
+      "ObjectType = Image\nNDims = 3\nAnatomicalOrientation = RAI\n"
+      "BinaryData = True\nBinaryDataByteOrderMSB = False\n"
+      "CompressedData = False\nDimSize = 0 0 " +
+      std::to_string(frames.size()) +
+      "\nElementSpacing = 1 1 1\nElementType = MET_UCHAR\nOffset = 0 0 0\n"
+      "TransformMatrix = 1 0 0 0 1 0 0 0 1\n";
+  for (const auto& [frame, pose_index] : frames) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof(prefix), "Seq_Frame%04d_", frame);
+    const Eigen::Matrix4d m = pose_index < 0
+                                  ? Eigen::Matrix4d::Identity()
+                                  : recording.poses[pose_index].matrix();
+    std::string numbers;
+    for (int row = 0; row < 4; ++row) {
+      numbers += (row == 0 ? "" : " ") + FormatMatrixRow(m, row);
+    }
+    out += prefix + std::string("FrameNumber = ") + std::to_string(frame) +
+           "\n" + prefix + transform_name + "Transform = " + numbers + "\n" +
+           prefix + transform_name +
+           "TransformStatus = " + (pose_index < 0 ? "MISSING" : "OK") + "\n" +
+           prefix + "ImageStatus = INVALID\n";
+  }
+  WriteFileAtomically(path, out + "ElementDataFile = LOCAL\n");
+}
+
+void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
+  const bool has_error = !recording.tracking_error_mm.empty();
+  if (has_error) {
+    CHECK_EQ(recording.tracking_error_mm.size(), recording.poses.size());
+  }
+  std::string out = std::string("Frame,State,Q0,Qx,Qy,Qz,Tx,Ty,Tz") +
+                    (has_error ? ",Error" : "") + "\n";
+  for (const auto& [frame, pose_index] : FramesInOrder(recording)) {
+    out += std::to_string(frame);
+    if (pose_index < 0) {
+      out += std::string(",Missing,,,,,,,") + (has_error ? "," : "") + "\n";
+      continue;
+    }
+    const Rigid3& pose = recording.poses[pose_index];
+    Eigen::Quaterniond q(pose.linear());
+    if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the same rotation
+    char buffer[256];
+    std::snprintf(buffer, sizeof(buffer),
+                  ",OK,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f",
+                  kCsvQuaternionDecimals, q.w(), kCsvQuaternionDecimals, q.x(),
+                  kCsvQuaternionDecimals, q.y(), kCsvQuaternionDecimals, q.z(),
+                  kCsvTranslationDecimals, pose.translation().x(),
+                  kCsvTranslationDecimals, pose.translation().y(),
+                  kCsvTranslationDecimals, pose.translation().z());
+    out += buffer;
+    if (has_error) {
+      out += FormatNumber(",%.4f", recording.tracking_error_mm[pose_index]);
+    }
+    out += "\n";
+  }
+  WriteFileAtomically(path, out);
+}
+
+}  // namespace ciscal

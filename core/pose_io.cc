@@ -225,12 +225,16 @@ std::string ReadLeadingBytes(const std::string& path) {
   return content;
 }
 
-// Selects the transform to read among the names the file holds.
+// Selects the transform to read among the names the file holds (in a
+// Transform or a TransformStatus field).
 std::string ChooseTransform(const std::string& source,
                             const PlusFields& transforms,
+                            const PlusFields& statuses,
                             const std::string& requested) {
-  std::vector<std::string> names;
-  for (const auto& entry : transforms) names.push_back(entry.first);
+  std::set<std::string> unique;
+  for (const auto& entry : transforms) unique.insert(entry.first);
+  for (const auto& entry : statuses) unique.insert(entry.first);
+  const std::vector<std::string> names(unique.begin(), unique.end());
   if (names.empty()) {
     throw InputError(source +
                      ": no Seq_FrameNNNN_<From>To<To>Transform field; "
@@ -244,7 +248,7 @@ std::string ChooseTransform(const std::string& source,
                      std::to_string(names.size()) + " transforms (" +
                      Join(names) + "); choose one (--transform=NAME)");
   }
-  if (transforms.count(name) == 0) {
+  if (unique.count(name) == 0) {
     throw InputError(source + ": no transform named " +
                      QuoteForMessage(requested) + "; the file holds " +
                      Join(names));
@@ -568,7 +572,7 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
   recording.source = source;
   recording.format = PoseFormat::kPlus;
   recording.transform_name =
-      ChooseTransform(source, transforms, transform_name);
+      ChooseTransform(source, transforms, statuses, transform_name);
   const std::string field = recording.transform_name + "Transform";
   const auto& matrices = transforms[recording.transform_name];
   const auto& states = statuses[recording.transform_name];

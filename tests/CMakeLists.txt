@@ -16,6 +16,8 @@ foreach(test
     pa1_io_test
     registration_test
     pivot_algebraic_test
+    pose_io_test
+    pose_quality_test
     pa1_pipeline_test
     synthetic_test
     pa1_course_data_test

@@ -1,0 +1,479 @@
+#include "core/pose_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/synthetic.h"
+#include "solvers/pivot_algebraic.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+using testing::AllOf;
+using testing::HasSubstr;
+using testing::ThrowsMessage;
+
+// A rigid matrix's rows as text, 4 lines.
+constexpr char kIdentityRows[] = "1 0 0 10\n0 1 0 20\n0 0 1 30\n0 0 0 1\n";
+// A rotation by 90 degrees about z, translated; 16 numbers on one line.
+constexpr char kRotatedLine[] = "0 -1 0 1 1 0 0 2 0 0 1 3 0 0 0 1";
+
+PivotRecording SyntheticPivot(uint64_t seed) {
+  Rng rng(seed);
+  PivotScenario scenario;
+  scenario.num_frames = 15;
+  return GeneratePivotRecording(scenario, &rng);
+}
+
+double MaxPoseDifference(const Rigid3& a, const Rigid3& b) {
+  return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff();
+}
+
+// ---- matrices ---------------------------------------------------------------
+
+TEST(PoseMatrices, ReadsFourRowAndSixteenNumberMatricesWithComments) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "poses.txt", std::string("# saved by a script\n") + kIdentityRows + "\n" +
+                       kRotatedLine + "  # second\n");
+  const PoseRecording rec = ReadPoseMatrices(path);
+  ASSERT_EQ(rec.poses.size(), 2u);
+  EXPECT_EQ(rec.format, PoseFormat::kMatrices);
+  EXPECT_EQ(rec.frame_indices, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(rec.skipped.empty());
+  EXPECT_TRUE(rec.tracking_error_mm.empty());
+  EXPECT_LT((rec.poses[0].translation() - Vec3(10, 20, 30)).norm(), 1e-12);
+  EXPECT_LT((rec.poses[1] * Vec3(1, 0, 0) - Vec3(1, 3, 3)).norm(), 1e-12);
+}
+
+TEST(PoseMatrices, AcceptsCrlf) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("crlf.txt", "1 0 0 10\r\n0 1 0 20\r\n0 0 1 30\r\n0 0 0 1\r\n");
+  EXPECT_LT(
+      (ReadPoseMatrices(path).poses.at(0).translation() - Vec3(10, 20, 30))
+          .norm(),
+      1e-12);
+}
+
+TEST(PoseMatrices, FolderIsReadInNameOrderSkippingHiddenFiles) {
+  TempDir dir;
+  const std::filesystem::path folder =
+      std::filesystem::path(dir.path()) / "frames";
+  std::filesystem::create_directory(folder);
+  const PivotRecording truth = SyntheticPivot(11);
+  // Written in reverse order: the reader must sort by name.
+  for (int k = static_cast<int>(truth.poses.size()) - 1; k >= 0; --k) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frames/%04d.txt", k);
+    WritePoseMatrices(dir.path() + "/" + name,
+                      MakePoseRecording({truth.poses[k]}));
+  }
+  dir.Write("frames/.DS_Store", "not a matrix");
+  const PoseRecording rec = ReadPoseRecording(folder.string());
+  ASSERT_EQ(rec.poses.size(), truth.poses.size());
+  for (size_t k = 0; k < rec.poses.size(); ++k) {
+    EXPECT_EQ(rec.frame_indices[k], static_cast<int>(k));
+    EXPECT_LT(MaxPoseDifference(rec.poses[k], truth.poses[k]), 1e-8);
+  }
+}
+
+TEST(PoseMatrices, EmptyFolderIsRefused) {
+  TempDir dir;
+  EXPECT_THAT([&] { ReadPoseMatrices(dir.path()); },
+              ThrowsMessage<InputError>(HasSubstr("the folder holds no file")));
+}
+
+TEST(PoseMatrices, FolderErrorNamesTheFile) {
+  TempDir dir;
+  dir.Write("0001.txt", kIdentityRows);
+  const std::string bad = dir.Write("0002.txt", "1 0 0 0\n0 1 0 0\n");
+  EXPECT_THAT([&] { ReadPoseMatrices(dir.path()); },
+              ThrowsMessage<InputError>(
+                  HasSubstr(bad + ":2: matrix 1 ends after 2 of its 4 rows")));
+}
+
+// A malformed file, read by the reader its name selects.
+struct MalformedCase {
+  const char* name;
+  const char* file;
+  const char* content;
+  const char* message;  // expected after "path:"
+};
+
+class MalformedPoseFile : public testing::TestWithParam<MalformedCase> {};
+
+TEST_P(MalformedPoseFile, FailsWithFileLineAndWhatWasExpected) {
+  TempDir dir;
+  const std::string path = dir.Write(GetParam().file, GetParam().content);
+  EXPECT_THAT(
+      [&] { ReadPoseRecording(path); },
+      ThrowsMessage<InputError>(HasSubstr(path + ":" + GetParam().message)));
+}
+
+std::string CaseName(const testing::TestParamInfo<MalformedCase>& info) {
+  return info.param.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PoseMatrices, MalformedPoseFile,
+    testing::Values(
+        MalformedCase{"Truncated", "m.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n",
+                      "3: matrix 1 ends after 3 of its 4 rows (truncated?)"},
+        MalformedCase{"NotANumber", "m.txt", "1 0 0 0\n0 1 x 0\n",
+                      "2: expected a finite number (row 2 of matrix 1 of the "
+                      "file), found \"x\""},
+        MalformedCase{"WrongRowLength", "m.txt", "1 0 0 0\n0 1 0\n",
+                      "2: expected 4 numbers (row 2 of matrix 1 of the file), "
+                      "found 3"},
+        MalformedCase{"Scaled", "m.txt",
+                      "1.1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n",
+                      "4: matrix 1 of the file (ending here) is not a rigid "
+                      "transform: the rotation part is not orthonormal"},
+        MalformedCase{"Reflection", "m.txt",
+                      "-1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n",
+                      "4: matrix 1 of the file (ending here) is not a rigid "
+                      "transform: the rotation part has determinant -1"},
+        MalformedCase{"BadLastRow", "m.txt",
+                      "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n",
+                      "4: matrix 1 of the file (ending here) is not a rigid "
+                      "transform: the last row is \"0 0 1 1\", expected 0 0 0 "
+                      "1"},
+        MalformedCase{"Empty", "m.txt", "# nothing\n\n",
+                      "2: no matrix in the file; expected 4 rows of 4 "
+                      "numbers"}),
+    CaseName);
+
+TEST(PoseMatrices, SlightlyRoundedRotationIsAcceptedAndMadeExact) {
+  TempDir dir;
+  // cos/sin of 30 degrees printed with 4 decimals.
+  const std::string path =
+      dir.Write("rounded.txt",
+                "0.8660 -0.5000 0 0\n0.5000 0.8660 0 0\n0 0 1 0\n0 0 0 1\n");
+  const Eigen::Matrix3d r = ReadPoseMatrices(path).poses.at(0).linear();
+  EXPECT_LT((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(std::atan2(r(1, 0), r(0, 0)), M_PI / 6, 1e-4);
+}
+
+// ---- PLUS -------------------------------------------------------------------
+
+std::string PlusFrame(int frame, const std::string& name,
+                      const std::string& matrix, const std::string& status) {
+  char prefix[32];
+  std::snprintf(prefix, sizeof(prefix), "Seq_Frame%04d_", frame);
+  std::string text =
+      std::string(prefix) + "Timestamp = " + std::to_string(frame * 0.1) + "\n";
+  if (!matrix.empty()) text += prefix + name + "Transform = " + matrix + "\n";
+  if (!status.empty()) {
+    text += prefix + name + "TransformStatus = " + status + "\n";
+  }
+  return text;
+}
+
+constexpr char kPlusHead[] = "ObjectType = Image\nNDims = 3\nDimSize = 0 0 3\n";
+constexpr char kIdentityLine[] = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
+
+TEST(PlusSequence, SkipsFramesWhoseStatusIsNotOkAndCountsThem) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "rec.igs.mha",
+      std::string(kPlusHead) +
+          PlusFrame(0, "StylusToReference", kRotatedLine, "OK") +
+          PlusFrame(1, "StylusToReference", kIdentityLine, "MISSING") +
+          PlusFrame(2, "StylusToReference", kIdentityLine, "OK") +
+          PlusFrame(3, "StylusToReference", kIdentityLine, "INVALID") +
+          PlusFrame(4, "StylusToReference", kIdentityLine, "MISSING") +
+          "ElementDataFile = LOCAL\n");
+  const PoseRecording rec = ReadPoseRecording(path);
+  EXPECT_EQ(rec.format, PoseFormat::kPlus);
+  EXPECT_EQ(rec.transform_name, "StylusToReference");
+  EXPECT_EQ(rec.frame_indices, (std::vector<int>{0, 2}));
+  ASSERT_EQ(rec.skipped.size(), 3u);
+  EXPECT_EQ(rec.skipped[0].frame_index, 1);
+  EXPECT_EQ(rec.skipped[1].reason, "TransformStatus INVALID");
+  EXPECT_EQ(DescribeSkipped(rec),
+            "3 of 5 frames skipped: 1 TransformStatus INVALID, 2 "
+            "TransformStatus MISSING");
+  EXPECT_LT((rec.poses[0] * Vec3(1, 0, 0) - Vec3(1, 3, 3)).norm(), 1e-12);
+}
+
+TEST(PlusSequence, ChoosesTheTransformByNameAndListsTheAvailableOnes) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "two.mha", std::string(kPlusHead) +
+                     PlusFrame(0, "StylusToTracker", kRotatedLine, "OK") +
+                     PlusFrame(0, "ReferenceToTracker", kIdentityLine, "OK") +
+                     PlusFrame(1, "StylusToTracker", kIdentityLine, "OK") +
+                     "ElementDataFile = LOCAL\n");
+  // Frame 1 has no ReferenceToTracker field at all: skipped, not an error.
+  const PoseRecording reference =
+      ReadPlusSequence(path, "ReferenceToTrackerTransform");
+  EXPECT_EQ(reference.poses.size(), 1u);
+  EXPECT_EQ(DescribeSkipped(reference),
+            "1 of 2 frames skipped: 1 no ReferenceToTrackerTransform");
+  EXPECT_EQ(ReadPlusSequence(path, "StylusToTracker").poses.size(), 2u);
+  EXPECT_THAT([&] { ReadPlusSequence(path, ""); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  path + ": the file holds 2 transforms (ReferenceToTracker, "
+                         "StylusToTracker); choose one")));
+  EXPECT_THAT([&] { ReadPlusSequence(path, "StylusToReference"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  path + ": no transform named \"StylusToReference\"; the file "
+                         "holds ReferenceToTracker, StylusToTracker")));
+}
+
+TEST(PlusSequence, ReadsOnlyTheHeaderBeforeBinaryImageData) {
+  TempDir dir;
+  std::string content = std::string(kPlusHead) +
+                        PlusFrame(0, "ProbeToTracker", kRotatedLine, "OK") +
+                        "ElementDataFile = LOCAL\r\n";
+  content += std::string("\0\x01\xFF\n\0 = junk", 13);
+  const std::string path = dir.Write("image.mha", content);
+  EXPECT_EQ(ReadPlusSequence(path, "").poses.size(), 1u);
+}
+
+TEST(PlusSequence, ReadsNrrdHeaders) {
+  TempDir dir;
+  std::string content =
+      "NRRD0004\n# Complete NRRD file format specification at:\n"
+      "type: unsigned char\ndimension: 3\nsizes: 0 0 2\n"
+      "Seq_Frame0000_StylusToReferenceTransform:=" +
+      std::string(kRotatedLine) +
+      "\nSeq_Frame0000_StylusToReferenceTransformStatus:=OK\n"
+      "Seq_Frame0001_StylusToReferenceTransform:=" +
+      kIdentityLine +
+      "\nSeq_Frame0001_StylusToReferenceTransformStatus:=OUT_OF_VIEW\n\n";
+  content += std::string("\0\0binary", 8);
+  const std::string path = dir.Write("seq.nrrd", content);
+  const PoseRecording rec = ReadPoseRecording(path);
+  EXPECT_EQ(rec.poses.size(), 1u);
+  EXPECT_EQ(DescribeSkipped(rec),
+            "1 of 2 frames skipped: 1 TransformStatus OUT_OF_VIEW");
+}
+
+TEST(PlusSequence, MalformedFieldsFailAtTheirLine) {
+  const std::string head = std::string(kPlusHead);  // 3 lines
+  const auto parse = [&](const std::string& frames) {
+    return ParsePlusSequenceHeader("rec.mha", head + frames, "");
+  };
+  EXPECT_THAT(
+      [&] {
+        parse(PlusFrame(0, "AToB", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0", "OK"));
+      },
+      ThrowsMessage<InputError>(HasSubstr(
+          "rec.mha:5: expected 16 numbers (AToBTransform, a 4x4 matrix "
+          "row-major), found 15")));
+  EXPECT_THAT(
+      [&] {
+        parse(PlusFrame(0, "AToB", "1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1", ""));
+      },
+      ThrowsMessage<InputError>(
+          HasSubstr("rec.mha:5: not a rigid transform: the last row")));
+  EXPECT_THAT(
+      [&] {
+        parse(PlusFrame(0, "AToB", "2 0 0 0 0 2 0 0 0 0 2 0 0 0 0 1", ""));
+      },
+      ThrowsMessage<InputError>(HasSubstr(
+          "rec.mha:5: not a rigid transform: the rotation part is not "
+          "orthonormal")));
+  EXPECT_THAT(
+      [&] {
+        parse(PlusFrame(0, "AToB", "1 0 0 0 0 1 0 0 0 0 1 nan 0 0 0 1", ""));
+      },
+      ThrowsMessage<InputError>(HasSubstr(
+          "rec.mha:5: expected a finite number (AToBTransform), found "
+          "\"nan\"")));
+  EXPECT_THAT([&] { parse(PlusFrame(0, "AToB", "", "OK")); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "rec.mha:5: frame 0 has status OK but no AToBTransform")));
+  EXPECT_THAT([&] { parse("Seq_Frame00x1_AToBTransform = 1\n"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "rec.mha:4: expected a key Seq_FrameNNNN_<field>")));
+  EXPECT_THAT([&] { parse("NoEqualsSign\n"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("rec.mha:4: expected \"Key = value\"")));
+  EXPECT_THAT([&] { parse("Offset = 0 0 0\n"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "rec.mha: no Seq_FrameNNNN_<From>To<To>Transform field")));
+}
+
+TEST(PlusSequence, MissingFileIsAnInputError) {
+  EXPECT_THAT([] { ReadPlusSequence("/nonexistent/rec.mha", ""); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("/nonexistent/rec.mha: cannot open file")));
+}
+
+// ---- CSV --------------------------------------------------------------------
+
+TEST(PoseCsv, FindsColumnsInAnyOrderAndCaseAndHonoursErrorAndState) {
+  TempDir dir;
+  // 90 degrees about z: (w, x, y, z) = (cos 45, 0, 0, sin 45).
+  const std::string path =
+      dir.Write("ndi.csv",
+                "Frame,Port,State,tz,TX,Ty,q0,QX,Qy,QZ,RMS Error,Markers\r\n"
+                "1,A,OK,3,1,2,0.70710678,0,0,0.70710678,0.12,4\r\n"
+                "2,A,Missing,0,0,0,0,0,0,0,0,0\r\n"
+                "3,A,OK,,,,,,,,,\r\n"
+                "\r\n"
+                "4,A,Partially Out of Volume,30,10,20,1,0,0,0,0.3,3\r\n");
+  const PoseRecording rec = ReadPoseRecording(path);
+  EXPECT_EQ(rec.format, PoseFormat::kCsv);
+  ASSERT_EQ(rec.poses.size(), 2u);
+  EXPECT_EQ(rec.frame_indices, (std::vector<int>{0, 3}));
+  EXPECT_EQ(rec.tracking_error_mm, (std::vector<double>{0.12, 0.3}));
+  EXPECT_LT((rec.poses[0] * Vec3(1, 0, 0) - Vec3(1, 3, 3)).norm(), 1e-7);
+  EXPECT_LT((rec.poses[1].translation() - Vec3(10, 20, 30)).norm(), 1e-12);
+  EXPECT_EQ(DescribeSkipped(rec),
+            "2 of 4 frames skipped: 1 State Missing, 1 empty pose fields");
+}
+
+TEST(PoseCsv, WithoutOptionalColumnsEveryRowIsAPose) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "plain.csv", "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,1,0,0,0\n4,5,6,0,1,0,0\n");
+  const PoseRecording rec = ReadPoseCsv(path);
+  EXPECT_EQ(rec.poses.size(), 2u);
+  EXPECT_TRUE(rec.tracking_error_mm.empty());
+  EXPECT_LT((rec.poses[1] * Vec3(0, 1, 0) - Vec3(4, 4, 6)).norm(), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PoseCsv, MalformedPoseFile,
+    testing::Values(
+        MalformedCase{"MissingColumns", "c.csv", "Tx,Ty,Tz,Qx,Qy,Error\n",
+                      "1: the header row has no column Q0, Qz; expected Tx, "
+                      "Ty, Tz, Q0, Qx, Qy, Qz"},
+        MalformedCase{"DuplicateColumn", "c.csv", "Tx,Ty,Tz,Q0,Qx,Qy,Qz,Tx\n",
+                      "1: column \"Tx\" appears twice (columns 1 and 8)"},
+        MalformedCase{"Empty", "c.csv", "", "1: expected a header row"},
+        MalformedCase{"NoRows", "c.csv", "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n\n",
+                      "2: expected pose rows after the header row"},
+        MalformedCase{"ShortRow", "c.csv",
+                      "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,1,0,0\n",
+                      "2: expected at least 7 comma-separated fields (up to "
+                      "column \"Qz\"), found 6"},
+        MalformedCase{"NotANumber", "c.csv",
+                      "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,1,0,0,0\n1,2,abc,1,0,0,0\n",
+                      "3: expected a number in column Tz, found \"abc\""},
+        MalformedCase{"PartlyEmpty", "c.csv",
+                      "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,,0,0,0\n",
+                      "2: expected a number in column Q0, found an empty "
+                      "field while other pose fields are filled"},
+        MalformedCase{"QuaternionNorm", "c.csv",
+                      "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,0.9,0,0,0\n",
+                      "2: not a rigid rotation: the quaternion (Q0, Qx, Qy, "
+                      "Qz) has norm 0.9, expected 1"},
+        MalformedCase{"BadError", "c.csv",
+                      "Tx,Ty,Tz,Q0,Qx,Qy,Qz,Error\n1,2,3,1,0,0,0,-1\n",
+                      "2: expected a non-negative number in column "
+                      "\"Error\", found \"-1\""}),
+    CaseName);
+
+// ---- formats and round trips ---------------------------------------------
+
+TEST(PoseFormatNames, ParseAndDetect) {
+  EXPECT_EQ(ParsePoseFormat("auto"), PoseFormat::kAuto);
+  EXPECT_EQ(ParsePoseFormat("matrices"), PoseFormat::kMatrices);
+  EXPECT_EQ(ParsePoseFormat("plus"), PoseFormat::kPlus);
+  EXPECT_EQ(ParsePoseFormat("csv"), PoseFormat::kCsv);
+  EXPECT_THAT([] { ParsePoseFormat("mha"); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "unknown pose format \"mha\"; expected auto, matrices, plus "
+                  "or csv")));
+  TempDir dir;
+  EXPECT_EQ(DetectPoseFormat(dir.path()), PoseFormat::kMatrices);
+  EXPECT_EQ(DetectPoseFormat("a/rec.igs.mha"), PoseFormat::kPlus);
+  EXPECT_EQ(DetectPoseFormat("rec.MHA"), PoseFormat::kPlus);
+  EXPECT_EQ(DetectPoseFormat("rec.seq.nrrd"), PoseFormat::kPlus);
+  EXPECT_EQ(DetectPoseFormat("ndi.CSV"), PoseFormat::kCsv);
+  EXPECT_EQ(DetectPoseFormat("poses.txt"), PoseFormat::kMatrices);
+  EXPECT_EQ(DetectPoseFormat("poses"), PoseFormat::kMatrices);
+}
+
+TEST(PoseFormatNames, ExplicitFormatOverridesTheExtension) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("poses.dat", "Tx,Ty,Tz,Q0,Qx,Qy,Qz\n1,2,3,1,0,0,0\n");
+  PoseReadOptions options;
+  options.format = PoseFormat::kCsv;
+  EXPECT_EQ(ReadPoseRecording(path, options).poses.size(), 1u);
+  EXPECT_THAT([&] { ReadPoseRecording(path); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  path + ":1: expected a finite number (row 1 of matrix 1")));
+}
+
+// Post and tip tolerances (mm) after a write and read: the writers' rounding
+// (half a unit of the last printed decimal per entry) times the lever arm
+// of the 150 mm tip, with a margin of 10 for the solve's conditioning.
+constexpr double kMatrixRoundTripMm = 10 * 150 * 0.5e-9 * 4;
+constexpr double kCsvRoundTripMm = 10 * (150 * 0.5e-6 * 4 + 0.5e-4);
+
+struct RoundTripCase {
+  const char* name;
+  const char* file;
+  double tolerance_mm;
+};
+
+class PoseRoundTrip : public testing::TestWithParam<RoundTripCase> {};
+
+TEST_P(PoseRoundTrip, SyntheticPivotThroughTheFormatGivesTheSameCalibration) {
+  const uint64_t seed = 21;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const PivotRecording truth = SyntheticPivot(seed);
+  PoseRecording written = MakePoseRecording(truth.poses);
+  // Frames 3 and 7 lost: formats that can say so keep their numbering.
+  written.poses.erase(written.poses.begin() + 7);
+  written.frame_indices.erase(written.frame_indices.begin() + 7);
+  written.poses.erase(written.poses.begin() + 3);
+  written.frame_indices.erase(written.frame_indices.begin() + 3);
+  written.skipped = {{3, "State Missing"}, {7, "State Missing"}};
+  for (size_t k = 0; k < written.poses.size(); ++k) {
+    written.tracking_error_mm.push_back(0.1 + 0.01 * k);
+  }
+  TempDir dir;
+  const std::string path = dir.path() + "/" + GetParam().file;
+  const PoseFormat format = DetectPoseFormat(path);
+  if (format == PoseFormat::kMatrices) WritePoseMatrices(path, written);
+  if (format == PoseFormat::kPlus) {
+    WritePlusSequence(path, written, "StylusToReference");
+  }
+  if (format == PoseFormat::kCsv) WritePoseCsv(path, written);
+
+  const PoseRecording read = ReadPoseRecording(path);
+  ASSERT_EQ(read.poses.size(), written.poses.size());
+  if (format == PoseFormat::kMatrices) {
+    EXPECT_TRUE(read.skipped.empty());
+  } else {
+    EXPECT_EQ(read.frame_indices, written.frame_indices);
+    EXPECT_EQ(DescribeSkipped(read).substr(0, 25), "2 of 15 frames skipped: 2");
+  }
+  if (format == PoseFormat::kCsv) {
+    ASSERT_EQ(read.tracking_error_mm.size(), written.poses.size());
+    for (size_t k = 0; k < read.poses.size(); ++k) {
+      EXPECT_NEAR(read.tracking_error_mm[k], written.tracking_error_mm[k],
+                  0.5e-4);
+    }
+  }
+  const PivotResult result = SolvePivotAlgebraic(read.poses);
+  const double tolerance = GetParam().tolerance_mm;
+  EXPECT_LT((result.post - truth.post).norm(), tolerance);
+  EXPECT_LT((result.tip - truth.tip).norm(), tolerance);
+  EXPECT_LT(result.rms_mm, tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Formats, PoseRoundTrip,
+    testing::Values(RoundTripCase{"Matrices", "poses.txt", kMatrixRoundTripMm},
+                    RoundTripCase{"Plus", "poses.igs.mha", kMatrixRoundTripMm},
+                    RoundTripCase{"Csv", "poses.csv", kCsvRoundTripMm}),
+    [](const testing::TestParamInfo<RoundTripCase>& info) {
+      return info.param.name;
+    });
+
+}  // namespace
+}  // namespace ciscal

@@ -32,3 +32,6 @@ target_compile_definitions(pa1_app_test PRIVATE
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pa1_app_test pa1_app synth_app)
+
+target_compile_definitions(pose_io_test PRIVATE
+  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")

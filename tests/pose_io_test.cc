@@ -475,5 +475,40 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.name;
     });
 
+// The fixtures of data/poses (see data/README.md): one recording, seed 2027,
+// 20 frames of which 1 and 2 were lost, in every format.
+TEST(PoseFixtures, EveryFormatHoldsTheSameRecordingAndCalibration) {
+  const std::string dir = CISCAL_POSE_DATA_DIR;
+  const PoseRecording matrices = ReadPoseRecording(dir + "/pivot-matrices.txt");
+  const PoseRecording folder = ReadPoseRecording(dir + "/pivot-matrices");
+  PoseReadOptions by_name;
+  by_name.transform_name = "StylusToReference";
+  const PoseRecording plus = ReadPoseRecording(dir + "/pivot.igs.mha", by_name);
+  const PoseRecording csv = ReadPoseRecording(dir + "/pivot.csv");
+  for (const PoseRecording* rec : {&matrices, &folder, &plus, &csv}) {
+    SCOPED_TRACE(rec->source);
+    ASSERT_EQ(rec->poses.size(), 18u);
+    for (size_t k = 0; k < rec->poses.size(); ++k) {
+      // CSV rounds translations to 4 decimals, quaternions to 6.
+      EXPECT_LT(MaxPoseDifference(rec->poses[k], matrices.poses[k]), 1e-4);
+    }
+    // The README's algebraic post, printed with 4 decimals; the truth is
+    // (200, 200, 200), missed through the 0.25 mm marker noise.
+    const PivotResult result = SolvePivotAlgebraic(rec->poses);
+    EXPECT_LT((result.post - Vec3(200.2677, 200.1133, 199.9685)).norm(),
+              kCsvRoundTripMm);
+  }
+  for (const PoseRecording* rec : {&plus, &csv}) {
+    EXPECT_EQ(rec->frame_indices.at(0), 0);
+    EXPECT_EQ(rec->frame_indices.at(1), 3);
+    EXPECT_EQ(rec->skipped.size(), 2u);
+  }
+  ASSERT_EQ(csv.tracking_error_mm.size(), 18u);
+  for (double error : csv.tracking_error_mm) {
+    EXPECT_GT(error, 0.0);
+    EXPECT_LT(error, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace ciscal

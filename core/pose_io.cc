@@ -478,7 +478,8 @@ PoseRecording ReadPoseMatrices(const std::string& path) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(path, error)) {
     const std::string name = entry.path().filename().string();
-    if (name[0] != '.' && entry.is_regular_file()) {
+    std::error_code unreadable;  // a broken link is no data file: skipped
+    if (name[0] != '.' && entry.is_regular_file(unreadable)) {
       files.push_back(entry.path().string());
     }
   }

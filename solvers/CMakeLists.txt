@@ -1,11 +1,19 @@
 add_library(ciscal_solvers
+  ceres_solve.cc
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc
+  pivot_algebraic_uncertainty.cc
+  pivot_estimate.cc
+  pivot_joint.cc
+  pivot_pose_refine.cc
+  point_uncertainty.cc
   pose_quality.cc
   probe_poses.cc
   registration.cc
   registration_input.cc
+  registration_refine.cc
+  robust_loss.cc
   svd_registration.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)

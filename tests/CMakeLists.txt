@@ -18,6 +18,7 @@ foreach(test
     pivot_algebraic_test
     pose_io_test
     pose_quality_test
+    pose_pivot_test
     pa1_pipeline_test
     synthetic_test
     pa1_course_data_test

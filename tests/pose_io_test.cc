@@ -227,14 +227,21 @@ TEST(PlusSequence, ChoosesTheTransformByNameAndListsTheAvailableOnes) {
                          "holds ReferenceToTracker, StylusToTracker")));
 }
 
-TEST(PlusSequence, ReadsOnlyTheHeaderBeforeBinaryImageData) {
+TEST(PlusSequence, ReadsOnlyTheCrlfHeaderBeforeBinaryImageData) {
   TempDir dir;
-  std::string content = std::string(kPlusHead) +
-                        PlusFrame(0, "ProbeToTracker", kRotatedLine, "OK") +
-                        "ElementDataFile = LOCAL\r\n";
+  std::string header = std::string(kPlusHead) +
+                       PlusFrame(0, "ProbeToTracker", kRotatedLine, "OK") +
+                       PlusFrame(1, "ProbeToTracker", kIdentityLine, "OK") +
+                       "ElementDataFile = LOCAL\n";
+  std::string content;
+  for (char c : header)
+    content += c == '\n' ? std::string("\r\n") : std::string(1, c);
   content += std::string("\0\x01\xFF\n\0 = junk", 13);
   const std::string path = dir.Write("image.mha", content);
-  EXPECT_EQ(ReadPlusSequence(path, "").poses.size(), 1u);
+  const PoseRecording rec = ReadPlusSequence(path, "");
+  EXPECT_EQ(rec.transform_name, "ProbeToTracker");
+  ASSERT_EQ(rec.poses.size(), 2u);
+  EXPECT_LT((rec.poses[0] * Vec3(1, 0, 0) - Vec3(1, 3, 3)).norm(), 1e-12);
 }
 
 TEST(PlusSequence, ReadsNrrdHeaders) {

@@ -315,12 +315,18 @@ CsvColumns FindCsvColumns(const std::vector<std::string>& header,
   return columns;
 }
 
-// Parses one CSV data row; returns false when the row is to be skipped,
-// setting *reason.
-bool ParseCsvRow(const std::vector<std::string>& fields,
-                 const std::vector<std::string>& header,
-                 const CsvColumns& columns, const TextReader& reader,
-                 Rigid3* pose, double* error, std::string* reason) {
+// One CSV data row: a pose (with its tracking error when the file has one),
+// or the reason it is skipped.
+struct CsvRow {
+  std::string skip_reason;  // empty for a pose
+  Rigid3 pose = Rigid3::Identity();
+  double error_mm = 0.0;
+};
+
+CsvRow ParseCsvRow(const std::vector<std::string>& fields,
+                   const std::vector<std::string>& header,
+                   const CsvColumns& columns, const TextReader& reader) {
+  CsvRow row;
   if (static_cast<int>(fields.size()) < columns.needed) {
     reader.Fail("expected at least " + std::to_string(columns.needed) +
                 " comma-separated fields (up to column " +
@@ -330,12 +336,12 @@ bool ParseCsvRow(const std::vector<std::string>& fields,
   int num_empty = 0;
   for (int k = 0; k < 7; ++k) num_empty += fields[columns.pose[k]].empty();
   if (columns.state >= 0 && Lower(fields[columns.state]) == "missing") {
-    *reason = columns.state_name + " " + fields[columns.state];
-    return false;
+    row.skip_reason = columns.state_name + " " + fields[columns.state];
+    return row;
   }
   if (num_empty == 7) {
-    *reason = "empty pose fields";
-    return false;
+    row.skip_reason = "empty pose fields";
+    return row;
   }
   double v[7];
   for (int k = 0; k < 7; ++k) {
@@ -361,16 +367,16 @@ bool ParseCsvRow(const std::vector<std::string>& fields,
     reader.Fail("expected a translation within +-1e9 mm, found " +
                 FormatNumber("%.3g", t.cwiseAbs().maxCoeff()));
   }
-  *pose = MakeRigid(q.normalized().toRotationMatrix(), t);
+  row.pose = MakeRigid(q.normalized().toRotationMatrix(), t);
   if (columns.error >= 0) {
     const std::string& field = fields[columns.error];
-    if (!ParseFiniteDouble(field, error) || *error < 0.0) {
+    if (!ParseFiniteDouble(field, &row.error_mm) || row.error_mm < 0.0) {
       reader.Fail("expected a non-negative number in column " +
                   QuoteForMessage(header[columns.error]) + ", found " +
                   QuoteForMessage(field, 40));
     }
   }
-  return true;
+  return row;
 }
 
 // ---- writers --------------------------------------------------------------
@@ -626,15 +632,14 @@ PoseRecording ReadPoseCsv(const std::string& path) {
   int row = 0;
   while (reader.NextLine(&line)) {
     if (IsBlankLine(line)) continue;
-    Rigid3 pose;
-    double error = 0.0;
-    std::string reason;
-    if (ParseCsvRow(SplitCsv(line), header, columns, reader, &pose, &error,
-                    &reason)) {
-      AddPose(pose, row, &recording);
-      if (columns.error >= 0) recording.tracking_error_mm.push_back(error);
+    const CsvRow parsed = ParseCsvRow(SplitCsv(line), header, columns, reader);
+    if (parsed.skip_reason.empty()) {
+      AddPose(parsed.pose, row, &recording);
+      if (columns.error >= 0) {
+        recording.tracking_error_mm.push_back(parsed.error_mm);
+      }
     } else {
-      recording.skipped.push_back({row, reason});
+      recording.skipped.push_back({row, parsed.skip_reason});
     }
     ++row;
   }

@@ -517,5 +517,51 @@ TEST(PoseFixtures, EveryFormatHoldsTheSameRecordingAndCalibration) {
   }
 }
 
+// Seeded mutations of every fixture (bytes replaced, inserted or deleted,
+// lines dropped): a reader either reads the file or throws InputError;
+// anything else (another exception, a CHECK, a crash) is a defect.
+TEST(PoseFixtures, MutatedFilesFailOnlyWithInputError) {
+  const std::string dir = CISCAL_POSE_DATA_DIR;
+  const char kAlphabet[] = "0123456789 .-e,\n\r=_#\tNaOKStylusToRef\x01";
+  TempDir temp;
+  int failures = 0, reads = 0;
+  for (const char* name :
+       {"pivot-matrices.txt", "pivot.igs.mha", "pivot.csv"}) {
+    const std::string original = ReadFileToString(dir + "/" + name);
+    Rng rng(99);
+    for (int trial = 0; trial < 300; ++trial) {
+      std::string text = original;
+      const int edits = 1 + static_cast<int>(rng() % 4);
+      for (int e = 0; e < edits && !text.empty(); ++e) {
+        const size_t at = rng() % text.size();
+        const char c = kAlphabet[rng() % (sizeof(kAlphabet) - 1)];
+        switch (rng() % 4) {
+          case 0:
+            text[at] = c;
+            break;
+          case 1:
+            text.insert(at, 1, c);
+            break;
+          case 2:
+            text.erase(at, 1 + rng() % 20);
+            break;
+          default:
+            text.erase(at, text.find('\n', at) - at);
+        }
+      }
+      const std::string path = temp.Write(name, text);
+      try {
+        ReadPoseRecording(path);
+        ++reads;
+      } catch (const InputError&) {
+        ++failures;
+      }
+    }
+  }
+  // Both outcomes occur, so the mutations reach the checks.
+  EXPECT_GT(failures, 100);
+  EXPECT_GT(reads, 10);
+}
+
 }  // namespace
 }  // namespace ciscal

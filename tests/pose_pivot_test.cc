@@ -1,7 +1,6 @@
 // Pivot calibration from a pose recording file, as pivot_app --poses runs
 // it: read, check the quality, closed form, robust pose-level refinement.
 
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>

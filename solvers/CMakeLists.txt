@@ -11,6 +11,7 @@ add_library(ciscal_solvers
   pivot_joint.cc
   pivot_pose_refine.cc
   point_uncertainty.cc
+  pose_quality.cc
   probe_poses.cc
   registration.cc
   registration_input.cc

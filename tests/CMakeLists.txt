@@ -45,13 +45,14 @@ add_dependencies(pa1_app_test pa1_app synth_app)
 target_compile_definitions(pivot_app_test PRIVATE
   CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
   CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>"
-  CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>"
-add_dependencies(pivot_app_test pivot_app compare_app synth_app
+  CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
+add_dependencies(pivot_app_test pivot_app compare_app synth_app)
+target_compile_definitions(pose_io_test PRIVATE
+  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake
-target_compile_definitions(pose_io_test PRIVATE
-  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)

@@ -26,6 +26,7 @@ struct Row {
   std::string name;
   PivotEstimate estimate;
   double milliseconds = 0.0;
+  std::string refused;  // the method's InputError, if it refused the data
 };
 
 // Runs `method` FLAGS_timing_runs times and keeps the median wall time.
@@ -37,8 +38,15 @@ Row RunMethod(const std::string& name, const PivotInput& input,
   std::vector<double> times;
   for (int i = 0; i < FLAGS_timing_runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
-    row.estimate = EstimatePivot(input.frames, method, refine,
-                                 PivotOptionsFromFlags(), registration);
+    try {
+      row.estimate = EstimatePivotFromInput(
+          input, method, refine, PivotOptionsFromFlags(), registration);
+    } catch (const InputError& error) {
+      // One method refusing the data (e.g. a loss that rejects nearly every
+      // frame) does not stop the comparison.
+      row.refused = error.what();
+      return row;
+    }
     times.push_back(std::chrono::duration<double, std::milli>(
                         std::chrono::steady_clock::now() - start)
                         .count());
@@ -51,12 +59,20 @@ Row RunMethod(const std::string& name, const PivotInput& input,
 
 void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
   std::printf("\n%s (%s, %zu frames)\n", input.label.c_str(),
-              input.source.c_str(), input.frames.size());
+              input.source.c_str(),
+              input.poses.empty() ? input.frames.size() : input.poses.size());
+  for (const std::string& note : input.notes) {
+    std::printf("  %s\n", note.c_str());
+  }
   std::printf("%-18s %28s %28s %8s %8s %8s %5s %8s", "method", "post (mm)",
               "tip (mm)", "RMS", "post sd", "post r95", "rej", "time ms");
   if (input.true_post) std::printf(" %9s", "error mm");
   std::printf("\n");
   for (const Row& row : rows) {
+    if (!row.refused.empty()) {
+      std::printf("%-18s refused: %s\n", row.name.c_str(), row.refused.c_str());
+      continue;
+    }
     const PivotEstimate& e = row.estimate;
     const Vec3& p = e.pivot.post;
     const Vec3& t = e.pivot.tip;
@@ -96,7 +112,9 @@ int Run(const std::vector<std::string>& args) {
     std::vector<Row> rows;
     rows.push_back(RunMethod("horn (closed form)", input,
                              PivotMethod::kAlgebraic, base, registration));
-    for (PivotMethod model : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+    std::vector<PivotMethod> models = {PivotMethod::kPose};
+    if (input.poses.empty()) models.push_back(PivotMethod::kMarkers);
+    for (PivotMethod model : models) {
       for (const std::string& loss : losses) {
         RefineOptions refine = base;
         refine.loss.name = loss;
@@ -121,6 +139,7 @@ int main(int argc, char** argv) {
       "and the error against the true post when an auxiliary file gives "
       "it.\n"
       "Usage: compare_app <fileroot>   (both probes of a PA1 data set)\n"
-      "       compare_app --empivot=FILE | --optpivot=FILE --calbody=FILE",
+      "       compare_app --empivot=FILE [--calreadings=FILE --calbody=FILE]\n"
+      "                 | --optpivot=FILE --calbody=FILE | --poses=PATH",
       ciscal::Run);
 }

@@ -60,23 +60,6 @@ void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
       pivot.rotation_spread_deg);
 }
 
-void PrintDistortionFit(const DistortionFit& fit) {
-  std::printf("Distortion fit on %d frames, %d points: ", fit.num_frames,
-              fit.num_points);
-  if (fit.degree == 0) {
-    std::printf(
-        "no correction (no candidate is better than the identity by more than "
-        "the cross-validation's standard error)\n");
-  } else {
-    std::printf("degree %d, ridge %.0e, %d coefficients\n", fit.degree,
-                fit.ridge, fit.num_coefficients);
-  }
-  std::printf(
-      "  |C - C_expected| RMS %.4f mm uncorrected, %.4f mm fitted, %.4f mm "
-      "cross-validated\n",
-      fit.uncorrected_rms_mm, fit.fit_rms_mm, fit.cv_rms_mm);
-}
-
 // Error report against the course's expected output1.
 void PrintReport(const Output1& ours, const Output1& expected) {
   std::printf("Against %s:\n", "the expected output1");
@@ -147,7 +130,7 @@ int Run(const std::vector<std::string>& args) {
   }
   PrintPost("Optical probe", result.output.opt_post, result.opt_pivot);
   if (FLAGS_correct_distortion) {
-    PrintDistortionFit(fit);
+    std::fputs(DescribeDistortionFit(fit).c_str(), stdout);
     std::printf(
         "  EM pivot markers outside the calibration volume: %d of %d, up to "
         "%.1f mm\n",

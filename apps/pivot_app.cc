@@ -10,13 +10,16 @@
 #include "apps/pivot_report.h"
 #include "core/error.h"
 
+DECLARE_string(poses);  // apps/pivot_input.cc
+
 DEFINE_string(method, "ceres",
               "horn: the closed form (Horn per frame, algebraic pivot); "
               "ceres: refines it with the --model below.");
-DEFINE_string(model, "markers",
+DEFINE_string(model, "",
               "Ceres model: pose (sum_k rho(|F_k tip - post|^2) over the "
               "per-frame poses) or markers (joint maximum likelihood over "
-              "the raw markers).");
+              "the raw markers). Default: markers for marker recordings, "
+              "pose for --poses.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 
 namespace ciscal {
@@ -31,11 +34,14 @@ PivotRun RunFromFlags() {
     run.model = PivotMethod::kAlgebraic;
   } else if (FLAGS_method == "ceres") {
     run.method = "ceres";
-    if (FLAGS_model != "pose" && FLAGS_model != "markers") {
-      throw InputError("unknown --model \"" + FLAGS_model +
+    const std::string model = !FLAGS_model.empty()
+                                  ? FLAGS_model
+                                  : (FLAGS_poses.empty() ? "markers" : "pose");
+    if (model != "pose" && model != "markers") {
+      throw InputError("unknown --model \"" + model +
                        "\"; valid: pose, markers");
     }
-    run.model = ParsePivotMethod(FLAGS_model);
+    run.model = ParsePivotMethod(model);
   } else {
     throw InputError("unknown --method \"" + FLAGS_method +
                      "\"; valid: horn, ceres");
@@ -53,9 +59,8 @@ int Run(const std::vector<std::string>& args) {
   }
   const PivotRun run = RunFromFlags();
   const PivotInput input = PivotInputFromFlags(run.registration);
-  const PivotEstimate estimate =
-      EstimatePivot(input.frames, run.model, run.refine,
-                    PivotOptionsFromFlags(), run.registration);
+  const PivotEstimate estimate = EstimatePivotFromInput(
+      input, run.model, run.refine, PivotOptionsFromFlags(), run.registration);
   std::cout << (FLAGS_format == "json" ? PivotReportJson(input, run, estimate)
                                        : PivotReportText(input, run, estimate));
   return 0;
@@ -69,7 +74,10 @@ int main(int argc, char** argv) {
       argc, argv,
       "Pivot calibration of a tracked probe: the tip in the probe frame and "
       "the post in the tracker frame, with their uncertainty.\n"
-      "Usage: pivot_app --empivot=FILE | --optpivot=FILE --calbody=FILE\n"
+      "Usage: pivot_app --empivot=FILE [--calreadings=FILE --calbody=FILE]\n"
+      "       | --optpivot=FILE --calbody=FILE\n"
+      "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
+      "         [--transform=NAME]\n"
       "       [--method=horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
       "       [--loss_scale=MM] [--format=text|json]",
       ciscal::Run);

@@ -2,11 +2,16 @@
 
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "core/error.h"
 #include "core/pa1_io.h"
+#include "core/pose_io.h"
+#include "solvers/distortion_correction.h"
+#include "solvers/distortion_fit.h"
 #include "solvers/pa1_pipeline.h"
+#include "solvers/pose_quality.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
 DEFINE_string(optpivot, "",
@@ -15,6 +20,22 @@ DEFINE_string(optpivot, "",
 DEFINE_string(calbody, "",
               "Calibration body (PA1 calbody format) whose EM base markers "
               "d_i define the EM base frame for --optpivot.");
+DEFINE_string(calreadings, "",
+              "Calibration readings (PA1 calreadings format): with --calbody, "
+              "fits an EM distortion correction and applies it to --empivot "
+              "before the calibration.");
+DEFINE_string(poses, "",
+              "A pose recording (file or folder): 4x4 matrices, a PLUS "
+              "sequence (.mha/.nrrd) or an NDI-style CSV.");
+DEFINE_string(pose_format, "auto",
+              "Format of --poses: auto, matrices, plus "
+              "or csv.");
+DEFINE_string(transform, "",
+              "PLUS sequences: the transform to read, e.g. StylusToReference "
+              "(empty: the only one in the file).");
+DEFINE_double(min_translation_mm, 2.0,
+              "Pose recordings: the tool's origin must move at least this "
+              "far between two frames (0 disables the check).");
 DEFINE_string(registration, "horn",
               "Per-frame point-set registration: horn or svd.");
 DEFINE_string(loss, "trivial",
@@ -61,19 +82,81 @@ PivotOptions PivotOptionsFromFlags() {
   return options;
 }
 
-PivotInput PivotInputFromFlags(RegistrationMethod registration) {
-  const bool em = !FLAGS_empivot.empty();
-  const bool opt = !FLAGS_optpivot.empty();
-  if (em == opt) {
-    throw InputError(
-        "give exactly one recording: --empivot=FILE, or --optpivot=FILE "
-        "with --calbody=FILE");
+namespace {
+
+// Marker frames of the EM probe corrected with a distortion map fitted on
+// the calibration frames; the fit and the extrapolation go into the notes.
+void CorrectEmDistortion(const CalBody& calbody,
+                         const std::vector<CalFrame>& calreadings,
+                         RegistrationMethod registration, PivotInput* input) {
+  const DistortionFit fit =
+      FitDistortionFromCalibration(calbody, calreadings, registration);
+  const CorrectedFrames corrected = CorrectDistortion(fit.model, input->frames);
+  input->frames = corrected.frames;
+  std::string description = DescribeDistortionFit(fit);
+  description.pop_back();  // the final newline
+  input->notes.push_back(description);
+  if (fit.degree > 0 && corrected.num_outside > 0) {
+    input->notes.push_back(
+        std::to_string(corrected.num_outside) + " of " +
+        std::to_string(corrected.num_points) +
+        " markers lie outside the calibration volume (extrapolated), up to " +
+        std::to_string(
+            static_cast<int>(std::lround(corrected.max_outside_mm))) +
+        " mm from it");
   }
+}
+
+PivotInput PoseInputFromFlags() {
+  PoseReadOptions options;
+  options.format = ParsePoseFormat(FLAGS_pose_format);
+  options.transform_name = FLAGS_transform;
+  const PoseRecording recording = ReadPoseRecording(FLAGS_poses, options);
   PivotInput input;
-  if (em) {
+  input.label = "tool";
+  input.source =
+      FLAGS_poses + " (" + PoseFormatName(recording.format) +
+      (recording.transform_name.empty() ? ""
+                                        : ", " + recording.transform_name) +
+      ")";
+  input.poses = recording.poses;
+  input.frame_numbers = recording.frame_indices;
+  const std::string skipped = DescribeSkipped(recording);
+  if (!skipped.empty()) input.notes.push_back(skipped);
+  // Refuse a static or barely rotated recording before solving.
+  PoseQualityOptions quality;
+  quality.pivot = PivotOptionsFromFlags();
+  quality.min_translation_mm = FLAGS_min_translation_mm;
+  CheckPoseQuality(input.poses, quality);
+  return input;
+}
+
+}  // namespace
+
+PivotInput PivotInputFromFlags(RegistrationMethod registration) {
+  const int given =
+      !FLAGS_empivot.empty() + !FLAGS_optpivot.empty() + !FLAGS_poses.empty();
+  if (given != 1) {
+    throw InputError(
+        "give exactly one recording: --empivot=FILE, --optpivot=FILE with "
+        "--calbody=FILE, or --poses=FILE_OR_DIR");
+  }
+  if (!FLAGS_poses.empty()) return PoseInputFromFlags();
+  PivotInput input;
+  if (!FLAGS_empivot.empty()) {
     input.label = "EM probe";
     input.source = FLAGS_empivot;
     input.frames = ReadEmPivot(FLAGS_empivot).frames;
+    if (!FLAGS_calreadings.empty()) {
+      if (FLAGS_calbody.empty()) {
+        throw InputError("--calreadings needs --calbody=FILE");
+      }
+      input.label = "EM probe, distortion-corrected";
+      input.source += " corrected with " + FLAGS_calreadings;
+      CorrectEmDistortion(ReadCalBody(FLAGS_calbody),
+                          ReadCalReadings(FLAGS_calreadings), registration,
+                          &input);
+    }
     return input;
   }
   if (FLAGS_calbody.empty()) {
@@ -89,21 +172,44 @@ PivotInput PivotInputFromFlags(RegistrationMethod registration) {
 std::vector<PivotInput> PivotInputsFromFileRoot(
     const std::string& root, RegistrationMethod registration) {
   const Pa1Input data = ReadPa1Input(root);
-  std::vector<PivotInput> inputs(2);
+  std::vector<PivotInput> inputs(3);
   inputs[0].label = "EM probe";
   inputs[0].source = root + "-empivot.txt";
   inputs[0].frames = data.empivot.frames;
-  inputs[1].label = "optical probe";
-  inputs[1].source = root + "-optpivot.txt";
-  inputs[1].frames =
+  inputs[1] = inputs[0];
+  inputs[1].label = "EM probe, distortion-corrected";
+  inputs[1].source += " corrected with " + root + "-calreadings.txt";
+  CorrectEmDistortion(data.calbody, data.calreadings, registration, &inputs[1]);
+  inputs[2].label = "optical probe";
+  inputs[2].source = root + "-optpivot.txt";
+  inputs[2].frames =
       OpticalProbeInEmBase(data.calbody, data.optpivot, registration);
   const std::string auxiliary = root + "-auxilliary1.txt";
   if (std::ifstream(auxiliary).good()) {
     const Auxiliary truth = ReadAuxiliary(auxiliary);
     inputs[0].true_post = truth.em_post_actual;
-    inputs[1].true_post = truth.opt_post_actual;
+    inputs[1].true_post = truth.em_post_actual;
+    inputs[2].true_post = truth.opt_post_actual;
   }
   return inputs;
+}
+
+PivotEstimate EstimatePivotFromInput(const PivotInput& input,
+                                     PivotMethod method,
+                                     const RefineOptions& refine,
+                                     const PivotOptions& pivot,
+                                     RegistrationMethod registration) {
+  PivotEstimate estimate =
+      input.poses.empty()
+          ? EstimatePivot(input.frames, method, refine, pivot, registration)
+          : EstimatePivotFromPoses(input.poses, method, refine, pivot);
+  // Report rejected frames by the source's numbering.
+  if (!input.frame_numbers.empty()) {
+    for (int& frame : estimate.rejected_frames) {
+      frame = input.frame_numbers[frame];
+    }
+  }
+  return estimate;
 }
 
 }  // namespace ciscal

@@ -11,24 +11,40 @@
 
 namespace ciscal {
 
-// A pivot recording as the apps take it: the probe's markers per frame, in
-// the coordinates the post is reported in.
+// A pivot recording as the apps take it: either the probe's markers per
+// frame, or the tool's poses (a tracker's pose recording), in the
+// coordinates the post is reported in.
 struct PivotInput {
-  std::string label;   // "EM probe" or "optical probe"
-  std::string source;  // the file(s) it came from
-  std::vector<PointCloud> frames;
-  std::optional<Vec3> true_post;  // from an auxiliary file, when known
+  std::string label;               // e.g. "EM probe"
+  std::string source;              // the file(s) it came from
+  std::vector<PointCloud> frames;  // marker frames; empty for poses
+  std::vector<Rigid3> poses;       // pose recording; empty for markers
+  // The source's frame number of each pose (pose recordings skip frames).
+  std::vector<int> frame_numbers;
+  std::vector<std::string> notes;  // skipped frames, distortion fit, ...
+  std::optional<Vec3> true_post;   // from an auxiliary file, when known
 };
 
-// The recording named by the shared flags --empivot, or --optpivot with
-// --calbody (optical markers mapped into EM base coordinates). Throws
-// InputError when neither or both are given.
+// The recording named by the shared flags: --empivot (optionally corrected
+// for EM distortion with --calreadings and --calbody), --optpivot with
+// --calbody (optical markers mapped into EM base coordinates), or --poses
+// (--pose_format, --transform). Throws InputError unless exactly one is
+// given, or when a pose recording fails the quality check.
 PivotInput PivotInputFromFlags(RegistrationMethod registration);
 
-// Both recordings of a PA1 file root, with the auxiliary file's true posts
-// when <root>-auxilliary1.txt exists.
+// The recordings of a PA1 file root: the EM probe as measured, the EM probe
+// corrected for distortion (fitted on the calibration frames), and the
+// optical probe; with the auxiliary file's true posts when
+// <root>-auxilliary1.txt exists.
 std::vector<PivotInput> PivotInputsFromFileRoot(
     const std::string& root, RegistrationMethod registration);
+
+// Runs `method` on the input's markers or poses.
+PivotEstimate EstimatePivotFromInput(const PivotInput& input,
+                                     PivotMethod method,
+                                     const RefineOptions& refine,
+                                     const PivotOptions& pivot,
+                                     RegistrationMethod registration);
 
 // The refinement and pivot options of the shared flags --loss, --loss_scale,
 // --loss_scale2, --noise_sigma, --max_iterations, --min_rotation_deg.

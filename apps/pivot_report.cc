@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "solvers/pose_quality.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
@@ -82,6 +83,15 @@ std::string RejectedList(const std::vector<int>& frames) {
   return out;
 }
 
+// How far the tool turned and moved, measured on the poses the estimate used.
+PoseQuality MeasureMotion(const PivotEstimate& estimate) {
+  PoseQualityOptions measure_only;
+  measure_only.pivot.min_frames = 0;
+  measure_only.pivot.min_rotation_deg = 0.0;
+  measure_only.min_translation_mm = 0.0;
+  return CheckPoseQuality(estimate.poses, measure_only);
+}
+
 }  // namespace
 
 double PostRadius95(const PivotEstimate& estimate) {
@@ -104,7 +114,9 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
         << "\n";
   }
   out << "tip      " << Triple(pivot.tip)
-      << "  mm (probe frame: first frame's marker centroid)\n";
+      << (input.poses.empty()
+              ? "  mm (probe frame: first frame's marker centroid)\n"
+              : "  mm (tool frame of the recording)\n");
   if (estimate.tip.valid) {
     out << "  sigma  " << Triple(estimate.tip.sigma_mm) << "  mm\n";
   }
@@ -116,13 +128,17 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   const int rejected = static_cast<int>(estimate.rejected_frames.size());
   out << "quality  " << num_frames - rejected << " frames used, " << rejected
       << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
-      << Printf("; rotation spread %.1f deg", pivot.rotation_spread_deg)
+      << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
+                pivot.rotation_spread_deg,
+                MeasureMotion(estimate).translation_spread_mm)
       << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
                 pivot.max_mm)
       << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
       << Printf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
                 estimate.noise_estimated ? "estimated" : "given")
       << "\n";
+  for (const std::string& note : input.notes)
+    out << "note     " << note << "\n";
   if (run.model != PivotMethod::kAlgebraic) {
     out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
                   estimate.solver.iterations, estimate.solver.initial_cost,
@@ -167,7 +183,14 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("noise_sigma_mm", JsonNumber(estimate.noise_sigma_mm));
   field("noise_estimated", estimate.noise_estimated ? "true" : "false");
   field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
+  field("translation_spread_mm",
+        JsonNumber(MeasureMotion(estimate).translation_spread_mm));
   field("rejected_frames", JsonList(estimate.rejected_frames));
+  std::string notes = "[";
+  for (size_t i = 0; i < input.notes.size(); ++i) {
+    notes += (i ? ", " : "") + JsonString(input.notes[i]);
+  }
+  field("notes", notes + "]");
   if (input.true_post) {
     field("true_post", JsonArray(*input.true_post));
     field("post_error_mm", JsonNumber((pivot.post - *input.true_post).norm()));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -186,6 +187,30 @@ DistortionFit FitDistortionFromCalibration(const CalBody& calbody,
   for (const CalFrame& frame : frames) measured.push_back(frame.object_em);
   return FitDistortion(measured, ComputeCExpected(calbody, frames, method),
                        options);
+}
+
+std::string DescribeDistortionFit(const DistortionFit& fit) {
+  char buffer[512];
+  const int n =
+      std::snprintf(buffer, sizeof(buffer),
+                    "Distortion fit on %d frames, %d points: ", fit.num_frames,
+                    fit.num_points);
+  std::string text(buffer, n);
+  if (fit.degree == 0) {
+    text +=
+        "no correction (no candidate is better than the identity by more "
+        "than the cross-validation's standard error)\n";
+  } else {
+    std::snprintf(buffer, sizeof(buffer),
+                  "degree %d, ridge %.0e, %d coefficients\n", fit.degree,
+                  fit.ridge, fit.num_coefficients);
+    text += buffer;
+  }
+  std::snprintf(buffer, sizeof(buffer),
+                "  |C - C_expected| RMS %.4f mm uncorrected, %.4f mm fitted, "
+                "%.4f mm cross-validated\n",
+                fit.uncorrected_rms_mm, fit.fit_rms_mm, fit.cv_rms_mm);
+  return text + buffer;
 }
 
 }  // namespace ciscal

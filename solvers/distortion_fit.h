@@ -1,6 +1,7 @@
 #ifndef CISCAL_SOLVERS_DISTORTION_FIT_H_
 #define CISCAL_SOLVERS_DISTORTION_FIT_H_
 
+#include <string>
 #include <vector>
 
 #include "core/pa1_io.h"
@@ -63,6 +64,10 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
 DistortionFit FitDistortionFromCalibration(
     const CalBody& calbody, const std::vector<CalFrame>& frames,
     RegistrationMethod method, const DistortionOptions& options = {});
+
+// Two lines for people: the chosen model (or that none was chosen) and the
+// uncorrected, fitted and cross-validated residuals.
+std::string DescribeDistortionFit(const DistortionFit& fit);
 
 }  // namespace ciscal
 

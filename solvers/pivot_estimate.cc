@@ -29,24 +29,39 @@ const char* PivotMethodName(PivotMethod method) {
   return "unknown";
 }
 
+PivotEstimate EstimatePivotFromPoses(const std::vector<Rigid3>& poses,
+                                     PivotMethod method,
+                                     const RefineOptions& refine,
+                                     const PivotOptions& pivot) {
+  if (method == PivotMethod::kMarkers) {
+    throw InputError(
+        "the marker model needs the raw marker positions; a pose recording "
+        "allows the algebraic and pose models");
+  }
+  // Bad loss options are reported before any work is done.
+  if (method == PivotMethod::kPose) MakeLoss(refine.loss);
+  const PivotResult algebraic = SolvePivotAlgebraic(poses, pivot);
+  PivotEstimate estimate =
+      method == PivotMethod::kPose
+          ? RefinePivotPoses(poses, algebraic, refine)
+          : AlgebraicPivotUncertainty(poses, algebraic, refine.noise_sigma_mm);
+  estimate.poses = poses;
+  return estimate;
+}
+
 PivotEstimate EstimatePivot(const std::vector<PointCloud>& frames,
                             PivotMethod method, const RefineOptions& refine,
                             const PivotOptions& pivot,
                             RegistrationMethod registration) {
-  // Bad loss options are reported before any work is done.
   if (method != PivotMethod::kAlgebraic) MakeLoss(refine.loss);
   const ProbePoses probe = EstimateProbePoses(frames, registration);
-  const PivotResult algebraic = SolvePivotAlgebraic(probe.poses, pivot);
   if (method == PivotMethod::kMarkers) {
-    return RefinePivotJoint(frames, probe, algebraic, refine);
+    return RefinePivotJoint(frames, probe,
+                            SolvePivotAlgebraic(probe.poses, pivot), refine);
   }
   PivotEstimate estimate =
-      method == PivotMethod::kPose
-          ? RefinePivotPoses(probe.poses, algebraic, refine)
-          : AlgebraicPivotUncertainty(probe.poses, algebraic,
-                                      refine.noise_sigma_mm);
+      EstimatePivotFromPoses(probe.poses, method, refine, pivot);
   estimate.geometry = probe.geometry;
-  estimate.poses = probe.poses;
   return estimate;
 }
 

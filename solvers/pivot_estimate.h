@@ -54,6 +54,14 @@ const char* PivotMethodName(PivotMethod method);
 // chosen refinement. `refine` is ignored by kAlgebraic except for
 // noise_sigma_mm. Throws InputError on unusable input (too few frames, too
 // little rotation, bad loss options).
+// The algebraic or pose-level estimate from per-frame poses (a pose
+// recording, or poses estimated from markers). The marker model needs the
+// markers: kMarkers throws InputError.
+PivotEstimate EstimatePivotFromPoses(const std::vector<Rigid3>& poses,
+                                     PivotMethod method,
+                                     const RefineOptions& refine = {},
+                                     const PivotOptions& pivot = {});
+
 PivotEstimate EstimatePivot(
     const std::vector<PointCloud>& frames, PivotMethod method,
     const RefineOptions& refine = {}, const PivotOptions& pivot = {},

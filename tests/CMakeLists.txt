@@ -45,6 +45,7 @@ add_dependencies(pa1_app_test pa1_app synth_app)
 target_compile_definitions(pivot_app_test PRIVATE
   CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
   CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>"
+  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses"
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pivot_app_test pivot_app compare_app synth_app)
 target_compile_definitions(pose_io_test PRIVATE

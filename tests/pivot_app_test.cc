@@ -120,12 +120,66 @@ TEST_F(PivotAppTest, TruncatedFileNamesFileAndLine) {
   EXPECT_THAT(run.output, HasSubstr(cut + ":"));
 }
 
+TEST_F(PivotAppTest, PoseRecordingsInEveryFormat) {
+  const std::string dir = CISCAL_POSE_DATA_DIR;
+  for (const std::string file :
+       {"pivot-matrices.txt", "pivot-matrices", "pivot.igs.mha", "pivot.csv"}) {
+    SCOPED_TRACE(file);
+    const RunResult run = Pivot("--poses=" + dir + "/" + file +
+                                " --loss=huber --loss_scale=3 --format=json");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_THAT(run.stdout_text, HasSubstr("\"model\": \"pose\""));
+    // data/README.md: every fixture holds the same poses about (200, 200, 200).
+    EXPECT_LT((JsonVec3(run.stdout_text, "post") - Vec3(200, 200, 200)).norm(),
+              1.0);
+    EXPECT_THAT(run.stdout_text, HasSubstr("translation_spread_mm"));
+  }
+  const RunResult text = Pivot("--poses=" + dir + "/pivot.igs.mha");
+  EXPECT_THAT(text.output, HasSubstr("2 of 20 frames skipped"));
+  EXPECT_THAT(text.output, HasSubstr("tool frame"));
+}
+
+TEST_F(PivotAppTest, PoseRecordingRefusals) {
+  const std::string mha = std::string(CISCAL_POSE_DATA_DIR) + "/pivot.igs.mha";
+  RunResult run = Pivot("--poses=" + mha + " --model=markers");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("marker model needs the raw marker"));
+  run = Pivot("--poses=" + mha + " --min_rotation_deg=170");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("rotation"));
+  run = Pivot("--poses=" + mha + " --transform=NeedleToReference");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("StylusToReference"));
+  // A static recording: the same pose 10 times.
+  std::string still;
+  for (int i = 0; i < 10; ++i) {
+    still += "1 0 0 10\n0 1 0 20\n0 0 1 30\n0 0 0 1\n\n";
+  }
+  run = Pivot("--poses=" + dir_.Write("still.txt", still));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("rotation"));
+}
+
+TEST_F(PivotAppTest, DistortionCorrectionOfAnEmRecording) {
+  RunResult run = Pivot(Em() + " --calreadings=" + root_ + "-calreadings.txt");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output, HasSubstr("--calreadings needs --calbody"));
+  run = Pivot(Em() + " --calreadings=" + root_ + "-calreadings.txt --calbody=" +
+              root_ + "-calbody.txt --format=json");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.stdout_text, HasSubstr("Distortion fit on 8 frames"));
+  // An undistorted set: the correction must not make the post worse.
+  EXPECT_LT((JsonVec3(run.stdout_text, "post") - *truth_.em_post_actual).norm(),
+            1.5);
+}
+
 TEST_F(PivotAppTest, CompareAppTabulatesEveryMethodWithTheTruth) {
   const RunResult run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " +
                                    root_ + " --timing_runs=1");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("EM probe"));
   EXPECT_THAT(run.output, HasSubstr("optical probe"));
+  EXPECT_THAT(run.output, HasSubstr("EM probe, distortion-corrected"));
   EXPECT_THAT(run.output, HasSubstr("error mm"));
   for (const char* row : {"horn (closed form)", "pose trivial", "pose tukey",
                           "markers trivial", "markers cauchy"}) {

@@ -86,6 +86,66 @@ PointCloud AddNoise(const PointCloud& cloud, double sigma_mm, Rng* rng) {
   return PointCloud(std::move(points));
 }
 
+Vec3 FieldDistortion::Displacement(const Vec3& x) const {
+  if (strength == 0.0) return Vec3::Zero();
+  const Vec3 u = (x - centre) / scale_mm;
+  Eigen::Matrix<double, 9, 1> basis;
+  basis << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(),
+      u.y() * u.z(), u.z() * u.x(), u.x(), u.y(), u.z();
+  return strength * scale_mm * (coefficients * basis);
+}
+
+FieldDistortion RandomFieldDistortion(double strength, double scale_mm,
+                                      const Vec3& centre, Rng* rng) {
+  CHECK_GT(scale_mm, 0.0);
+  FieldDistortion field;
+  field.strength = strength;
+  field.scale_mm = scale_mm;
+  field.centre = centre;
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < field.coefficients.size(); ++i) {
+    field.coefficients.data()[i] = normal(*rng);
+  }
+  return field;
+}
+
+Vec3 CombinedSigma(double sigma_mm, const MarkerNoiseModel& model) {
+  return (Vec3::Constant(sigma_mm * sigma_mm) + model.axis_sigma_mm.cwiseAbs2())
+      .cwiseSqrt();
+}
+
+PointCloud MeasureMarkers(const PointCloud& truth, double sigma_mm,
+                          const MarkerNoiseModel& model,
+                          const FieldDistortion* distortion, Rng* rng,
+                          int* num_glitches) {
+  Eigen::Matrix3Xd points = truth.points();
+  if (distortion != nullptr && distortion->strength != 0.0) {
+    for (int i = 0; i < points.cols(); ++i) {
+      points.col(i) += distortion->Displacement(points.col(i));
+    }
+  }
+  if (model.axis_sigma_mm.isZero()) {
+    // The isotropic path draws exactly as AddNoise always has.
+    points = AddNoise(PointCloud(std::move(points)), sigma_mm, rng).points();
+  } else {
+    const Vec3 sigma = CombinedSigma(sigma_mm, model);
+    std::normal_distribution<double> normal;
+    for (int i = 0; i < points.cols(); ++i) {
+      for (int a = 0; a < 3; ++a) points(a, i) += sigma[a] * normal(*rng);
+    }
+  }
+  if (model.glitch_fraction > 0.0) {
+    std::bernoulli_distribution glitch(model.glitch_fraction);
+    for (int i = 0; i < points.cols(); ++i) {
+      if (!glitch(*rng)) continue;
+      points.col(i) += RandomUnitVector(rng) *
+                       Uniform(model.glitch_min_mm, model.glitch_max_mm, rng);
+      if (num_glitches != nullptr) ++*num_glitches;
+    }
+  }
+  return PointCloud(std::move(points));
+}
+
 PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng) {
   CHECK_GE(scenario.num_markers, 3);
   CHECK_GE(scenario.num_frames, 1);
@@ -103,6 +163,11 @@ PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng) {
   std::shuffle(order.begin(), order.end(), *rng);
   recording.outlier_frames.assign(order.begin(), order.begin() + num_outliers);
   std::sort(recording.outlier_frames.begin(), recording.outlier_frames.end());
+  if (scenario.noise.distortion != 0.0) {
+    recording.distortion = RandomFieldDistortion(
+        scenario.noise.distortion, scenario.noise.distortion_scale_mm,
+        scenario.post, rng);
+  }
 
   for (int k = 0; k < scenario.num_frames; ++k) {
     Vec3 contact = scenario.post;
@@ -116,10 +181,31 @@ PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng) {
         PivotRotation(scenario.pivot_angle_deg, rng);
     const Rigid3 pose = MakeRigid(rotation, contact - rotation * recording.tip);
     recording.poses.push_back(pose);
-    recording.frames.push_back(AddNoise(recording.geometry.Transformed(pose),
-                                        scenario.noise_sigma_mm, rng));
+    recording.frames.push_back(MeasureMarkers(
+        recording.geometry.Transformed(pose), scenario.noise_sigma_mm,
+        scenario.noise, &recording.distortion, rng, &recording.num_glitches));
   }
   return recording;
+}
+
+RegistrationProblem GenerateRegistrationProblem(
+    const RegistrationScenario& scenario, Rng* rng) {
+  CHECK_GE(scenario.num_points, 3);
+  RegistrationProblem problem;
+  problem.model = RandomPoints(scenario.num_points, scenario.half_size_mm, rng);
+  problem.truth = RandomRigid(scenario.translation_range_mm, rng);
+  problem.target = problem.model.Centroid() +
+                   scenario.target_distance_mm * RandomUnitVector(rng);
+  FieldDistortion distortion;
+  if (scenario.noise.distortion != 0.0) {
+    distortion = RandomFieldDistortion(
+        scenario.noise.distortion, scenario.noise.distortion_scale_mm,
+        problem.truth * problem.model.Centroid(), rng);
+  }
+  problem.measured =
+      MeasureMarkers(problem.model.Transformed(problem.truth),
+                     scenario.noise_sigma_mm, scenario.noise, &distortion, rng);
+  return problem;
 }
 
 Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng) {

@@ -25,6 +25,58 @@ PointCloud RandomPoints(int num_points, double half_size_mm, Rng* rng);
 // Adds isotropic Gaussian noise of standard deviation `sigma_mm`.
 PointCloud AddNoise(const PointCloud& cloud, double sigma_mm, Rng* rng);
 
+// A smooth, seeded distortion of the EM tracking volume: measured = x + d(x),
+//   d(x) = strength * scale_mm * Q [u_x^2, u_y^2, u_z^2, u_x u_y, u_y u_z,
+//                                   u_z u_x, u_x, u_y, u_z]^T,
+//   u = (x - centre) / scale_mm,
+// with Q a 3x9 matrix of standard normal coefficients. A quadratic field
+// like the error maps of EM trackers: zero at the centre, growing smoothly
+// outwards, the same for every frame (a bias, not noise).
+struct FieldDistortion {
+  double strength = 0.0;  // like the course's "distortion 0.01"
+  double scale_mm = 200.0;
+  Vec3 centre = Vec3::Zero();
+  Eigen::Matrix<double, 3, 9> coefficients =
+      Eigen::Matrix<double, 3, 9>::Zero();
+
+  Vec3 Displacement(const Vec3& x) const;
+};
+
+// Draws the coefficients of a distortion of the given strength and scale.
+FieldDistortion RandomFieldDistortion(double strength, double scale_mm,
+                                      const Vec3& centre, Rng* rng);
+
+// Measurement errors of the markers beyond isotropic Gaussian noise. All
+// default to off; a generator draws nothing from the engine for a model that
+// is off, so recordings made without them stay the same.
+struct MarkerNoiseModel {
+  // Extra Gaussian noise per tracker axis (anisotropic, as EM trackers
+  // show), independent of and added to the isotropic sigma.
+  Vec3 axis_sigma_mm = Vec3::Zero();
+  // The share of single marker measurements (one marker in one frame) that
+  // glitch: displaced by a uniform distance in [glitch_min_mm,
+  // glitch_max_mm] in a random direction.
+  double glitch_fraction = 0.0;
+  double glitch_min_mm = 2.0;
+  double glitch_max_mm = 10.0;
+  // Field distortion strength (0: none) and length scale; its centre is the
+  // scenario's post.
+  double distortion = 0.0;
+  double distortion_scale_mm = 200.0;
+};
+
+// The per-axis standard deviation of the Gaussian part of the noise:
+// sqrt(sigma^2 + axis_sigma^2) on each tracker axis.
+Vec3 CombinedSigma(double sigma_mm, const MarkerNoiseModel& model);
+
+// Measures true marker positions: distortion (when given), Gaussian noise of
+// the combined per-axis sigma, then glitches, counted into `num_glitches`
+// when it is given.
+PointCloud MeasureMarkers(const PointCloud& truth, double sigma_mm,
+                          const MarkerNoiseModel& model,
+                          const FieldDistortion* distortion, Rng* rng,
+                          int* num_glitches = nullptr);
+
 // A pivoting tool: markers on a rigid body, tip at a fixed offset, pivoted
 // about a post.
 struct PivotScenario {
@@ -40,6 +92,7 @@ struct PivotScenario {
   double outlier_fraction = 0.0;
   double slip_min_mm = 5.0;
   double slip_max_mm = 20.0;
+  MarkerNoiseModel noise;  // anisotropic noise, glitches, field distortion
 };
 
 struct PivotRecording {
@@ -49,9 +102,35 @@ struct PivotRecording {
   Vec3 tip = Vec3::Zero();          // true tip, probe coordinates
   Vec3 post = Vec3::Zero();         // true post, tracker coordinates
   std::vector<int> outlier_frames;  // indices of slipped frames, ascending
+  // Number of glitched marker measurements, and the distortion applied
+  // (strength 0 when none).
+  int num_glitches = 0;
+  FieldDistortion distortion;
 };
 
 PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng);
+
+// A point-set registration problem with known truth: model points, the
+// true model-to-tracker transform, measured points, and a target (model
+// coordinates) at which to measure the target registration error (TRE).
+struct RegistrationScenario {
+  int num_points = 6;
+  double half_size_mm = 50.0;  // model points uniform in this cube
+  double translation_range_mm = 200.0;
+  double noise_sigma_mm = 0.0;        // isotropic fiducial localisation error
+  double target_distance_mm = 150.0;  // target's distance from the centroid
+  MarkerNoiseModel noise;
+};
+
+struct RegistrationProblem {
+  PointCloud model;            // model coordinates
+  PointCloud measured;         // tracker coordinates, noisy
+  Rigid3 truth;                // model -> tracker
+  Vec3 target = Vec3::Zero();  // model coordinates
+};
+
+RegistrationProblem GenerateRegistrationProblem(
+    const RegistrationScenario& scenario, Rng* rng);
 
 // A complete PA1 data set with the course's geometry (calibration body,
 // EM base 1.5 m from the optical tracker) and known truth.

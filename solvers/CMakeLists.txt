@@ -2,8 +2,12 @@ add_library(ciscal_solvers
   horn_registration.cc
   pa1_pipeline.cc
   pivot_algebraic.cc
+  pivot_crlb.cc
+  pivot_sphere.cc
+  probe_geometry_average.cc
   probe_poses.cc
   registration.cc
+  registration_error_theory.cc
   registration_input.cc
   svd_registration.cc
 )

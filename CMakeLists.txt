@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CISCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CISCAL_BUILD_BENCH "Build the benchmarks" ON)
+option(CISCAL_BUILD_BENCH "Build the speed benchmarks (Google Benchmark)" ON)
 
 include(GNUInstallDirs)
 
@@ -25,13 +25,13 @@ target_compile_options(ciscal_warnings INTERFACE -Wall -Wextra)
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(apps)
+# The accuracy harness always (tests use it); speed_bench with
+# CISCAL_BUILD_BENCH.
+add_subdirectory(bench)
 
 if(CISCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(CISCAL_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()
 
 # Install and export so that find_package(ciscal) works.

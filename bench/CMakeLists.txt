@@ -1,7 +1,7 @@
 # The accuracy harness: a library (tested in tests/) and its app.
 add_library(ciscal_bench STATIC
   accuracy_sweep.cc
-  pivot_methods.cc
+  bench_methods.cc
 )
 target_link_libraries(ciscal_bench
   PUBLIC ciscal_solvers

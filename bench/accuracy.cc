@@ -95,7 +95,7 @@ int Run(const std::vector<std::string>& args) {
         throw InputError("--outlier_fractions must be at most 0.5");
       }
     }
-    config.methods = SelectPivotMethods(FLAGS_methods);
+    config.methods = SelectBenchMethods(FLAGS_methods);
     if (FLAGS_trials < 1 || FLAGS_threads < 1 || FLAGS_markers < 3 ||
         FLAGS_frames < 3) {
       throw InputError(

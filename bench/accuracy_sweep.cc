@@ -53,7 +53,7 @@ std::vector<TrialRecord> RunTrial(const SweepConfig& config, double sigma,
   const double crlb_trace =
       CrlbTrace(recording, CombinedSigma(sigma, scenario.noise));
   std::vector<TrialRecord> records;
-  for (const PivotMethod& method : config.methods) {
+  for (const BenchMethod& method : config.methods) {
     TrialRecord record;
     record.method = method.name;
     record.sigma_mm = sigma;
@@ -62,7 +62,7 @@ std::vector<TrialRecord> RunTrial(const SweepConfig& config, double sigma,
     record.trial = trial;
     record.post_crlb_trace = crlb_trace;
     try {
-      const PivotEstimate estimate = method.solve(recording.frames);
+      const MethodEstimate estimate = method.solve(recording.frames);
       record.post_error2 = (estimate.post - recording.post).squaredNorm();
       record.tip_error2 =
           std::pow(TipError(estimate, recording.geometry, recording.tip), 2);

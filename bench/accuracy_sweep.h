@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/pivot_methods.h"
+#include "bench/bench_methods.h"
 #include "core/synthetic.h"
 
 namespace ciscal {
@@ -16,7 +16,7 @@ namespace ciscal {
 struct SweepConfig {
   std::vector<double> sigmas_mm = {0.0, 0.1, 0.25, 0.5, 1.0};
   std::vector<double> outlier_fractions = {0.0};
-  std::vector<PivotMethod> methods;
+  std::vector<BenchMethod> methods;
   // Everything else about the recordings (markers, frames, angle range,
   // anisotropic noise, glitches, distortion); its sigma and outlier
   // fraction are set per cell.

@@ -1,4 +1,4 @@
-#include "bench/pivot_methods.h"
+#include "bench/bench_methods.h"
 
 #include "core/error.h"
 #include "solvers/horn_registration.h"
@@ -12,12 +12,12 @@ namespace {
 
 constexpr RegistrationMethod kRegistration = RegistrationMethod::kHorn;
 
-PivotEstimate AlgebraicOn(const ProbePoses& probe) {
+MethodEstimate AlgebraicOn(const ProbePoses& probe) {
   const PivotResult pivot = SolvePivotAlgebraic(probe.poses);
   return {probe.geometry, pivot.tip, pivot.post};
 }
 
-std::vector<PivotMethod> MakeMethods() {
+std::vector<BenchMethod> MakeMethods() {
   return {
       // The PA1 report's method: first-frame geometry, Horn per frame,
       // algebraic pivot (what CalibrateMarkerPivot computes).
@@ -34,22 +34,22 @@ std::vector<PivotMethod> MakeMethods() {
        [](const std::vector<PointCloud>& frames) {
          const ProbePoses probe = EstimateProbePoses(frames, kRegistration);
          const PivotResult pivot = SolvePivotSphere(frames, probe.poses);
-         return PivotEstimate{probe.geometry, pivot.tip, pivot.post};
+         return MethodEstimate{probe.geometry, pivot.tip, pivot.post};
        }},
   };
 }
 
 }  // namespace
 
-const std::vector<PivotMethod>& AllPivotMethods() {
-  static const std::vector<PivotMethod> methods = MakeMethods();
+const std::vector<BenchMethod>& AllBenchMethods() {
+  static const std::vector<BenchMethod> methods = MakeMethods();
   return methods;
 }
 
-std::vector<PivotMethod> SelectPivotMethods(const std::string& names) {
-  const std::vector<PivotMethod>& all = AllPivotMethods();
+std::vector<BenchMethod> SelectBenchMethods(const std::string& names) {
+  const std::vector<BenchMethod>& all = AllBenchMethods();
   if (names == "all") return all;
-  std::vector<PivotMethod> selected;
+  std::vector<BenchMethod> selected;
   size_t start = 0;
   while (start <= names.size()) {
     const size_t end = std::min(names.find(',', start), names.size());
@@ -58,7 +58,7 @@ std::vector<PivotMethod> SelectPivotMethods(const std::string& names) {
                                  [&](const auto& m) { return m.name == name; });
     if (it == all.end()) {
       std::string valid = "all";
-      for (const PivotMethod& method : all) valid += ", " + method.name;
+      for (const BenchMethod& method : all) valid += ", " + method.name;
       throw InputError("unknown pivot method '" + name + "'; valid: " + valid);
     }
     selected.push_back(*it);
@@ -67,7 +67,7 @@ std::vector<PivotMethod> SelectPivotMethods(const std::string& names) {
   return selected;
 }
 
-double TipError(const PivotEstimate& estimate, const PointCloud& true_geometry,
+double TipError(const MethodEstimate& estimate, const PointCloud& true_geometry,
                 const Vec3& true_tip) {
   const Rigid3 to_true = RegisterHorn(estimate.geometry, true_geometry);
   return (to_true * estimate.tip - true_tip).norm();

@@ -19,7 +19,11 @@ foreach(test
     pa1_pipeline_test
     synthetic_test
     pa1_course_data_test
-    pa1_app_test)
+    pa1_app_test
+    pivot_crlb_test
+    pivot_sphere_test
+    registration_error_theory_test
+    accuracy_sweep_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)
@@ -30,3 +34,4 @@ target_compile_definitions(pa1_app_test PRIVATE
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pa1_app_test pa1_app synth_app)
+target_link_libraries(accuracy_sweep_test PRIVATE ciscal_bench)

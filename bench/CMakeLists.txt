@@ -12,3 +12,12 @@ target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
 add_executable(accuracy accuracy.cc)
 target_link_libraries(accuracy PRIVATE ciscal_bench ciscal_app_main
                       ciscal_warnings)
+# Speed benchmarks with Google Benchmark.
+if(CISCAL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(speed_bench speed_bench.cc)
+  target_link_libraries(speed_bench PRIVATE ciscal_bench benchmark::benchmark
+                        ciscal_warnings)
+  target_compile_definitions(speed_bench PRIVATE
+    CISCAL_SYNTH_A_ROOT="${PROJECT_SOURCE_DIR}/data/synth-a")
+endif()

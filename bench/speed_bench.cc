@@ -1,0 +1,146 @@
+// speed_bench: Google Benchmark timings of the registration methods against
+// Eigen::umeyama and a single pass over the data, of the algebraic pivot, of
+// whole calibration trials (12 frames x 6 markers) and of the PA1 pipeline.
+// Figures depend on the machine's load: see bench/results/README.md.
+
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Geometry>
+#include <map>
+
+#include "core/synthetic.h"
+#include "solvers/horn_registration.h"
+#include "solvers/pa1_pipeline.h"
+#include "solvers/pivot_algebraic.h"
+#include "solvers/probe_poses.h"
+#include "solvers/svd_registration.h"
+
+namespace ciscal {
+namespace {
+
+constexpr uint64_t kSeed = 2026;
+
+struct RegistrationData {
+  PointCloud from;
+  PointCloud to;
+};
+
+const RegistrationData& DataOfSize(int n) {
+  static std::map<int, RegistrationData> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    RegistrationScenario scenario;
+    scenario.num_points = n;
+    scenario.noise_sigma_mm = 0.1;
+    Rng rng(kSeed + n);
+    const RegistrationProblem problem =
+        GenerateRegistrationProblem(scenario, &rng);
+    it = cache.emplace(n, RegistrationData{problem.model, problem.measured})
+             .first;
+  }
+  return it->second;
+}
+
+void SetBytes(benchmark::State& state, int n) {
+  // Both clouds are read: 2 x 3 doubles per point.
+  state.SetBytesProcessed(state.iterations() * int64_t{n} * 6 *
+                          static_cast<int64_t>(sizeof(double)));
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Horn(benchmark::State& state) {
+  const RegistrationData& data = DataOfSize(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RegisterHorn(data.from, data.to));
+  }
+  SetBytes(state, state.range(0));
+}
+
+void BM_Svd(benchmark::State& state) {
+  const RegistrationData& data = DataOfSize(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RegisterSvd(data.from, data.to));
+  }
+  SetBytes(state, state.range(0));
+}
+
+void BM_EigenUmeyama(benchmark::State& state) {
+  const RegistrationData& data = DataOfSize(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Eigen::umeyama(data.from.points(),
+                                            data.to.points(),
+                                            /*with_scaling=*/false));
+  }
+  SetBytes(state, state.range(0));
+}
+
+// The floor any registration pays: one read of both clouds.
+void BM_SinglePass(benchmark::State& state) {
+  const RegistrationData& data = DataOfSize(state.range(0));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        (data.from.points().rowwise().sum() + data.to.points().rowwise().sum())
+            .eval());
+  }
+  SetBytes(state, state.range(0));
+}
+
+#define CISCAL_REGISTRATION_SIZES \
+  Arg(4)->Arg(8)->Arg(64)->Arg(1000)->Arg(1000000)
+BENCHMARK(BM_Horn)->CISCAL_REGISTRATION_SIZES;
+BENCHMARK(BM_Svd)->CISCAL_REGISTRATION_SIZES;
+BENCHMARK(BM_EigenUmeyama)->CISCAL_REGISTRATION_SIZES;
+BENCHMARK(BM_SinglePass)->CISCAL_REGISTRATION_SIZES;
+
+PivotRecording Recording(int frames, double sigma) {
+  PivotScenario scenario;
+  scenario.num_frames = frames;
+  scenario.noise_sigma_mm = sigma;
+  Rng rng(kSeed);
+  return GeneratePivotRecording(scenario, &rng);
+}
+
+void BM_PivotAlgebraic(benchmark::State& state) {
+  const PivotRecording rec = Recording(state.range(0), 0.3);
+  const std::vector<Rigid3> poses =
+      EstimateProbePoses(rec.frames, RegistrationMethod::kHorn).poses;
+  for (auto _ : state) benchmark::DoNotOptimize(SolvePivotAlgebraic(poses));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PivotAlgebraic)->Arg(12)->Arg(100)->Arg(1000);
+
+// A whole closed-form trial from raw markers (12 frames x 6 markers): Horn
+// per frame, then the algebraic pivot. items/s = trials/s; with 2 threads
+// the figure is the machine's total.
+void BM_ClosedFormTrial(benchmark::State& state) {
+  const PivotRecording rec = Recording(12, 0.3);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        CalibrateMarkerPivot(rec.frames, RegistrationMethod::kHorn));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ClosedFormTrial)->Threads(1)->Threads(2)->UseRealTime();
+
+void BM_Pa1Pipeline(benchmark::State& state) {
+  const Pa1Input input = ReadPa1Input(CISCAL_SYNTH_A_ROOT);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(RunPa1(input, RegistrationMethod::kHorn));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Pa1Pipeline);
+
+void BM_Pa1PipelineWithFiles(benchmark::State& state) {
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        RunPa1(ReadPa1Input(CISCAL_SYNTH_A_ROOT), RegistrationMethod::kHorn));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_Pa1PipelineWithFiles);
+
+}  // namespace
+}  // namespace ciscal
+
+BENCHMARK_MAIN();

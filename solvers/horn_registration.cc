@@ -7,12 +7,11 @@
 namespace ciscal {
 
 Rigid3 RegisterHorn(const PointCloud& from, const PointCloud& to) {
-  CheckRegistrationInput(from, to);
-  const Vec3 from_centroid = from.Centroid();
-  const Vec3 to_centroid = to.Centroid();
+  const RegistrationMoments moments = ComputeRegistrationMoments(from, to);
+  const Vec3& from_centroid = moments.from_centroid;
+  const Vec3& to_centroid = moments.to_centroid;
   // S(x, y) = sum_i a_ix b_iy over the centred points.
-  const Eigen::Matrix3d s = (from.points().colwise() - from_centroid) *
-                            (to.points().colwise() - to_centroid).transpose();
+  const Eigen::Matrix3d& s = moments.cross_covariance;
   const double trace = s.trace();
   Eigen::Matrix4d n;
   n(0, 0) = trace;

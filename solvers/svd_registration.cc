@@ -7,11 +7,10 @@
 namespace ciscal {
 
 Rigid3 RegisterSvd(const PointCloud& from, const PointCloud& to) {
-  CheckRegistrationInput(from, to);
-  const Vec3 from_centroid = from.Centroid();
-  const Vec3 to_centroid = to.Centroid();
-  const Eigen::Matrix3d h = (from.points().colwise() - from_centroid) *
-                            (to.points().colwise() - to_centroid).transpose();
+  const RegistrationMoments moments = ComputeRegistrationMoments(from, to);
+  const Vec3& from_centroid = moments.from_centroid;
+  const Vec3& to_centroid = moments.to_centroid;
+  const Eigen::Matrix3d& h = moments.cross_covariance;
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
       h, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::Matrix3d& u = svd.matrixU();

@@ -15,6 +15,7 @@ foreach(test
     text_reader_test
     pa1_io_test
     registration_test
+    registration_input_test
     pivot_algebraic_test
     pa1_pipeline_test
     synthetic_test

@@ -21,3 +21,8 @@ if(CISCAL_BUILD_BENCH)
   target_compile_definitions(speed_bench PRIVATE
     CISCAL_SYNTH_A_ROOT="${PROJECT_SOURCE_DIR}/data/synth-a")
 endif()
+
+# Seeded accuracy study of the pivot methods (issue 3); prints figures.
+add_executable(pivot_accuracy pivot_accuracy.cc)
+target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
+                      ciscal_warnings)

@@ -24,7 +24,11 @@ foreach(test
     pivot_crlb_test
     pivot_sphere_test
     registration_error_theory_test
-    accuracy_sweep_test)
+    accuracy_sweep_test
+    robust_loss_test
+    registration_refine_test
+    pivot_refine_test
+    pivot_course_data_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

@@ -18,7 +18,10 @@ SweepConfig SmallSweep() {
   SweepConfig config;
   config.sigmas_mm = {0.0, 0.3};
   config.outlier_fractions = {0.0, 0.25};
-  config.methods = AllBenchMethods();
+  // The closed forms and one method of each Ceres model keep the test quick.
+  config.methods = SelectBenchMethods(
+      "algebraic_first_frame,algebraic_averaged,sphere,ceres_pose_cauchy,"
+      "ceres_joint_huber");
   config.trials = 13;
   config.base_seed = 77;
   return config;
@@ -67,6 +70,21 @@ TEST(AccuracySweep, NoiseGivesErrorAboveTheBound) {
     EXPECT_GT(row.post_rmse_mm, 0.85 * row.post_crlb_mm) << row.method;
     EXPECT_GT(row.tip_rmse_mm, 0.0);
   }
+}
+
+// The bound against a Monte Carlo of the maximum-likelihood estimator (the
+// joint marker model): first-order theory, so close but not exact. Over 200
+// trials the RMSE estimate's relative spread is about 3%.
+TEST(AccuracySweep, JointModelAttainsTheBound) {
+  SweepConfig config = SmallSweep();
+  config.sigmas_mm = {0.5};
+  config.outlier_fractions = {0.0};
+  config.trials = 200;
+  config.threads = 2;
+  config.methods = SelectBenchMethods("ceres_joint_trivial");
+  const std::vector<CellSummary> rows = Aggregate(RunSweep(config));
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NEAR(rows[0].post_rmse_mm / rows[0].post_crlb_mm, 1.0, 0.1);
 }
 
 TEST(AccuracySweep, ThreadCountDoesNotChangeResults) {

@@ -5,6 +5,7 @@
 #include <gflags/gflags.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include "apps/app_main.h"
 #include "bench/accuracy_sweep.h"
+#include "bench/registration_sweep.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
 
@@ -37,6 +39,12 @@ DEFINE_string(axis_sigma, "0,0,0",
 DEFINE_double(glitch_fraction, 0.0,
               "Share of single marker measurements that glitch 2-10 mm.");
 DEFINE_double(distortion, 0.0, "EM field distortion strength (e.g. 0.01).");
+DEFINE_string(sweep, "pivot",
+              "pivot: the pivot sweep; registration: Horn and SVD FRE/TRE "
+              "beside Fitzpatrick's predictions (uses --sigmas, --trials, "
+              "--seed, --points, --out).");
+DEFINE_string(points, "4,6,8,16,32",
+              "Registration sweep: numbers of fiducials, comma-separated.");
 
 namespace ciscal {
 namespace {
@@ -74,7 +82,44 @@ void WriteFile(const std::string& path, const Write& write) {
   WriteFileAtomically(path, out.str());
 }
 
+int RunRegistration() {
+  RegistrationSweepConfig config;
+  config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+  config.num_points.clear();
+  for (double n : ParseList("points", FLAGS_points)) {
+    if (n < 3 || n != std::floor(n)) {
+      throw InputError("--points must be whole numbers >= 3");
+    }
+    config.num_points.push_back(static_cast<int>(n));
+  }
+  if (FLAGS_trials < 1) throw InputError("--trials must be >= 1");
+  config.trials = FLAGS_trials;
+  config.base_seed = FLAGS_seed;
+  std::printf("registration sweep: base seed %llu, %d trials per cell\n",
+              static_cast<unsigned long long>(config.base_seed), config.trials);
+  const std::vector<RegistrationSummary> rows = RunRegistrationSweep(config);
+  WriteFile(FLAGS_out,
+            [&](std::ostream& out) { WriteRegistrationCsv(rows, out); });
+  std::printf("%-5s %4s %6s %10s %10s %10s %10s\n", "reg", "N", "sigma", "FRE",
+              "FRE pred", "TRE", "TRE pred");
+  for (const RegistrationSummary& r : rows) {
+    std::printf("%-5s %4d %6.2f %10.4f %10.4f %10.4f %10.4f\n",
+                RegistrationMethodName(r.method), r.num_points, r.sigma_mm,
+                r.fre_rms_mm, r.fre_predicted_mm, r.tre_rms_mm,
+                r.tre_predicted_mm);
+  }
+  std::printf("wrote %s\n", FLAGS_out.c_str());
+  return 0;
+}
+
 int Run(const std::vector<std::string>& args) {
+  if (FLAGS_sweep == "registration") {
+    if (!args.empty()) throw InputError("unexpected arguments (see --help)");
+    return RunRegistration();
+  }
+  if (FLAGS_sweep != "pivot") {
+    throw InputError("--sweep must be pivot or registration");
+  }
   std::vector<TrialRecord> records;
   if (FLAGS_merge) {
     if (args.empty()) throw InputError("--merge needs per-trial CSV files");
@@ -159,6 +204,8 @@ int main(int argc, char** argv) {
       "[--trials=200] [--seed=1] [--threads=2] [--shard=i/N] "
       "[--out=accuracy.csv] [--trials_out=trials.csv]\n"
       "Merge: accuracy --merge --out=merged.csv shard0.csv shard1.csv ...\n"
+      "Registration: accuracy --sweep=registration [--points=4,8] "
+      "[--sigmas=0.5] [--trials=1000] [--out=registration.csv]\n"
       "(shards must be run with --trials_out; merged figures equal a single "
       "run's exactly)",
       ciscal::Run);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bench/registration_sweep.h"
 #include "core/error.h"
 #include "tests/test_support.h"
 
@@ -183,6 +184,39 @@ TEST(BenchMethods, TipErrorIsFrameIndependent) {
   // ...and a tip moved by 1 mm in that frame is 1 mm off.
   estimate.tip += other.linear() * Vec3(0.0, 1.0, 0.0);
   EXPECT_NEAR(TipError(estimate, geometry, tip), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace ciscal
+
+namespace ciscal {
+namespace {
+
+TEST(RegistrationSweep, ZeroNoiseHasZeroError) {
+  RegistrationSweepConfig config;
+  config.num_points = {4, 9};
+  config.sigmas_mm = {0.0};
+  config.trials = 20;
+  for (const RegistrationSummary& row : RunRegistrationSweep(config)) {
+    EXPECT_LT(row.fre_rms_mm, 1e-9);
+    EXPECT_LT(row.tre_rms_mm, 1e-9);
+    EXPECT_EQ(row.tre_predicted_mm, 0.0);
+  }
+}
+
+TEST(RegistrationSweep, MeasuredErrorsMatchFitzpatrick) {
+  RegistrationSweepConfig config;
+  config.num_points = {6, 16};
+  config.sigmas_mm = {0.5};
+  config.trials = 2000;
+  const auto rows = RunRegistrationSweep(config);
+  ASSERT_EQ(rows.size(), 4u);
+  for (const RegistrationSummary& row : rows) {
+    EXPECT_NEAR(row.fre_rms_mm / row.fre_predicted_mm, 1.0, 0.05);
+    EXPECT_NEAR(row.tre_rms_mm / row.tre_predicted_mm, 1.0, 0.1);
+  }
+  // Horn and SVD find the same optimum.
+  EXPECT_NEAR(rows[0].tre_rms_mm, rows[1].tre_rms_mm, 1e-9);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "solvers/horn_registration.h"
 #include "solvers/pa1_pipeline.h"
 #include "solvers/pivot_algebraic.h"
+#include "solvers/pivot_joint.h"
 #include "solvers/probe_poses.h"
 #include "solvers/svd_registration.h"
 
@@ -109,6 +110,26 @@ void BM_PivotAlgebraic(benchmark::State& state) {
 }
 BENCHMARK(BM_PivotAlgebraic)->Arg(12)->Arg(100)->Arg(1000);
 
+// The joint marker model's Ceres solve alone, from the closed form.
+void BM_PivotJoint(benchmark::State& state) {
+  const PivotRecording rec = Recording(state.range(0), 0.3);
+  const ProbePoses probe =
+      EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
+  const PivotResult initial = SolvePivotAlgebraic(probe.poses);
+  RefineOptions options;
+  options.compute_covariance = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        RefinePivotJoint(rec.frames, probe, initial, options));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PivotJoint)
+    ->Arg(12)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
+
 // A whole closed-form trial from raw markers (12 frames x 6 markers): Horn
 // per frame, then the algebraic pivot. items/s = trials/s; with 2 threads
 // the figure is the machine's total.
@@ -121,6 +142,22 @@ void BM_ClosedFormTrial(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ClosedFormTrial)->Threads(1)->Threads(2)->UseRealTime();
+
+// A whole joint-model trial from raw markers: closed form, then the Ceres
+// joint refinement (least squares, no covariance).
+void BM_JointTrial(benchmark::State& state) {
+  const PivotRecording rec = Recording(12, 0.3);
+  RefineOptions options;
+  options.compute_covariance = false;
+  for (auto _ : state) {
+    const ProbePoses probe =
+        EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
+    benchmark::DoNotOptimize(RefinePivotJoint(
+        rec.frames, probe, SolvePivotAlgebraic(probe.poses), options));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_JointTrial)->Threads(1)->Threads(2)->UseRealTime();
 
 void BM_Pa1Pipeline(benchmark::State& state) {
   const Pa1Input input = ReadPa1Input(CISCAL_SYNTH_A_ROOT);

@@ -78,7 +78,14 @@ RegistrationMoments ComputeRegistrationMoments(const PointCloud& from,
     block.topRows<3>() = a.middleCols(start, m).colwise() - a0;
     block.bottomRows<3>() = b.middleCols(start, m).colwise() - b0;
     sum += block.rowwise().sum();
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(block);
+    if (m < kBlock) {
+      // Small blocks: a coefficient-wise product avoids the setup cost of
+      // Eigen's blocked kernels, which win on full blocks.
+      gram.triangularView<Eigen::Lower>() +=
+          block.lazyProduct(block.transpose());
+    } else {
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(block);
+    }
   }
   // Centre: sum_i (d_i - mean)(d_i - mean)^T = sum_i d_i d_i^T - n mean mean^T.
   const Eigen::Matrix<double, 6, 1> mean = sum / n;

@@ -25,6 +25,7 @@ foreach(test
     pivot_sphere_test
     registration_error_theory_test
     accuracy_sweep_test
+    accuracy_app_test
     robust_loss_test
     registration_refine_test
     pivot_refine_test
@@ -40,3 +41,6 @@ target_compile_definitions(pa1_app_test PRIVATE
   CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
 add_dependencies(pa1_app_test pa1_app synth_app)
 target_link_libraries(accuracy_sweep_test PRIVATE ciscal_bench)
+target_compile_definitions(accuracy_app_test PRIVATE
+  CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
+add_dependencies(accuracy_app_test accuracy)

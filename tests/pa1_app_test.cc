@@ -2,9 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-
-#include <cstdlib>
 
 #include "core/pa1_io.h"
 #include "tests/test_support.h"
@@ -13,18 +10,6 @@ namespace ciscal {
 namespace {
 
 using testing::HasSubstr;
-
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-RunResult RunCommand(const std::string& command) {
-  TempDir dir;
-  const std::string log = dir.path() + "/log";
-  const int status = std::system((command + " > '" + log + "' 2>&1").c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFileToString(log)};
-}
 
 class Pa1AppTest : public testing::Test {
  protected:

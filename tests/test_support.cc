@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +28,13 @@ std::string TempDir::Write(const std::string& name,
   const std::string full = path_ + "/" + name;
   std::ofstream(full, std::ios::binary) << content;
   return full;
+}
+
+RunResult RunCommand(const std::string& command) {
+  TempDir dir;
+  const std::string log = dir.path() + "/log";
+  const int status = std::system((command + " > '" + log + "' 2>&1").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFileToString(log)};
 }
 
 std::string ReadFileToString(const std::string& path) {

@@ -22,6 +22,13 @@ class TempDir {
 };
 
 std::string ReadFileToString(const std::string& path);
+
+// Runs a shell command, as a user would, capturing stdout and stderr.
+struct RunResult {
+  int exit_code;  // -1 when the command did not exit normally
+  std::string output;
+};
+RunResult RunCommand(const std::string& command);
 bool PathExists(const std::string& path);
 
 // The course's PA1 data folder: $CISCAL_DATA_DIR, or ../shared/data/pa1

@@ -1,0 +1,74 @@
+// The accuracy app as a user runs it: the documented shard-and-merge
+// commands give the single run's CSV byte for byte; bad flags exit 1.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+using testing::HasSubstr;
+
+std::string Accuracy(const std::string& args) {
+  return std::string(CISCAL_ACCURACY_APP) + " " + args;
+}
+
+constexpr char kSweep[] =
+    "--sigmas=0,0.4 --outlier_fractions=0,0.25 --trials=9 --seed=5 "
+    "--methods=algebraic_first_frame,sphere,ceres_pose_huber ";
+
+TEST(AccuracyApp, MergedShardsGiveTheSingleRunsCsv) {
+  TempDir dir;
+  const std::string d = "'" + dir.path() + "/";
+  const RunResult single = RunCommand(
+      Accuracy(kSweep + std::string("--threads=2 --out=") + d + "single.csv'"));
+  ASSERT_EQ(single.exit_code, 0) << single.output;
+  EXPECT_THAT(single.output, HasSubstr("base seed 5"));
+  for (int i = 0; i < 3; ++i) {
+    const std::string n = std::to_string(i);
+    const RunResult shard = RunCommand(Accuracy(
+        kSweep + std::string("--threads=1 --shard=") + n + "/3 --out=" + d +
+        "s" + n + ".csv' --trials_out=" + d + "t" + n + ".csv'"));
+    ASSERT_EQ(shard.exit_code, 0) << shard.output;
+  }
+  const RunResult merge =
+      RunCommand(Accuracy("--merge --out=" + d + "merged.csv' " + d +
+                          "t2.csv' " + d + "t0.csv' " + d + "t1.csv'"));
+  ASSERT_EQ(merge.exit_code, 0) << merge.output;
+  const std::string expected = ReadFileToString(dir.path() + "/single.csv");
+  EXPECT_THAT(expected,
+              HasSubstr("method,sigma_mm,outlier_fraction,trials,failures,"
+                        "post_rmse_mm,tip_rmse_mm,post_crlb_mm"));
+  EXPECT_EQ(ReadFileToString(dir.path() + "/merged.csv"), expected);
+  // A shard alone is not the whole run.
+  EXPECT_NE(ReadFileToString(dir.path() + "/s0.csv"), expected);
+}
+
+TEST(AccuracyApp, BadFlagsAreReportedWithExitStatus1) {
+  for (const char* args :
+       {"--shard=3/3", "--shard=x", "--sigmas=0,-1", "--methods=nope",
+        "--outlier_fractions=0.9", "--trials=0", "--sweep=other", "--merge",
+        "--merge /nonexistent/trials.csv", "extra"}) {
+    const RunResult run = RunCommand(Accuracy(args));
+    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output;
+    EXPECT_THAT(run.output, HasSubstr("error: ")) << args;
+  }
+}
+
+TEST(AccuracyApp, RegistrationSweepWritesItsCsv) {
+  TempDir dir;
+  const RunResult run = RunCommand(
+      Accuracy("--sweep=registration --points=4,8 --sigmas=0.5 --trials=50 "
+               "--out='" +
+               dir.path() + "/reg.csv'"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(ReadFileToString(dir.path() + "/reg.csv"),
+              HasSubstr("method,num_points,sigma_mm,trials,fre_rms_mm,"
+                        "fre_predicted_mm,tre_rms_mm,tre_predicted_mm\nhorn,4,"
+                        "0.5,50,"));
+}
+
+}  // namespace
+}  // namespace ciscal

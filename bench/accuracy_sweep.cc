@@ -4,12 +4,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
-#include <iomanip>
 #include <map>
 #include <mutex>
 #include <ostream>
@@ -79,6 +80,16 @@ double ParseDouble(const std::string& text, const std::string& where) {
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !std::isfinite(value)) {
     throw InputError(where + ": not a number: '" + text + "'");
+  }
+  return value;
+}
+
+uint64_t ParseUnsigned(const std::string& text, const std::string& where) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
+  if (text.empty() || text[0] == '-' || *end != '\0' || errno == ERANGE) {
+    throw InputError(where + ": not a whole number: '" + text + "'");
   }
   return value;
 }
@@ -239,8 +250,12 @@ std::vector<TrialRecord> ReadTrialsCsv(const std::string& path) {
     r.method = fields[0];
     r.sigma_mm = ParseDouble(fields[1], where);
     r.outlier_fraction = ParseDouble(fields[2], where);
-    r.base_seed = std::stoull(fields[3]);
-    r.trial = static_cast<int>(ParseDouble(fields[4], where));
+    r.base_seed = ParseUnsigned(fields[3], where);
+    r.trial = static_cast<int>(ParseUnsigned(fields[4], where));
+    if (fields[5] != "0" && fields[5] != "1") {
+      throw InputError(where + ": failed must be 0 or 1, got '" + fields[5] +
+                       "'");
+    }
     r.failed = fields[5] == "1";
     r.post_error2 = ParseDouble(fields[6], where);
     r.tip_error2 = ParseDouble(fields[7], where);

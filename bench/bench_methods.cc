@@ -1,5 +1,7 @@
 #include "bench/bench_methods.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"

@@ -156,6 +156,12 @@ TEST(AccuracySweep, TrialsCsvReaderRefusesBadFiles) {
   EXPECT_THROW(
       ReadTrialsCsv(dir.Write("c.csv", csv.str() + "m,x,0,1,0,0,1,1,1\n")),
       InputError);
+  EXPECT_THROW(
+      ReadTrialsCsv(dir.Write("d.csv", csv.str() + "m,0,0,x,0,0,1,1,1\n")),
+      InputError);
+  EXPECT_THROW(
+      ReadTrialsCsv(dir.Write("e.csv", csv.str() + "m,0,0,1,0,2,1,1,1\n")),
+      InputError);
 }
 
 TEST(AccuracySweep, TrialSeedsDependOnBaseAndIndexOnly) {

@@ -7,13 +7,17 @@ add_library(ciscal_solvers
   pa1_pipeline.cc
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc
+  pivot_crlb.cc
   pivot_estimate.cc
   pivot_joint.cc
   pivot_pose_refine.cc
+  pivot_sphere.cc
   point_uncertainty.cc
   pose_quality.cc
+  probe_geometry_average.cc
   probe_poses.cc
   registration.cc
+  registration_error_theory.cc
   registration_input.cc
   registration_refine.cc
   robust_loss.cc

@@ -15,6 +15,7 @@ foreach(test
     text_reader_test
     pa1_io_test
     registration_test
+    registration_input_test
     pivot_algebraic_test
     pose_io_test
     pose_quality_test
@@ -24,6 +25,9 @@ foreach(test
     pa1_course_data_test
     pa1_app_test
     pivot_app_test
+    pivot_crlb_test
+    pivot_sphere_test
+    registration_error_theory_test
     robust_loss_test
     registration_refine_test
     pivot_refine_test
@@ -57,3 +61,16 @@ add_test(NAME find_package_consumer
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+
+# Tests of the accuracy harness, which lives in bench/.
+if(CISCAL_BUILD_BENCH)
+  foreach(test accuracy_sweep_test accuracy_app_test)
+    add_executable(${test} ${test}.cc)
+    target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_bench
+                          GTest::gtest_main ciscal_warnings)
+    gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+  endforeach()
+  target_compile_definitions(accuracy_app_test PRIVATE
+    CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
+  add_dependencies(accuracy_app_test accuracy)
+endif()

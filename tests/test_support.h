@@ -22,6 +22,7 @@ class TempDir {
 };
 
 std::string ReadFileToString(const std::string& path);
+
 bool PathExists(const std::string& path);
 
 // The course's PA1 data folder: $CISCAL_DATA_DIR, or ../shared/data/pa1

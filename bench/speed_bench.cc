@@ -124,10 +124,11 @@ void BM_PivotJoint(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-// No 1000 frames: the joint model is solved with DENSE_QR (solvers/
-// ceres_solve.cc), whose cost grows with the cube of the frame count; 100
-// frames already take about 0.15 s, 1000 would take minutes.
-BENCHMARK(BM_PivotJoint)->Arg(12)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PivotJoint)
+    ->Arg(12)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
 
 // A whole closed-form trial from raw markers (12 frames x 6 markers): Horn
 // per frame, then the algebraic pivot. items/s = trials/s; with 2 threads

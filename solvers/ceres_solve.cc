@@ -5,10 +5,10 @@
 
 namespace ciscal {
 
-SolverStats SolveProblem(const RefineOptions& options,
-                         ceres::Problem* problem) {
+SolverStats SolveProblem(const RefineOptions& options, ceres::Problem* problem,
+                         ceres::LinearSolverType linear_solver) {
   ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.linear_solver_type = linear_solver;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = 1e-14;
   solver_options.gradient_tolerance = 1e-14;

@@ -2,6 +2,7 @@
 #define CISCAL_SOLVERS_CERES_SOLVE_H_
 
 #include <ceres/problem.h>
+#include <ceres/types.h>
 
 #include <Eigen/Core>
 #include <vector>
@@ -10,10 +11,15 @@
 
 namespace ciscal {
 
-// Solves a small refinement problem (dense QR, Levenberg-Marquardt, tight
-// tolerances so that a least-squares refinement reaches the closed-form
-// optimum to ~1e-12, single thread) and reports what the solver did.
-SolverStats SolveProblem(const RefineOptions& options, ceres::Problem* problem);
+// Solves a small refinement problem (Levenberg-Marquardt, tight tolerances
+// so that a least-squares refinement reaches the closed-form optimum to
+// ~1e-12, single thread) and reports what the solver did. Dense QR by
+// default; problems with many per-frame blocks that only meet through a few
+// shared ones (the joint pivot model) pass DENSE_SCHUR, which eliminates the
+// per-frame blocks and solves a small system in the shared ones.
+SolverStats SolveProblem(
+    const RefineOptions& options, ceres::Problem* problem,
+    ceres::LinearSolverType linear_solver = ceres::DENSE_QR);
 
 // The joint covariance (J^T J)^-1 of the listed Euclidean parameter blocks at
 // the current parameter values, robust weights included, assuming unit

@@ -94,7 +94,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   problem.SetParameterBlockConstant(rotations[0].data());
 
   PivotEstimate estimate;
-  estimate.solver = SolveProblem(options, &problem);
+  estimate.solver = SolveProblem(options, &problem, ceres::DENSE_SCHUR);
 
   // Back to the PA1 probe frame: origin at the markers' centroid.
   Vec3 tip = Vec3::Zero();

@@ -103,11 +103,39 @@ Rng TrialRng(uint64_t base_seed, int trial) {
   return Rng(seq);
 }
 
+void ParallelFor(int64_t count, int threads,
+                 const std::function<void(int64_t)>& work,
+                 const ProgressCallback& progress) {
+  CHECK_GE(threads, 1);
+  std::atomic<int64_t> next{0};
+  std::atomic<int64_t> done{0};
+  std::mutex mutex;
+  std::condition_variable finished;
+  int running = threads;
+  const auto worker = [&] {
+    for (int64_t i; (i = next.fetch_add(1)) < count;) {
+      work(i);
+      ++done;
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    if (--running == 0) finished.notify_all();
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, kProgressInterval,
+                              [&] { return running == 0; })) {
+      if (progress) progress(done.load(), count);
+    }
+  }
+  for (std::thread& thread : pool) thread.join();
+}
+
 std::vector<TrialRecord> RunSweep(const SweepConfig& config,
                                   const ProgressCallback& progress) {
   CHECK_GE(config.num_shards, 1);
   CHECK(config.shard >= 0 && config.shard < config.num_shards);
-  CHECK_GE(config.threads, 1);
   const int64_t first =
       int64_t{config.shard} * config.trials / config.num_shards;
   const int64_t last =
@@ -126,31 +154,13 @@ std::vector<TrialRecord> RunSweep(const SweepConfig& config,
     }
   }
   std::vector<std::vector<TrialRecord>> results(units.size());
-  std::atomic<int64_t> next{0};
-  std::atomic<int64_t> done{0};
-  std::mutex mutex;
-  std::condition_variable finished;
-  int running = config.threads;
-  const auto work = [&] {
-    for (int64_t i;
-         (i = next.fetch_add(1)) < static_cast<int64_t>(units.size());) {
-      results[i] =
-          RunTrial(config, units[i].sigma, units[i].fraction, units[i].trial);
-      ++done;
-    }
-    std::lock_guard<std::mutex> lock(mutex);
-    if (--running == 0) finished.notify_all();
-  };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < config.threads; ++t) threads.emplace_back(work);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!finished.wait_for(lock, kProgressInterval,
-                              [&] { return running == 0; })) {
-      if (progress) progress(done.load(), units.size());
-    }
-  }
-  for (std::thread& thread : threads) thread.join();
+  ParallelFor(
+      units.size(), config.threads,
+      [&](int64_t i) {
+        results[i] =
+            RunTrial(config, units[i].sigma, units[i].fraction, units[i].trial);
+      },
+      progress);
 
   std::vector<TrialRecord> records;
   for (const auto& unit_records : results) {

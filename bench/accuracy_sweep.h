@@ -51,6 +51,13 @@ Rng TrialRng(uint64_t base_seed, int trial);
 // Called now and then from the calling thread with trials done and total.
 using ProgressCallback = std::function<void(int64_t done, int64_t total)>;
 
+// Calls work(i) for every i in [0, count) on `threads` threads, each index
+// once, and `progress` now and then from the calling thread. Callers write
+// results into slot i, so the outcome does not depend on the thread count.
+void ParallelFor(int64_t count, int threads,
+                 const std::function<void(int64_t)>& work,
+                 const ProgressCallback& progress = {});
+
 // Runs this shard's trials on `threads` threads. Records come back ordered
 // by cell (sigma, fraction), trial and method, whatever the thread count.
 // The bound is computed from the inlier frames (what an estimator told the

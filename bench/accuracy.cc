@@ -3,6 +3,7 @@
 // Cramér–Rao bound; merges the per-trial files of shards.
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 
 #include "apps/app_main.h"
 #include "bench/accuracy_sweep.h"
+#include "bench/distortion_sweep.h"
 #include "bench/registration_sweep.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
@@ -42,9 +44,15 @@ DEFINE_double(distortion, 0.0, "EM field distortion strength (e.g. 0.01).");
 DEFINE_string(sweep, "pivot",
               "pivot: the pivot sweep; registration: Horn and SVD FRE/TRE "
               "beside Fitzpatrick's predictions (uses --sigmas, --trials, "
-              "--seed, --points, --out).");
+              "--seed, --points, --out); distortion: EM post errors with and "
+              "without the fitted distortion correction on synthetic PA1 "
+              "data (uses --strengths, --sigmas, --trials, --seed, "
+              "--threads, --out).");
 DEFINE_string(points, "4,6,8,16,32",
               "Registration sweep: numbers of fiducials, comma-separated.");
+DEFINE_string(strengths, "0,1,2,4",
+              "Distortion sweep: RMS strengths (mm) of the random degree-3 "
+              "polynomial distortion over the calibration volume.");
 
 namespace ciscal {
 namespace {
@@ -82,6 +90,59 @@ void WriteFile(const std::string& path, const Write& write) {
   WriteFileAtomically(path, out.str());
 }
 
+// Prints trials done and an estimate of the time left, to stderr.
+ProgressCallback ProgressPrinter() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start](int64_t done, int64_t total) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
+    std::fprintf(stderr, "  %lld/%lld trials, %.0f s elapsed, ~%.0f s left\n",
+                 static_cast<long long>(done), static_cast<long long>(total),
+                 elapsed, left);
+  };
+}
+
+bool FlagGiven(const char* name) {
+  return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
+}
+
+int RunDistortion() {
+  DistortionSweepConfig config;
+  config.strengths_mm = ParseList("strengths", FLAGS_strengths);
+  // The pivot sweep's defaults for these would make this sweep slow: a trial
+  // here is a distortion fit and two Ceres solves.
+  if (FlagGiven("sigmas")) config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+  if (FlagGiven("trials")) config.trials = FLAGS_trials;
+  if (config.trials < 1 || FLAGS_threads < 1) {
+    throw InputError("--trials and --threads must be >= 1");
+  }
+  config.base_seed = FLAGS_seed;
+  config.threads = FLAGS_threads;
+  std::printf(
+      "distortion sweep: base seed %llu, %d trials per cell, %d threads, "
+      "degree-%d distortion over the calibration volume\n",
+      static_cast<unsigned long long>(config.base_seed), config.trials,
+      config.threads, config.distortion_degree);
+  // CorrectDistortion warns once per recording about extrapolated points;
+  // here that would repeat every trial, and the CSV counts them instead.
+  FLAGS_minloglevel = google::GLOG_ERROR;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<DistortionSummary> rows =
+      RunDistortionSweep(config, ProgressPrinter());
+  std::printf(
+      "ran %zu trials in %.1f s\n",
+      config.strengths_mm.size() * config.sigmas_mm.size() * config.trials,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count());
+  WriteFile(FLAGS_out,
+            [&](std::ostream& out) { WriteDistortionCsv(rows, out); });
+  PrintDistortionTable(rows, std::cout);
+  std::printf("wrote %s\n", FLAGS_out.c_str());
+  return 0;
+}
+
 int RunRegistration() {
   RegistrationSweepConfig config;
   config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
@@ -117,8 +178,12 @@ int Run(const std::vector<std::string>& args) {
     if (!args.empty()) throw InputError("unexpected arguments (see --help)");
     return RunRegistration();
   }
+  if (FLAGS_sweep == "distortion") {
+    if (!args.empty()) throw InputError("unexpected arguments (see --help)");
+    return RunDistortion();
+  }
   if (FLAGS_sweep != "pivot") {
-    throw InputError("--sweep must be pivot or registration");
+    throw InputError("--sweep must be pivot, registration or distortion");
   }
   std::vector<TrialRecord> records;
   if (FLAGS_merge) {
@@ -166,15 +231,7 @@ int Run(const std::vector<std::string>& args) {
         config.num_shards, config.trials, config.threads, FLAGS_markers,
         FLAGS_frames, FLAGS_pivot_angle_deg);
     const auto start = std::chrono::steady_clock::now();
-    records = RunSweep(config, [start](int64_t done, int64_t total) {
-      const double elapsed = std::chrono::duration<double>(
-                                 std::chrono::steady_clock::now() - start)
-                                 .count();
-      const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
-      std::fprintf(stderr, "  %lld/%lld trials, %.0f s elapsed, ~%.0f s left\n",
-                   static_cast<long long>(done), static_cast<long long>(total),
-                   elapsed, left);
-    });
+    records = RunSweep(config, ProgressPrinter());
     std::printf(
         "ran %zu method trials in %.1f s\n", records.size(),
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
@@ -206,6 +263,9 @@ int main(int argc, char** argv) {
       "Merge: accuracy --merge --out=merged.csv shard0.csv shard1.csv ...\n"
       "Registration: accuracy --sweep=registration [--points=4,8] "
       "[--sigmas=0.5] [--trials=1000] [--out=registration.csv]\n"
+      "Distortion: accuracy --sweep=distortion [--strengths=0,1,2,4] "
+      "[--sigmas=0.1,0.25,0.5] [--trials=100] [--threads=2] "
+      "[--out=distortion.csv]\n"
       "(shards must be run with --trials_out; merged figures equal a single "
       "run's exactly)",
       ciscal::Run);

@@ -64,7 +64,7 @@ add_test(NAME find_package_consumer
 
 # Tests of the accuracy harness, which lives in bench/.
 if(CISCAL_BUILD_BENCH)
-  foreach(test accuracy_sweep_test accuracy_app_test)
+  foreach(test accuracy_sweep_test accuracy_app_test distortion_sweep_test)
     add_executable(${test} ${test}.cc)
     target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_bench
                           GTest::gtest_main ciscal_warnings)

@@ -51,7 +51,9 @@ TEST(AccuracyApp, BadFlagsAreReportedWithExitStatus1) {
   for (const char* args :
        {"--shard=3/3", "--shard=x", "--sigmas=0,-1", "--methods=nope",
         "--outlier_fractions=0.9", "--trials=0", "--sweep=other", "--merge",
-        "--merge /nonexistent/trials.csv", "extra"}) {
+        "--merge /nonexistent/trials.csv", "extra",
+        "--sweep=distortion --strengths=1,-2", "--sweep=distortion --trials=0",
+        "--sweep=distortion --sigmas=x", "--sweep=distortion extra"}) {
     const RunResult run = RunCommand(Accuracy(args));
     EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output;
     EXPECT_THAT(run.output, HasSubstr("error: ")) << args;
@@ -69,6 +71,20 @@ TEST(AccuracyApp, RegistrationSweepWritesItsCsv) {
               HasSubstr("method,num_points,sigma_mm,trials,fre_rms_mm,"
                         "fre_predicted_mm,tre_rms_mm,tre_predicted_mm\nhorn,4,"
                         "0.5,50,"));
+}
+
+TEST(AccuracyApp, DistortionSweepWritesItsCsv) {
+  TempDir dir;
+  const RunResult run = RunCommand(
+      Accuracy("--sweep=distortion --strengths=2 --sigmas=0.1 --trials=2 "
+               "--seed=9 --out='" +
+               dir.path() + "/dist.csv'"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("base seed 9"));
+  EXPECT_THAT(run.output, HasSubstr("joint_corrected"));
+  EXPECT_THAT(ReadFileToString(dir.path() + "/dist.csv"),
+              HasSubstr("method,strength_mm,sigma_mm,trials,failures,"
+                        "post_rmse_mm,"));
 }
 
 }  // namespace

@@ -31,7 +31,10 @@ constexpr std::array<SweepMethod, 4> kMethods = {{
 // trial order are exact whatever thread ran the trial.
 struct TrialResult {
   std::array<double, kMethods.size()> post_error2{};  // NAN: failed
-  std::array<double, 2> bias2{};  // summed over markers; uncorrected, corrected
+  // Squared bias summed over the pivot markers: [corrected][outside the
+  // calibration volume], and the number of markers [outside].
+  std::array<std::array<double, 2>, 2> bias2{};
+  std::array<int, 2> bias_markers{};
   int num_markers = 0;
   int degree = 0;
   int num_outside = 0;
@@ -63,9 +66,15 @@ TrialResult RunTrial(const DistortionSweepConfig& config, double strength,
   result.max_outside_mm = corrected.max_outside_mm;
   for (const PointCloud& truth : true_markers) {
     const Eigen::Matrix3Xd distorted = distortion.Apply(truth).points();
-    result.bias2[0] += (distorted - truth.points()).squaredNorm();
-    result.bias2[1] +=
-        (fit.model.Correct(distorted) - truth.points()).squaredNorm();
+    const Eigen::Matrix3Xd undone = fit.model.Correct(distorted);
+    for (int i = 0; i < distorted.cols(); ++i) {
+      const int outside = DistanceOutside(fit.model.box, distorted.col(i)) > 0;
+      ++result.bias_markers[outside];
+      result.bias2[0][outside] +=
+          (distorted.col(i) - truth.point(i)).squaredNorm();
+      result.bias2[1][outside] +=
+          (undone.col(i) - truth.point(i)).squaredNorm();
+    }
   }
 
   RefineOptions refine;
@@ -83,6 +92,10 @@ TrialResult RunTrial(const DistortionSweepConfig& config, double strength,
     }
   }
   return result;
+}
+
+double RootMean(double sum_squares, int count) {
+  return count > 0 ? std::sqrt(sum_squares / count) : NAN;
 }
 
 }  // namespace
@@ -106,7 +119,8 @@ std::vector<DistortionSummary> RunDistortionSweep(
   for (size_t cell = 0; cell < num_cells; ++cell) {
     double degree_sum = 0.0, max_outside = 0.0;
     int identity = 0, outside = 0, markers = 0;
-    std::array<double, 2> bias2{};
+    std::array<std::array<double, 2>, 2> bias2{};
+    std::array<int, 2> bias_markers{};
     for (int64_t t = 0; t < trials; ++t) {
       const TrialResult& r = results[cell * trials + t];
       degree_sum += r.degree;
@@ -114,8 +128,10 @@ std::vector<DistortionSummary> RunDistortionSweep(
       outside += r.num_outside;
       markers += r.num_markers;
       max_outside = std::max(max_outside, r.max_outside_mm);
-      bias2[0] += r.bias2[0];
-      bias2[1] += r.bias2[1];
+      for (int c = 0; c < 2; ++c) {
+        bias_markers[c] += r.bias_markers[c];
+        for (int o = 0; o < 2; ++o) bias2[c][o] += r.bias2[c][o];
+      }
     }
     for (size_t m = 0; m < kMethods.size(); ++m) {
       DistortionSummary row;
@@ -139,8 +155,10 @@ std::vector<DistortionSummary> RunDistortionSweep(
       row.outside_fraction =
           markers > 0 ? static_cast<double>(outside) / markers : 0.0;
       row.max_outside_mm = max_outside;
-      row.marker_bias_rms_mm =
-          markers > 0 ? std::sqrt(bias2[kMethods[m].corrected] / markers) : 0.0;
+      const auto& bias = bias2[kMethods[m].corrected];
+      row.marker_bias_rms_mm = RootMean(bias[0] + bias[1], markers);
+      row.inside_bias_rms_mm = RootMean(bias[0], bias_markers[0]);
+      row.outside_bias_rms_mm = RootMean(bias[1], bias_markers[1]);
       rows.push_back(row);
     }
   }
@@ -150,15 +168,16 @@ std::vector<DistortionSummary> RunDistortionSweep(
 void WriteDistortionCsv(const std::vector<DistortionSummary>& rows,
                         std::ostream& out) {
   out << "method,strength_mm,sigma_mm,trials,failures,post_rmse_mm,"
-         "marker_bias_rms_mm,mean_degree,identity_fraction,outside_fraction,"
-         "max_outside_mm\n";
+         "marker_bias_rms_mm,inside_bias_rms_mm,outside_bias_rms_mm,"
+         "mean_degree,identity_fraction,outside_fraction,max_outside_mm\n";
   char line[512];
   for (const DistortionSummary& r : rows) {
-    std::snprintf(
-        line, sizeof(line), "%s,%g,%g,%d,%d,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g\n",
-        r.method.c_str(), r.strength_mm, r.sigma_mm, r.trials, r.failures,
-        r.post_rmse_mm, r.marker_bias_rms_mm, r.mean_degree,
-        r.identity_fraction, r.outside_fraction, r.max_outside_mm);
+    std::snprintf(line, sizeof(line),
+                  "%s,%g,%g,%d,%d,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g\n",
+                  r.method.c_str(), r.strength_mm, r.sigma_mm, r.trials,
+                  r.failures, r.post_rmse_mm, r.marker_bias_rms_mm,
+                  r.inside_bias_rms_mm, r.outside_bias_rms_mm, r.mean_degree,
+                  r.identity_fraction, r.outside_fraction, r.max_outside_mm);
     out << line;
   }
 }
@@ -167,20 +186,23 @@ void PrintDistortionTable(const std::vector<DistortionSummary>& rows,
                           std::ostream& out) {
   char line[512];
   std::snprintf(line, sizeof(line),
-                "%-22s %8s %6s %6s %4s %12s %11s %6s %8s %8s %8s\n", "method",
-                "strength", "sigma", "trials", "fail", "post RMSE mm",
-                "bias RMS mm", "degree", "identity", "outside", "max out");
+                "%-22s %8s %6s %6s %4s %9s %9s %9s %9s %6s %8s %8s %8s\n",
+                "method", "strength", "sigma", "trials", "fail", "post RMSE",
+                "bias all", "bias in", "bias out", "degree", "identity",
+                "outside", "max out");
   out << line;
   for (const DistortionSummary& r : rows) {
     std::snprintf(line, sizeof(line),
-                  "%-22s %8.2f %6.3f %6d %4d %12.4f %11.4f %6.2f %8.2f %8.2f "
-                  "%8.1f\n",
+                  "%-22s %8.2f %6.3f %6d %4d %9.4f %9.4f %9.4f %9.4f %6.2f "
+                  "%8.2f %8.3f %8.1f\n",
                   r.method.c_str(), r.strength_mm, r.sigma_mm, r.trials,
                   r.failures, r.post_rmse_mm, r.marker_bias_rms_mm,
-                  r.mean_degree, r.identity_fraction, r.outside_fraction,
-                  r.max_outside_mm);
+                  r.inside_bias_rms_mm, r.outside_bias_rms_mm, r.mean_degree,
+                  r.identity_fraction, r.outside_fraction, r.max_outside_mm);
     out << line;
   }
+  out << "(mm; bias: systematic error left at the true pivot markers, in and "
+         "outside the calibration volume)\n";
 }
 
 }  // namespace ciscal

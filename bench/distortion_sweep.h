@@ -44,9 +44,13 @@ struct DistortionSummary {
   // correction extrapolates: their share, and the largest distance (mm).
   double outside_fraction = 0.0;
   double max_outside_mm = 0.0;
-  // The systematic error left at the true pivot marker positions, noise
-  // aside: RMS of |D(x) - x| uncorrected, of |C(D(x)) - x| corrected.
+  // The systematic error left at the true pivot marker positions x, noise
+  // aside: RMS of |D(x) - x| uncorrected, of |C(D(x)) - x| corrected; over
+  // all markers, and over those whose D(x) lies inside or outside the
+  // calibration volume (NAN when there are none).
   double marker_bias_rms_mm = 0.0;
+  double inside_bias_rms_mm = 0.0;
+  double outside_bias_rms_mm = 0.0;
 };
 
 // Rows ordered by strength, sigma, then method: algebraic and joint model
@@ -57,8 +61,8 @@ std::vector<DistortionSummary> RunDistortionSweep(
     const DistortionSweepConfig& config, const ProgressCallback& progress = {});
 
 // Columns method,strength_mm,sigma_mm,trials,failures,post_rmse_mm,
-// marker_bias_rms_mm,mean_degree,identity_fraction,outside_fraction,
-// max_outside_mm.
+// marker_bias_rms_mm,inside_bias_rms_mm,outside_bias_rms_mm,mean_degree,
+// identity_fraction,outside_fraction,max_outside_mm.
 void WriteDistortionCsv(const std::vector<DistortionSummary>& rows,
                         std::ostream& out);
 // A table for people.

@@ -36,8 +36,8 @@ TEST(DistortionSweep, RowsComeInCellThenMethodOrder) {
   WriteDistortionCsv(rows, csv);
   EXPECT_EQ(csv.str().substr(0, csv.str().find('\n')),
             "method,strength_mm,sigma_mm,trials,failures,post_rmse_mm,"
-            "marker_bias_rms_mm,mean_degree,identity_fraction,"
-            "outside_fraction,max_outside_mm");
+            "marker_bias_rms_mm,inside_bias_rms_mm,outside_bias_rms_mm,"
+            "mean_degree,identity_fraction,outside_fraction,max_outside_mm");
 }
 
 TEST(DistortionSweep, NoDistortionAndNoNoiseHasZeroError) {
@@ -66,6 +66,7 @@ TEST(DistortionSweep, ResultsDoNotDependOnTheThreadCount) {
     // Bit for bit, not within a tolerance.
     EXPECT_EQ(one[i].post_rmse_mm, three[i].post_rmse_mm);
     EXPECT_EQ(one[i].marker_bias_rms_mm, three[i].marker_bias_rms_mm);
+    EXPECT_EQ(one[i].outside_bias_rms_mm, three[i].outside_bias_rms_mm);
     EXPECT_EQ(one[i].mean_degree, three[i].mean_degree);
     EXPECT_EQ(one[i].identity_fraction, three[i].identity_fraction);
     EXPECT_EQ(one[i].outside_fraction, three[i].outside_fraction);
@@ -88,6 +89,7 @@ TEST(DistortionSweep, CorrectionReducesTheErrorOfADistortedSet) {
   EXPECT_GE(rows[0].mean_degree, 2.0);
   // Corrected below uncorrected, for the pivot markers and for both methods.
   EXPECT_LT(rows[1].marker_bias_rms_mm, 0.5 * rows[0].marker_bias_rms_mm);
+  EXPECT_LT(rows[1].inside_bias_rms_mm, 0.25 * rows[0].inside_bias_rms_mm);
   EXPECT_LT(rows[1].post_rmse_mm, 0.5 * rows[0].post_rmse_mm);
   EXPECT_LT(rows[3].post_rmse_mm, 0.5 * rows[2].post_rmse_mm);
   // The uncorrected error is the distortion's, far above the noise's.

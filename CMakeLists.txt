@@ -10,6 +10,12 @@ endif()
 
 option(CISCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CISCAL_BUILD_BENCH "Build the benchmarks" ON)
+option(CISCAL_SANITIZE
+       "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer"
+       OFF)
+option(CISCAL_BUILD_FUZZ
+       "Build the libFuzzer targets in fuzz/ (clang; implies CISCAL_SANITIZE)"
+       OFF)
 
 include(GNUInstallDirs)
 
@@ -22,9 +28,28 @@ find_package(glog REQUIRED)
 add_library(ciscal_warnings INTERFACE)
 target_compile_options(ciscal_warnings INTERFACE -Wall -Wextra)
 
+# Set before any target so that the libraries, apps, tests and fuzzers are
+# all instrumented alike. Any sanitizer report aborts, so a test fails on it.
+if(CISCAL_SANITIZE OR CISCAL_BUILD_FUZZ)
+  set(ciscal_sanitize_flags -fsanitize=address,undefined
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${ciscal_sanitize_flags} -g)
+  add_link_options(${ciscal_sanitize_flags})
+endif()
+if(CISCAL_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CISCAL_BUILD_FUZZ needs clang (libFuzzer), e.g. "
+            "-DCMAKE_CXX_COMPILER=clang++-14; this is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(apps)
+if(CISCAL_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(CISCAL_BUILD_TESTS)
   enable_testing()

@@ -7,6 +7,10 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make libeigen3-dev libceres-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libbenchmark-dev gnuplot-nox)
+# The fuzz targets (fuzz/run.sh) need clang and its libFuzzer runtime.
+if [ "${CISCAL_FUZZ:-0}" = 1 ]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \

@@ -1,0 +1,10 @@
+# One libFuzzer target per PA1 reader, all built from reader_fuzzer.cc.
+foreach(kind CalBody CalReadings EmPivot OptPivot Output1 Auxiliary)
+  string(TOLOWER ${kind} name)
+  add_executable(fuzz_${name} reader_fuzzer.cc)
+  target_compile_definitions(fuzz_${name} PRIVATE CISCAL_FUZZ_KIND=${kind})
+  target_link_libraries(fuzz_${name} PRIVATE ciscal_core ciscal_warnings)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  list(APPEND ciscal_fuzzers fuzz_${name})
+endforeach()
+add_custom_target(fuzzers DEPENDS ${ciscal_fuzzers})

@@ -1,0 +1,128 @@
+// libFuzzer target for one PA1 reader, chosen at compile time by
+// CISCAL_FUZZ_KIND (CalBody, CalReadings, EmPivot, OptPivot, Output1 or
+// Auxiliary: the Read<KIND>/Write<KIND> pair of core/pa1_io.h).
+//
+// Every input must either be refused with InputError or be read into finite
+// values that the matching writer writes and the reader reads back to the
+// same shape and values (to the writer's two decimals). Anything else, a
+// crash, a sanitizer report, another exception, a hang, is a finding.
+
+#include <glog/logging.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/pa1_io.h"
+
+#define CISCAL_CONCAT_INNER(a, b) a##b
+#define CISCAL_CONCAT(a, b) CISCAL_CONCAT_INNER(a, b)
+#define CISCAL_READ CISCAL_CONCAT(Read, CISCAL_FUZZ_KIND)
+#define CISCAL_WRITE CISCAL_CONCAT(Write, CISCAL_FUZZ_KIND)
+
+namespace ciscal {
+namespace {
+
+// Every coordinate a reader returned, in file order.
+void Append(const PointCloud& cloud, std::vector<double>* out) {
+  out->insert(out->end(), cloud.points().data(),
+              cloud.points().data() + cloud.points().size());
+}
+void Append(const std::optional<Vec3>& point, std::vector<double>* out) {
+  // A missing post counts as a marker value so that presence is compared.
+  if (point) {
+    out->insert(out->end(), point->data(), point->data() + 3);
+  } else {
+    out->push_back(-1e300);
+  }
+}
+std::vector<double> Values(const CalBody& body) {
+  std::vector<double> out;
+  Append(body.em_base_optical, &out);
+  Append(body.object_optical, &out);
+  Append(body.object_em, &out);
+  return out;
+}
+std::vector<double> Values(const std::vector<CalFrame>& frames) {
+  std::vector<double> out;
+  for (const CalFrame& frame : frames) {
+    Append(frame.em_base_optical, &out);
+    Append(frame.object_optical, &out);
+    Append(frame.object_em, &out);
+  }
+  return out;
+}
+std::vector<double> Values(const EmPivot& pivot) {
+  std::vector<double> out;
+  for (const PointCloud& frame : pivot.frames) Append(frame, &out);
+  return out;
+}
+std::vector<double> Values(const std::vector<OptFrame>& frames) {
+  std::vector<double> out;
+  for (const OptFrame& frame : frames) {
+    Append(frame.em_base_optical, &out);
+    Append(frame.probe_optical, &out);
+  }
+  return out;
+}
+std::vector<double> Values(const Output1& output) {
+  std::vector<double> out(output.em_post.data(), output.em_post.data() + 3);
+  out.insert(out.end(), output.opt_post.data(), output.opt_post.data() + 3);
+  for (const PointCloud& frame : output.c_expected) Append(frame, &out);
+  return out;
+}
+std::vector<double> Values(const Auxiliary& auxiliary) {
+  std::vector<double> out;
+  Append(auxiliary.em_post_actual, &out);
+  Append(auxiliary.em_post_estimated, &out);
+  Append(auxiliary.opt_post_actual, &out);
+  Append(auxiliary.opt_post_estimated, &out);
+  return out;
+}
+
+// A private folder for this process, removed with it at exit.
+class WorkDir {
+ public:
+  WorkDir() {
+    path_ = (std::filesystem::temp_directory_path() / "ciscal_fuzz.XXXXXX")
+                .string();
+    CHECK(mkdtemp(path_.data()) != nullptr) << "cannot create " << path_;
+  }
+  ~WorkDir() { std::filesystem::remove_all(path_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+}  // namespace ciscal
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace ciscal;
+  static const WorkDir dir;
+  const std::string input = dir.path() + "/input.txt";
+  const std::string output = dir.path() + "/output.txt";
+  std::ofstream(input, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), size);
+  try {
+    const auto read = CISCAL_READ(input);
+    const std::vector<double> values = Values(read);
+    for (double v : values) CHECK(std::isfinite(v)) << "non-finite value read";
+    CISCAL_WRITE(output, read);
+    const std::vector<double> again = Values(CISCAL_READ(output));
+    CHECK_EQ(again.size(), values.size()) << "round trip changed the shape";
+    for (size_t i = 0; i < values.size(); ++i) {
+      CHECK_LE(std::fabs(again[i] - values[i]), 0.005 + 1e-6)
+          << "round trip changed value " << i;
+    }
+  } catch (const InputError&) {
+    // Refused with a message: the expected answer to a bad file.
+  }
+  return 0;
+}

@@ -6,7 +6,6 @@
 
 #include <cstdio>
 #include <ctime>
-#include <fstream>
 #include <iostream>
 
 #include "apps/app_main.h"
@@ -26,7 +25,11 @@ DEFINE_double(min_rotation_deg, 15.0,
 namespace ciscal {
 namespace {
 
-bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+// Exists at all: an optional file that exists but cannot be read is an error.
+bool FileExists(const std::string& path) {
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
 
 void MakeDirectory(const std::string& dir) {
   struct stat info;
@@ -80,13 +83,27 @@ int Run(const std::vector<std::string>& args) {
         "expected one file root, e.g. pa1_app data/synth-a "
         "(see --help)");
   }
+  const RegistrationMethod method = ParseRegistrationMethod(FLAGS_registration);
+  if (!(FLAGS_min_rotation_deg >= 0.0 && FLAGS_min_rotation_deg <= 180.0)) {
+    throw InputError("--min_rotation_deg must be between 0 and 180, got " +
+                     std::to_string(FLAGS_min_rotation_deg));
+  }
   const std::clock_t start = std::clock();
   const std::string& root = args[0];
+  // Every input, the optional ones too, is read before anything is written,
+  // so that a bad file leaves no output behind.
   const Pa1Input input = ReadPa1Input(root);
+  const std::string expected_path = root + "-output1.txt";
+  const bool has_expected = FileExists(expected_path);
+  const Output1 expected =
+      has_expected ? ReadOutput1(expected_path) : Output1{};
+  const std::string auxiliary_path = root + "-auxilliary1.txt";
+  // Its posts are all optional: none when there is no file.
+  const Auxiliary truth =
+      FileExists(auxiliary_path) ? ReadAuxiliary(auxiliary_path) : Auxiliary{};
   PivotOptions options;
   options.min_rotation_deg = FLAGS_min_rotation_deg;
-  const Pa1Result result =
-      RunPa1(input, ParseRegistrationMethod(FLAGS_registration), options);
+  const Pa1Result result = RunPa1(input, method, options);
 
   MakeDirectory(FLAGS_output_dir);
   const std::string out_path =
@@ -98,21 +115,14 @@ int Run(const std::vector<std::string>& args) {
               out_path.c_str(), FLAGS_registration.c_str(), cpu_ms);
   PrintPost("EM probe", result.output.em_post, result.em_pivot);
   PrintPost("Optical probe", result.output.opt_post, result.opt_pivot);
-  const std::string expected_path = root + "-output1.txt";
-  if (FileExists(expected_path)) {
-    PrintReport(result.output, ReadOutput1(expected_path));
+  if (has_expected) PrintReport(result.output, expected);
+  if (truth.em_post_actual) {
+    std::printf("  EM post       vs true post %.4f mm\n",
+                (result.output.em_post - *truth.em_post_actual).norm());
   }
-  const std::string auxiliary_path = root + "-auxilliary1.txt";
-  if (FileExists(auxiliary_path)) {
-    const Auxiliary truth = ReadAuxiliary(auxiliary_path);
-    if (truth.em_post_actual) {
-      std::printf("  EM post       vs true post %.4f mm\n",
-                  (result.output.em_post - *truth.em_post_actual).norm());
-    }
-    if (truth.opt_post_actual) {
-      std::printf("  optical post  vs true post %.4f mm\n",
-                  (result.output.opt_post - *truth.opt_post_actual).norm());
-    }
+  if (truth.opt_post_actual) {
+    std::printf("  optical post  vs true post %.4f mm\n",
+                (result.output.opt_post - *truth.opt_post_actual).norm());
   }
   return 0;
 }

@@ -16,6 +16,18 @@ class InputError : public std::runtime_error {
       : std::runtime_error(message) {}
 };
 
+// Runs `body`; an InputError it throws comes out with "context: " before its
+// message, so that a failure deep in a pipeline says where it happened.
+template <typename Body>
+auto WithContext(const std::string& context, const Body& body)
+    -> decltype(body()) {
+  try {
+    return body();
+  } catch (const InputError& error) {
+    throw InputError(context + ": " + error.what());
+  }
+}
+
 }  // namespace ciscal
 
 #endif  // CISCAL_CORE_ERROR_H_

@@ -10,9 +10,15 @@
 namespace ciscal {
 namespace {
 
-// Smallest singular value of the stacked system, relative to the largest,
-// below which the tip or post is unobservable (rotation about one axis).
-constexpr double kMinConditionRatio = 1e-6;
+// Rotations that all share one axis leave the tip's position along it
+// unobservable: then (R_k - R_1) a = 0 for every k. The smallest singular
+// value of the stacked R_k - R_1, relative to the largest, measures how far
+// the rotations are from that, independently of how large they are. Marker
+// noise lifts an exact 0: on synthetic recordings turned 31 degrees about one
+// axis it was 3e-4, 7e-3 and 3e-2 with 0.005, 0.1 and 0.5 mm of noise, while
+// pivots tilted and spun in two directions gave at least 0.27 (from +-0.5 to
+// +-30 degrees, up to 0.5 mm of noise).
+constexpr double kMinAxisRatio = 0.05;
 
 std::string Format(const char* format, double value) {
   char buffer[64];
@@ -52,6 +58,20 @@ double CheckPivotPoses(const std::vector<Rigid3>& poses,
         Format("%.1f", options.min_rotation_deg) +
         " are needed (pivot the tool further about its tip)");
   }
+  Eigen::MatrixXd differences(3 * poses.size(), 3);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    differences.block<3, 3>(3 * k, 0) = poses[k].linear() - poses[0].linear();
+  }
+  const Eigen::Vector3d singular = differences.jacobiSvd().singularValues();
+  const double ratio = singular[0] > 0.0 ? singular[2] / singular[0] : 0.0;
+  if (ratio < kMinAxisRatio) {
+    throw InputError(
+        "pivot calibration is degenerate: the rotations (nearly) share one "
+        "axis, so the tip's position along it cannot be found (smallest/"
+        "largest singular value of R_k - R_1 " +
+        Format("%.1e", ratio) + ", at least " + Format("%.2f", kMinAxisRatio) +
+        " is needed); pivot the tool in two directions");
+  }
   return spread;
 }
 
@@ -82,15 +102,6 @@ PivotResult SolvePivotAlgebraic(const std::vector<Rigid3>& poses,
   }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
       a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& singular = svd.singularValues();
-  if (singular[5] < kMinConditionRatio * singular[0]) {
-    throw InputError(
-        "pivot calibration is degenerate: the rotations share one axis, so "
-        "the tip's position along it cannot be found (smallest/largest "
-        "singular value " +
-        Format("%.2e", singular[5] / singular[0]) +
-        "); pivot the tool in two directions");
-  }
   const Eigen::VectorXd x = svd.solve(b);
   PivotResult result;
   result.tip = x.head<3>();

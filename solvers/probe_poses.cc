@@ -10,8 +10,10 @@ ProbePoses EstimateProbePoses(const std::vector<PointCloud>& frames,
   ProbePoses result;
   result.geometry = frames[0].Centered();
   result.poses.reserve(frames.size());
-  for (const PointCloud& frame : frames) {
-    result.poses.push_back(Register(method, result.geometry, frame));
+  for (size_t k = 0; k < frames.size(); ++k) {
+    result.poses.push_back(WithContext(
+        "frame " + std::to_string(k + 1) + " (frame 1's markers onto it)",
+        [&] { return Register(method, result.geometry, frames[k]); }));
   }
   return result;
 }

@@ -11,14 +11,22 @@ namespace {
 // Relative size of the second principal extent below which a point set is
 // taken as collinear (or all points as one).
 constexpr double kCollinearRatio = 1e-6;
+// Points closer than this (mm) are one point to any tracker; below it the
+// cross-covariance underflows and the rotation is arbitrary.
+constexpr double kMinExtentMm = 1e-6;
 
 void CheckSpread(const PointCloud& cloud, const char* which) {
+  if (!cloud.points().allFinite()) {
+    throw InputError(std::string("registration input: the ") + which +
+                     " points hold NaN or Inf; finite coordinates are needed");
+  }
   const Eigen::Vector3d extents =
       cloud.Centered().points().jacobiSvd().singularValues();
-  if (extents[0] <= 0.0 || extents[1] <= kCollinearRatio * extents[0]) {
+  const bool identical = extents[0] <= kMinExtentMm;
+  if (identical || extents[1] <= kCollinearRatio * extents[0]) {
     std::ostringstream message;
     message << "degenerate registration: the " << which << " points are "
-            << (extents[0] <= 0.0 ? "all identical" : "collinear")
+            << (identical ? "all identical" : "collinear")
             << " (principal extents " << extents.transpose()
             << "); 3 or more non-collinear points are needed";
     throw InputError(message.str());

@@ -2,9 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-
-#include <cstdlib>
 
 #include "core/pa1_io.h"
 #include "tests/test_support.h"
@@ -19,21 +16,19 @@ struct RunResult {
   std::string output;  // stdout and stderr
 };
 
-RunResult RunCommand(const std::string& command) {
-  TempDir dir;
-  const std::string log = dir.path() + "/log";
-  const int status = std::system((command + " > '" + log + "' 2>&1").c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFileToString(log)};
+RunResult RunMerged(const std::string& command) {
+  const CommandResult result = RunCommand(command);
+  return {result.exit_code, result.out + result.err};
 }
 
 class Pa1AppTest : public testing::Test {
  protected:
   void SetUp() override {
     root_ = dir_.path() + "/my set/s";  // a path with a space
-    RunCommand("mkdir -p '" + dir_.path() + "/my set'");
+    RunMerged("mkdir -p '" + dir_.path() + "/my set'");
     const RunResult synth =
-        RunCommand(std::string(CISCAL_SYNTH_APP) +
-                   " --seed=3 --em_noise=0.1 --out_root='" + root_ + "'");
+        RunMerged(std::string(CISCAL_SYNTH_APP) +
+                  " --seed=3 --em_noise=0.1 --out_root='" + root_ + "'");
     ASSERT_EQ(synth.exit_code, 0) << synth.output;
   }
   std::string Pa1App(const std::string& args) const {
@@ -46,7 +41,7 @@ class Pa1AppTest : public testing::Test {
 TEST_F(Pa1AppTest, WritesOutputAndReportsAgainstExpected) {
   const std::string out = dir_.path() + "/out dir";
   const RunResult run =
-      RunCommand(Pa1App("'" + root_ + "' --output_dir='" + out + "'"));
+      RunMerged(Pa1App("'" + root_ + "' --output_dir='" + out + "'"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("Against the expected output1"));
   EXPECT_THAT(run.output, HasSubstr("vs true post"));
@@ -58,10 +53,10 @@ TEST_F(Pa1AppTest, WritesOutputAndReportsAgainstExpected) {
 
 TEST_F(Pa1AppTest, SvdRegistrationGivesTheSameFile) {
   const std::string a = dir_.path() + "/a", b = dir_.path() + "/b";
-  ASSERT_EQ(RunCommand(Pa1App("'" + root_ + "' --output_dir=" + a)).exit_code,
+  ASSERT_EQ(RunMerged(Pa1App("'" + root_ + "' --output_dir=" + a)).exit_code,
             0);
   ASSERT_EQ(
-      RunCommand(Pa1App("'" + root_ + "' --registration=svd --output_dir=" + b))
+      RunMerged(Pa1App("'" + root_ + "' --registration=svd --output_dir=" + b))
           .exit_code,
       0);
   EXPECT_EQ(ReadFileToString(a + "/s-output1.txt"),
@@ -75,7 +70,7 @@ TEST_F(Pa1AppTest, BadInputExitsOneWithMessageAndNoOutput) {
   dir_.Write("my set/s-empivot.txt", text.substr(0, text.size() / 2));
   const std::string out = dir_.path() + "/out";
   const RunResult run =
-      RunCommand(Pa1App("'" + root_ + "' --output_dir=" + out));
+      RunMerged(Pa1App("'" + root_ + "' --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output, HasSubstr("error: " + empivot + ":"));
   EXPECT_THAT(run.output, HasSubstr("truncated"));
@@ -83,19 +78,19 @@ TEST_F(Pa1AppTest, BadInputExitsOneWithMessageAndNoOutput) {
 }
 
 TEST_F(Pa1AppTest, MissingFileRootAndBadFlags) {
-  RunResult run = RunCommand(Pa1App(dir_.path() + "/nothing"));
+  RunResult run = RunMerged(Pa1App(dir_.path() + "/nothing"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output, HasSubstr("nothing-calbody.txt: cannot open"));
-  run = RunCommand(Pa1App("'" + root_ + "' --registration=icp"));
+  run = RunMerged(Pa1App("'" + root_ + "' --registration=icp"));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output, HasSubstr("valid: horn, svd"));
-  run = RunCommand(Pa1App(""));
+  run = RunMerged(Pa1App(""));
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output, HasSubstr("expected one file root"));
 }
 
 TEST_F(Pa1AppTest, HelpExplainsTheFlags) {
-  const RunResult run = RunCommand(Pa1App("--helpshort"));
+  const RunResult run = RunMerged(Pa1App("--helpshort"));
   EXPECT_THAT(run.output, HasSubstr("-output_dir"));
   EXPECT_THAT(run.output, HasSubstr("-registration"));
 }

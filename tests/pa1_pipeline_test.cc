@@ -68,7 +68,8 @@ TEST(Pa1Pipeline, ReadRefusesMismatchedMarkerCounts) {
   WriteOptPivot(root + "-optpivot.txt", data.optpivot);
   EXPECT_THAT([&] { ReadPa1Input(root); },
               testing::ThrowsMessage<InputError>(testing::HasSubstr(
-                  "calreadings.txt N_C has 27 markers, the calbody 20")));
+                  "calreadings.txt:1: inconsistent data set: N_C is 27 but the "
+                  "calbody's is 20")));
 }
 
 }  // namespace

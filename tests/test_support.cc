@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -35,6 +36,15 @@ std::string ReadFileToString(const std::string& path) {
   std::stringstream buffer;
   buffer << file.rdbuf();
   return buffer.str();
+}
+
+CommandResult RunCommand(const std::string& command) {
+  TempDir logs;
+  const std::string out = logs.path() + "/out", err = logs.path() + "/err";
+  const int status =
+      std::system((command + " >'" + out + "' 2>'" + err + "'").c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFileToString(out),
+          ReadFileToString(err)};
 }
 
 bool PathExists(const std::string& path) {

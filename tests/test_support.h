@@ -22,6 +22,14 @@ class TempDir {
 };
 
 std::string ReadFileToString(const std::string& path);
+
+// Runs a shell command as a user would and captures what it prints.
+struct CommandResult {
+  int exit_code = -1;  // -1 when killed by a signal
+  std::string out;     // standard output
+  std::string err;     // standard error
+};
+CommandResult RunCommand(const std::string& command);
 bool PathExists(const std::string& path);
 
 // The course's PA1 data folder: $CISCAL_DATA_DIR, or ../shared/data/pa1

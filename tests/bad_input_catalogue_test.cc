@@ -1,0 +1,329 @@
+// The bad-input catalogue: every case of input_catalogue.h against every
+// reader, and against every app that reads that kind of file. A refusal must
+// be an InputError (from an app: exit status 1, not a signal) whose message
+// is one printable line naming the file and the line and saying what was
+// expected, and an app must leave no output file behind. The good variants
+// (CRLF, tabs, ...) must read exactly as the good file.
+
+#include <glog/logging.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include "core/error.h"
+#include "core/synthetic.h"
+#include "tests/input_catalogue.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+using testing::HasSubstr;
+using testing::StartsWith;
+
+// A good data set (all six kinds), written once.
+class GoodSet {
+ public:
+  static const GoodSet& Get() {
+    static const GoodSet set;
+    return set;
+  }
+  const std::string& root() const { return root_; }
+  std::string Path(const std::string& kind) const {
+    return root_ + "-" + kind + ".txt";
+  }
+  const std::string& Text(const std::string& kind) const {
+    return texts_.at(kind);
+  }
+
+ private:
+  GoodSet() {
+    std::filesystem::create_directories(dir_.path() + "/good set");
+    root_ = dir_.path() + "/good set/s";
+    Rng rng(606);
+    const Pa1Dataset data = GeneratePa1Dataset(Pa1Scenario{}, &rng);
+    WriteCalBody(Path("calbody"), data.calbody);
+    WriteCalReadings(Path("calreadings"), data.calreadings);
+    WriteEmPivot(Path("empivot"), data.empivot);
+    WriteOptPivot(Path("optpivot"), data.optpivot);
+    WriteOutput1(Path("output1"), data.truth);
+    WriteAuxiliary(Path("auxilliary1"), data.auxiliary);
+    for (const CatalogueReader& reader : CatalogueReaders()) {
+      texts_[reader.name] = ReadFileToString(Path(reader.name));
+    }
+  }
+  TempDir dir_;
+  std::string root_;
+  std::map<std::string, std::string> texts_;
+};
+
+const CatalogueReader& ReaderNamed(const std::string& name) {
+  const std::vector<CatalogueReader>& readers = CatalogueReaders();
+  const auto it =
+      std::find_if(readers.begin(), readers.end(),
+                   [&](const CatalogueReader& r) { return r.name == name; });
+  CHECK(it != readers.end()) << "no reader " << name;
+  return *it;
+}
+
+bool Applies(const BadInput& bad_input, const CatalogueReader& reader) {
+  return reader.counted_header ? bad_input.counted != nullptr
+                               : bad_input.free_text != nullptr;
+}
+
+// The expectation of `bad_input` for `reader`, or nullopt when it does not
+// apply.
+std::optional<Expectation> ExpectationFor(const BadInput& bad_input,
+                                          const CatalogueReader& reader,
+                                          const std::string& bad_text) {
+  const auto& expect =
+      reader.counted_header ? bad_input.counted : bad_input.free_text;
+  if (!expect) return std::nullopt;
+  return expect(bad_text);
+}
+
+// One printable line naming `path` (and the line), saying `expected.says`.
+void CheckMessage(const std::string& message, const std::string& path,
+                  const Expectation& expected) {
+  EXPECT_THAT(
+      message,
+      StartsWith(expected.line == 0
+                     ? path + ": "
+                     : path + ":" + std::to_string(expected.line) + ": "));
+  EXPECT_THAT(message, HasSubstr(expected.says));
+  EXPECT_LT(message.size(), 400u) << "message too long";
+  for (char c : message) {
+    ASSERT_TRUE(c >= 0x20 && c < 0x7f)
+        << "unprintable byte " << static_cast<int>(c) << " in: " << message;
+  }
+}
+
+// The file, in a folder whose name has a space.
+std::string WriteCase(const TempDir& dir, const std::string& kind,
+                      const std::optional<std::string>& text) {
+  std::filesystem::create_directories(dir.path() + "/my data");
+  const std::string path = dir.path() + "/my data/s-" + kind + ".txt";
+  if (text) dir.Write("my data/s-" + kind + ".txt", *text);
+  return path;
+}
+
+struct ReaderCase {
+  const CatalogueReader* reader;
+  const BadInput* bad_input;
+};
+
+void PrintTo(const ReaderCase& c, std::ostream* os) {
+  *os << c.reader->name << " / " << c.bad_input->name;
+}
+
+class BadInputReaderTest : public testing::TestWithParam<ReaderCase> {};
+
+TEST_P(BadInputReaderTest, RefusedNamingFileAndLine) {
+  const CatalogueReader& reader = *GetParam().reader;
+  const BadInput& bad_input = *GetParam().bad_input;
+  const std::optional<std::string> bad =
+      bad_input.make(GoodSet::Get().Text(reader.name));
+  const std::optional<Expectation> expected =
+      ExpectationFor(bad_input, reader, bad.value_or(""));
+  ASSERT_TRUE(expected.has_value());
+  TempDir dir;
+  const std::string path = WriteCase(dir, reader.name, bad);
+  try {
+    reader.read_and_rewrite(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& error) {
+    CheckMessage(error.what(), path, *expected);
+  }
+}
+
+std::vector<ReaderCase> AllReaderCases() {
+  std::vector<ReaderCase> cases;
+  for (const CatalogueReader& reader : CatalogueReaders()) {
+    for (const BadInput& bad_input : BadInputs()) {
+      if (Applies(bad_input, reader)) {
+        cases.push_back({&reader, &bad_input});
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputReaderTest,
+                         testing::ValuesIn(AllReaderCases()),
+                         [](const auto& info) {
+                           return info.param.reader->name + "_" +
+                                  info.param.bad_input->name;
+                         });
+
+struct VariantCase {
+  const CatalogueReader* reader;
+  const GoodVariant* variant;
+};
+
+void PrintTo(const VariantCase& c, std::ostream* os) {
+  *os << c.reader->name << " / " << c.variant->name;
+}
+
+class GoodVariantReaderTest : public testing::TestWithParam<VariantCase> {};
+
+TEST_P(GoodVariantReaderTest, ReadsAsTheGoodFile) {
+  const CatalogueReader& reader = *GetParam().reader;
+  const GoodSet& good = GoodSet::Get();
+  TempDir dir;
+  const std::string path = WriteCase(
+      dir, reader.name, GetParam().variant->make(good.Text(reader.name)));
+  EXPECT_EQ(reader.read_and_rewrite(path),
+            reader.read_and_rewrite(good.Path(reader.name)));
+}
+
+std::vector<VariantCase> AllVariantCases() {
+  std::vector<VariantCase> cases;
+  for (const CatalogueReader& reader : CatalogueReaders()) {
+    for (const GoodVariant& variant : GoodVariants()) {
+      cases.push_back({&reader, &variant});
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, GoodVariantReaderTest,
+                         testing::ValuesIn(AllVariantCases()),
+                         [](const auto& info) {
+                           return info.param.reader->name + "_" +
+                                  info.param.variant->name;
+                         });
+
+// A copy of the good set in "<dir>/my data/s", with file `kind` replaced by
+// `text` (nullopt: removed).
+std::string SetWith(const TempDir& dir, const std::string& kind,
+                    const std::optional<std::string>& text) {
+  for (const CatalogueReader& reader : CatalogueReaders()) {
+    WriteCase(dir, reader.name, GoodSet::Get().Text(reader.name));
+  }
+  const std::string path = WriteCase(dir, kind, text);
+  if (!text) std::filesystem::remove(path);
+  return dir.path() + "/my data/s";
+}
+
+struct AppCase {
+  const CatalogueApp* app;
+  std::string input;  // the kind of file made bad
+  const BadInput* bad_input;
+};
+
+void PrintTo(const AppCase& c, std::ostream* os) {
+  *os << c.app->name << " / " << c.input << " / " << c.bad_input->name;
+}
+
+class BadInputAppTest : public testing::TestWithParam<AppCase> {};
+
+TEST_P(BadInputAppTest, ExitsOneWithTheReadersMessageAndNoOutput) {
+  const AppCase& c = GetParam();
+  const CatalogueReader& reader = ReaderNamed(c.input);
+  const std::optional<std::string> bad =
+      c.bad_input->make(GoodSet::Get().Text(c.input));
+  const std::optional<Expectation> expected =
+      ExpectationFor(*c.bad_input, reader, bad.value_or(""));
+  ASSERT_TRUE(expected.has_value());
+  TempDir dir;
+  const std::string root = SetWith(dir, c.input, bad);
+  const std::string out_dir = dir.path() + "/out put";
+  const CommandResult run = RunCommand(c.app->command(root, out_dir));
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.out, "");
+  ASSERT_THAT(run.err, StartsWith("error: "));
+  ASSERT_EQ(run.err.find('\n'), run.err.size() - 1) << "not one line";
+  CheckMessage(run.err.substr(7, run.err.size() - 8),
+               root + "-" + c.input + ".txt", *expected);
+  // Nothing written, not even a temporary file.
+  EXPECT_TRUE(!PathExists(out_dir) || std::filesystem::is_empty(out_dir));
+}
+
+std::vector<AppCase> AllAppCases() {
+  std::vector<AppCase> cases;
+  for (const CatalogueApp& app : CatalogueApps()) {
+    const auto add = [&](const std::string& input, bool optional) {
+      for (const BadInput& bad_input : BadInputs()) {
+        // A missing optional file is no error.
+        if (Applies(bad_input, ReaderNamed(input)) &&
+            !(optional && bad_input.name == "missing")) {
+          cases.push_back({&app, input, &bad_input});
+        }
+      }
+    };
+    for (const std::string& input : app.inputs) add(input, false);
+    for (const std::string& input : app.optional_inputs) add(input, true);
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputAppTest,
+                         testing::ValuesIn(AllAppCases()),
+                         [](const auto& info) {
+                           return info.param.app->name + "_" +
+                                  info.param.input + "_" +
+                                  info.param.bad_input->name;
+                         });
+
+struct AppVariantCase {
+  const CatalogueApp* app;
+  const GoodVariant* variant;
+};
+
+void PrintTo(const AppVariantCase& c, std::ostream* os) {
+  *os << c.app->name << " / " << c.variant->name;
+}
+
+class GoodVariantAppTest : public testing::TestWithParam<AppVariantCase> {};
+
+// Every input of the set in the variant: the same output, byte for byte.
+TEST_P(GoodVariantAppTest, GivesTheSameOutputFiles) {
+  const CatalogueApp& app = *GetParam().app;
+  const GoodSet& good = GoodSet::Get();
+  TempDir dir;
+  for (const CatalogueReader& reader : CatalogueReaders()) {
+    WriteCase(dir, reader.name,
+              GetParam().variant->make(good.Text(reader.name)));
+  }
+  const std::string expected_dir = dir.path() + "/expected";
+  const std::string out_dir = dir.path() + "/out put";
+  const CommandResult reference =
+      RunCommand(app.command(good.root(), expected_dir));
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const CommandResult run =
+      RunCommand(app.command(dir.path() + "/my data/s", out_dir));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  int compared = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(expected_dir)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(ReadFileToString(out_dir + "/" + name),
+              ReadFileToString(entry.path().string()))
+        << name;
+    ++compared;
+  }
+  EXPECT_GT(compared, 0);
+}
+
+std::vector<AppVariantCase> AllAppVariantCases() {
+  std::vector<AppVariantCase> cases;
+  for (const CatalogueApp& app : CatalogueApps()) {
+    for (const GoodVariant& variant : GoodVariants()) {
+      cases.push_back({&app, &variant});
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, GoodVariantAppTest,
+                         testing::ValuesIn(AllAppVariantCases()),
+                         [](const auto& info) {
+                           return info.param.app->name + "_" +
+                                  info.param.variant->name;
+                         });
+
+}  // namespace
+}  // namespace ciscal

@@ -1,0 +1,305 @@
+#include "tests/input_catalogue.h"
+
+#include "core/pa1_io.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+// The good files are written by our writers: LF line ends, the header on
+// line 1 and the first point ("x, y, z", or "... = x, y, z") on line 2.
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  size_t begin = 0;
+  while (begin < text.size()) {
+    size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return lines;
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+// The number of lines, counting a last line without a line end.
+int LineCount(const std::string& text) { return Lines(text).size(); }
+
+std::string ReplaceAll(std::string text, const std::string& from,
+                       const std::string& to) {
+  for (size_t pos = 0; (pos = text.find(from, pos)) != std::string::npos;
+       pos += to.size()) {
+    text.replace(pos, from.size(), to);
+  }
+  return text;
+}
+
+// The good file with line `number` (1-based) changed by `edit`.
+std::string EditLine(const std::string& good, int number,
+                     const std::function<std::string(std::string)>& edit) {
+  std::vector<std::string> lines = Lines(good);
+  lines[number - 1] = edit(lines[number - 1]);
+  return Join(lines);
+}
+
+// The first point's z coordinate replaced by `token`.
+std::string WithZ(const std::string& good, const std::string& token) {
+  return EditLine(good, 2, [&](const std::string& line) {
+    return line.substr(0, line.rfind(',') + 1) + " " + token;
+  });
+}
+
+// The header's first count replaced by `token`.
+std::string WithFirstCount(const std::string& good, const std::string& token) {
+  return EditLine(good, 1, [&](const std::string& line) {
+    return token + line.substr(line.find(','));
+  });
+}
+
+template <typename T>
+std::function<std::string(const std::string&)> Rewriter(
+    T (*read)(const std::string&),
+    void (*write)(const std::string&, const T&)) {
+  return [read, write](const std::string& path) {
+    TempDir dir;
+    const std::string out = dir.path() + "/rewritten.txt";
+    write(out, read(path));
+    return ReadFileToString(out);
+  };
+}
+
+std::function<Expectation(const std::string&)> At(int line,
+                                                  const std::string& says) {
+  return [line, says](const std::string&) { return Expectation{line, says}; };
+}
+
+// On the last line of the bad file.
+std::function<Expectation(const std::string&)> AtEnd(const std::string& says) {
+  return [says](const std::string& bad) {
+    return Expectation{LineCount(bad), says};
+  };
+}
+
+const std::string kNotANumber = "expected a finite number";
+const std::string kNotThreeNumbers = "expected 3 numbers \"x, y, z\"";
+const std::string kBadCount = "must be between 1 and 10000000";
+const std::string kNoPost =
+    "expected a line \"EM|Optical pivot post actual|est position = x, y, z\", "
+    "found none";
+
+}  // namespace
+
+const std::vector<CatalogueReader>& CatalogueReaders() {
+  static const std::vector<CatalogueReader> readers = {
+      {"calbody", Rewriter(ReadCalBody, WriteCalBody)},
+      {"calreadings", Rewriter(ReadCalReadings, WriteCalReadings)},
+      {"empivot", Rewriter(ReadEmPivot, WriteEmPivot)},
+      {"optpivot", Rewriter(ReadOptPivot, WriteOptPivot)},
+      {"output1", Rewriter(ReadOutput1, WriteOutput1)},
+      {"auxilliary1", Rewriter(ReadAuxiliary, WriteAuxiliary),
+       /*counted_header=*/false},
+  };
+  return readers;
+}
+
+const std::vector<BadInput>& BadInputs() {
+  using Text = std::optional<std::string>;
+  static const std::vector<BadInput> cases = {
+      {"missing", [](const std::string&) -> Text { return std::nullopt; },
+       At(0, "cannot open file: No such file or directory"),
+       At(0, "cannot open file: No such file or directory")},
+      {"empty", [](const std::string&) -> Text { return ""; },
+       At(1, "the file is empty; expected a header \""), At(1, kNoPost)},
+      {"header_only",
+       [](const std::string& good) -> Text { return Lines(good)[0] + "\n"; },
+       At(1, "but the file has only 0 (truncated"), At(1, kNoPost)},
+      // Cut inside a line, as a full disk leaves it.
+      {"truncated",
+       [](const std::string& good) -> Text {
+         const std::vector<std::string> lines = Lines(good);
+         const size_t middle = std::max<size_t>(1, lines.size() / 2);
+         const std::vector<std::string> kept(lines.begin(),
+                                             lines.begin() + middle);
+         return Join(kept) +
+                lines[middle].substr(0, lines[middle].find(',') + 1);
+       },
+       AtEnd("(truncated, or a wrong count in the header)"),
+       At(2, kNotThreeNumbers)},
+      {"too_few_lines",
+       [](const std::string& good) -> Text {
+         std::vector<std::string> lines = Lines(good);
+         lines.pop_back();
+         return Join(lines);
+       },
+       AtEnd("but the file has only"), nullptr},
+      {"too_many_lines",
+       [](const std::string& good) -> Text {
+         return good + Lines(good).back() + "\n";
+       },
+       At(1, "(a wrong count in the header?)"), nullptr},
+      {"not_a_number",
+       [](const std::string& good) -> Text { return WithZ(good, "12.3abc"); },
+       At(2, kNotANumber + " "), At(2, kNotANumber)},
+      {"nan",
+       [](const std::string& good) -> Text { return WithZ(good, "nan"); },
+       At(2, kNotANumber), At(2, kNotANumber)},
+      {"inf",
+       [](const std::string& good) -> Text { return WithZ(good, "-Infinity"); },
+       At(2, kNotANumber), At(2, kNotANumber)},
+      {"overflow",
+       [](const std::string& good) -> Text { return WithZ(good, "1e999"); },
+       At(2, kNotANumber), At(2, kNotANumber)},
+      {"out_of_range",
+       [](const std::string& good) -> Text { return WithZ(good, "1e300"); },
+       At(2, "expected a coordinate within +-1e9 mm"),
+       At(2, "expected a coordinate within +-1e9 mm")},
+      {"two_columns",
+       [](const std::string& good) -> Text {
+         return EditLine(good, 2, [](const std::string& line) {
+           return line.substr(0, line.rfind(','));
+         });
+       },
+       At(2, kNotThreeNumbers + " ("), At(2, kNotThreeNumbers)},
+      {"four_columns",
+       [](const std::string& good) -> Text {
+         return EditLine(good, 2,
+                         [](const std::string& line) { return line + ", 1"; });
+       },
+       At(2, "found 4 fields"), At(2, "found 4 fields")},
+      {"negative_count",
+       [](const std::string& good) -> Text {
+         return WithFirstCount(good, "-5");
+       },
+       At(1, kBadCount + ", found \"-5\""), nullptr},
+      {"zero_count",
+       [](const std::string& good) -> Text {
+         return WithFirstCount(good, "0");
+       },
+       At(1, kBadCount), nullptr},
+      {"count_1e12",
+       [](const std::string& good) -> Text {
+         return WithFirstCount(good, "1000000000000");
+       },
+       At(1, kBadCount + ", found \"1000000000000\""), nullptr},
+      {"count_overflows",
+       [](const std::string& good) -> Text {
+         return WithFirstCount(good, std::string(40, '9'));
+       },
+       At(1, kBadCount), nullptr},
+      {"fractional_count",
+       [](const std::string& good) -> Text {
+         return WithFirstCount(good, "8.5");
+       },
+       At(1, "must be a whole number, found \"8.5\""), nullptr},
+      {"header_without_commas",
+       [](const std::string& good) -> Text {
+         return EditLine(good, 1, [](const std::string& line) {
+           return ReplaceAll(line, ",", " ");
+         });
+       },
+       At(1, "expected a header \""), nullptr},
+      {"binary_with_nul",
+       [](const std::string&) -> Text {
+         return std::string(
+             "\x7f"
+             "ELF\x02\x01\x01\0\0\0\0junk\n",
+             16);
+       },
+       At(1, "binary data (a NUL byte); expected a text file"),
+       At(1, "binary data (a NUL byte); expected a text file")},
+      {"nul_on_line_3",
+       [](const std::string& good) -> Text {
+         return EditLine(good, 3, [](const std::string& line) {
+           return line + std::string(1, '\0');
+         });
+       },
+       At(3, "binary data"), At(3, "binary data")},
+      {"binary_without_nul",
+       [](const std::string&) -> Text {
+         std::string bytes;
+         for (int i = 0; i < 300; ++i)
+           bytes += static_cast<char>(0x80 + i % 120);
+         return bytes;
+       },
+       At(1, "expected a header \""), At(1, kNoPost)},
+      {"utf16",
+       [](const std::string& good) -> Text {
+         std::string wide = "\xFF\xFE";
+         for (char c : good) wide += std::string(1, c) + '\0';
+         return wide;
+       },
+       At(1, "UTF-16 text"), At(1, "UTF-16 text")},
+      {"very_long_number",
+       [](const std::string& good) -> Text {
+         return WithZ(good, std::string(1 << 20, '7'));
+       },
+       At(2, kNotANumber), At(2, kNotANumber)},
+      {"very_long_line_of_fields",
+       [](const std::string& good) -> Text {
+         return WithZ(good, "1" + std::string(100000, ','));
+       },
+       At(2, "found 100003 fields"), At(2, "found 100003 fields")},
+  };
+  return cases;
+}
+
+const std::vector<GoodVariant>& GoodVariants() {
+  static const std::vector<GoodVariant> variants = {
+      {"crlf",
+       [](const std::string& good) { return ReplaceAll(good, "\n", "\r\n"); }},
+      {"cr",
+       [](const std::string& good) { return ReplaceAll(good, "\n", "\r"); }},
+      {"tabs",
+       [](const std::string& good) { return ReplaceAll(good, " ", "\t"); }},
+      {"crlf_and_tabs",
+       [](const std::string& good) {
+         return ReplaceAll(ReplaceAll(good, " ", "\t"), "\n", "\r\n");
+       }},
+      {"utf8_bom",
+       [](const std::string& good) { return "\xEF\xBB\xBF" + good; }},
+      {"points_without_commas",
+       [](const std::string& good) {
+         std::vector<std::string> lines = Lines(good);
+         for (size_t i = 1; i < lines.size(); ++i) {
+           lines[i] = ReplaceAll(lines[i], ",", " ");
+         }
+         return Join(lines);
+       }},
+      {"blank_lines",
+       [](const std::string& good) {
+         return EditLine(
+                    good, 2,
+                    [](const std::string& line) { return line + "\n \t\n"; }) +
+                "\n\n";
+       }},
+      {"no_final_line_end",
+       [](const std::string& good) { return good.substr(0, good.size() - 1); }},
+      {"very_long_padding",
+       [](const std::string& good) {
+         return EditLine(good, 2, [](const std::string& line) {
+           return std::string(1 << 20, ' ') + line;
+         });
+       }},
+  };
+  return variants;
+}
+
+const std::vector<CatalogueApp>& CatalogueApps() {
+  static const std::vector<CatalogueApp> apps = {
+      {"pa1_app",
+       CISCAL_PA1_APP,
+       {"calbody", "calreadings", "empivot", "optpivot"},
+       {"output1", "auxilliary1"},
+       [](const std::string& root, const std::string& out_dir) {
+         return std::string(CISCAL_PA1_APP) + " '" + root + "' --output_dir='" +
+                out_dir + "'";
+       }},
+  };
+  return apps;
+}
+
+}  // namespace ciscal

@@ -325,5 +325,111 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, GoodVariantAppTest,
                                   info.param.variant->name;
                          });
 
+// Bad command lines: exit status 1, one line, nothing written.
+struct BadCommand {
+  std::string name;
+  // The command, given a scratch folder (which must stay empty but for
+  // "my data", the good set).
+  std::function<std::string(const std::string& dir)> command;
+  std::string says;
+};
+
+void PrintTo(const BadCommand& c, std::ostream* os) { *os << c.name; }
+
+std::string Synth(const std::string& dir, const std::string& flags) {
+  return std::string(CISCAL_SYNTH_APP) + " --out_root='" + dir +
+         "/out put/s' " + flags;
+}
+
+std::string Pa1(const std::string& dir, const std::string& flags) {
+  return std::string(CISCAL_PA1_APP) + " '" + dir +
+         "/my data/s' --output_dir='" + dir + "/out put' " + flags;
+}
+
+const std::vector<BadCommand>& BadCommands() {
+  static const std::vector<BadCommand> commands = {
+      {"synth_no_out_root",
+       [](const std::string&) { return std::string(CISCAL_SYNTH_APP); },
+       "usage: synth_app --out_root=ROOT"},
+      {"synth_missing_folder",
+       [](const std::string& dir) { return Synth(dir, ""); },
+       "/out put/s-calbody.txt: cannot create file"},
+      {"synth_zero_frames",
+       [](const std::string& dir) { return Synth(dir, "--cal_frames=0"); },
+       "--cal_frames must be between 1 and 100000, got 0"},
+      {"synth_too_many_frames",
+       [](const std::string& dir) {
+         return Synth(dir, "--pivot_frames=2000000000");
+       },
+       "--pivot_frames must be between 3 and 100000"},
+      {"synth_negative_noise",
+       [](const std::string& dir) { return Synth(dir, "--em_noise=-1"); },
+       "--em_noise must be between 0 and 1000, got -1"},
+      {"synth_nan_noise",
+       [](const std::string& dir) { return Synth(dir, "--optical_noise=nan"); },
+       "--optical_noise must be between 0 and 1000, got nan"},
+      {"synth_angle_out_of_range",
+       [](const std::string& dir) {
+         return Synth(dir, "--pivot_angle_deg=200");
+       },
+       "--pivot_angle_deg must be between 0 and 180"},
+      {"synth_not_a_number",
+       [](const std::string& dir) { return Synth(dir, "--cal_frames=abc"); },
+       "illegal value 'abc' specified for int32 flag 'cal_frames'"},
+      {"synth_unknown_flag",
+       [](const std::string& dir) { return Synth(dir, "--frames=3"); },
+       "unknown command line flag 'frames'"},
+      {"pa1_no_root",
+       [](const std::string&) { return std::string(CISCAL_PA1_APP); },
+       "expected one file root"},
+      {"pa1_two_roots",
+       [](const std::string& dir) { return Pa1(dir, "'" + dir + "/x'"); },
+       "expected one file root"},
+      {"pa1_unknown_registration",
+       [](const std::string& dir) { return Pa1(dir, "--registration=icp"); },
+       "unknown registration method \"icp\"; valid: horn, svd"},
+      {"pa1_negative_min_rotation",
+       [](const std::string& dir) { return Pa1(dir, "--min_rotation_deg=-1"); },
+       "--min_rotation_deg must be between 0 and 180"},
+      {"pa1_root_is_a_folder",
+       [](const std::string& dir) {
+         return std::string(CISCAL_PA1_APP) + " '" + dir + "/my data/' " +
+                "--output_dir='" + dir + "/out put'";
+       },
+       "/my data/-calbody.txt: cannot open file: No such file or directory"},
+      {"pa1_output_dir_is_a_file",
+       [](const std::string& dir) {
+         return std::string(CISCAL_PA1_APP) + " '" + dir + "/my data/s' " +
+                "--output_dir='" + dir + "/my data/s-calbody.txt'";
+       },
+       "/my data/s-calbody.txt: exists and is not a folder"},
+  };
+  return commands;
+}
+
+class BadCommandTest : public testing::TestWithParam<BadCommand> {};
+
+TEST_P(BadCommandTest, ExitsOneWithOneLineAndWritesNothing) {
+  TempDir dir;
+  SetWith(dir, "calbody", GoodSet::Get().Text("calbody"));
+  const auto before =
+      std::distance(std::filesystem::recursive_directory_iterator(dir.path()),
+                    std::filesystem::recursive_directory_iterator());
+  const CommandResult run = RunCommand(GetParam().command(dir.path()));
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(run.err.find('\n'), run.err.size() - 1) << "not one line";
+  EXPECT_THAT(run.err, HasSubstr(GetParam().says));
+  EXPECT_EQ(
+      std::distance(std::filesystem::recursive_directory_iterator(dir.path()),
+                    std::filesystem::recursive_directory_iterator()),
+      before)
+      << "files were written";
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadCommandTest,
+                         testing::ValuesIn(BadCommands()),
+                         [](const auto& info) { return info.param.name; });
+
 }  // namespace
 }  // namespace ciscal

@@ -89,6 +89,43 @@ TEST(TextReader, HugeCountFailsFastWithoutAllocating) {
   EXPECT_THAT(ReadError("10000000, 10000000, x\n1,2,3\n"), HasSubstr("only 1"));
 }
 
+TEST(TextReader, AcceptsCrOnlyLineEndsAndAByteOrderMark) {
+  EXPECT_EQ(ReadError("1, 2, x.txt\r1,2,3\r4,5,6\r"), "");
+  EXPECT_EQ(ReadError("\xEF\xBB\xBF"
+                      "1, 1, x.txt\n1,2,3\n"),
+            "");
+}
+
+TEST(TextReader, LineNumbersCountEveryKindOfLineEnd) {
+  // Lines 1-4 end in LF, CRLF, CR and blank: the bad point is on line 5.
+  EXPECT_THAT(ReadError("1, 2, x\n1,2,3\r\n\r\n\n1,2,x\n"),
+              HasSubstr("x.txt:5: expected a finite number"));
+}
+
+TEST(TextReader, UnderflowReadsAsZeroOverflowIsRefused) {
+  double value = 1.0;
+  EXPECT_TRUE(ParseFiniteDouble("1e-400", &value));
+  EXPECT_EQ(value, 0.0);
+  EXPECT_FALSE(ParseFiniteDouble("1e400", &value));
+  EXPECT_FALSE(ParseFiniteDouble("0x", &value));
+  EXPECT_FALSE(ParseFiniteDouble("", &value));
+}
+
+TEST(TextReader, QuotesMessagesOnOnePrintableLine) {
+  EXPECT_EQ(QuoteForMessage("  a\tb\x01\xff  "), "\"a\\x09b\\x01\\xFF\"");
+  EXPECT_EQ(QuoteForMessage(std::string(100, 'z'), 5), "\"zzzzz...\"");
+}
+
+TEST(TextReader, FolderIsRefused) {
+  TempDir dir;
+  try {
+    TextReader reader(dir.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is a folder, expected a data file"));
+  }
+}
+
 TEST(TextReader, SplitAndTrim) {
   EXPECT_EQ(SplitAndTrim(" a ,b,\t c\r", ','),
             (std::vector<std::string>{"a", "b", "c"}));

@@ -1,10 +1,19 @@
-# One libFuzzer target per PA1 reader, all built from reader_fuzzer.cc.
+# One libFuzzer target per PA1 reader, all built from reader_fuzzer.cc, and
+# one for the whole PA1 computation.
 foreach(kind CalBody CalReadings EmPivot OptPivot Output1 Auxiliary)
   string(TOLOWER ${kind} name)
   add_executable(fuzz_${name} reader_fuzzer.cc)
   target_compile_definitions(fuzz_${name} PRIVATE CISCAL_FUZZ_KIND=${kind})
   target_link_libraries(fuzz_${name} PRIVATE ciscal_core ciscal_warnings)
-  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   list(APPEND ciscal_fuzzers fuzz_${name})
+endforeach()
+add_executable(fuzz_pipeline pipeline_fuzzer.cc)
+target_compile_definitions(fuzz_pipeline PRIVATE
+  CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(fuzz_pipeline PRIVATE ciscal_solvers ciscal_warnings)
+list(APPEND ciscal_fuzzers fuzz_pipeline)
+
+foreach(fuzzer ${ciscal_fuzzers})
+  target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_custom_target(fuzzers DEPENDS ${ciscal_fuzzers})

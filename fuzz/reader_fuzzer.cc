@@ -8,17 +8,16 @@
 // crash, a sanitizer report, another exception, a hang, is a finding.
 
 #include <glog/logging.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "core/pa1_io.h"
+#include "fuzz/work_dir.h"
 
 #define CISCAL_CONCAT_INNER(a, b) a##b
 #define CISCAL_CONCAT(a, b) CISCAL_CONCAT_INNER(a, b)
@@ -84,21 +83,6 @@ std::vector<double> Values(const Auxiliary& auxiliary) {
   Append(auxiliary.opt_post_estimated, &out);
   return out;
 }
-
-// A private folder for this process, removed with it at exit.
-class WorkDir {
- public:
-  WorkDir() {
-    path_ = (std::filesystem::temp_directory_path() / "ciscal_fuzz.XXXXXX")
-                .string();
-    CHECK(mkdtemp(path_.data()) != nullptr) << "cannot create " << path_;
-  }
-  ~WorkDir() { std::filesystem::remove_all(path_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 }  // namespace
 }  // namespace ciscal

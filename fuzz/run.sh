@@ -11,7 +11,7 @@ seconds=${1:-30}
 shift || true
 targets=("$@")
 ((${#targets[@]})) ||
-  targets=(calbody calreadings empivot optpivot output1 auxiliary)
+  targets=(calbody calreadings empivot optpivot output1 auxiliary pipeline)
 
 CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
   -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
@@ -27,9 +27,18 @@ mkdir -p build-fuzz/artifacts
 for t in "${targets[@]}"; do
   corpus=build-fuzz/corpus/$t
   mkdir -p "$corpus"
-  for f in data/*-"${suffix[$t]}".txt "$data_dir"/*-"${suffix[$t]}".txt; do
-    [ -f "$f" ] && cp -f "$f" "$corpus/seed-$(basename "$f")"
-  done
+  if [ "$t" = pipeline ]; then
+    # The first byte picks the file of data/synth-a that the rest replaces.
+    i=0
+    for kind in calbody calreadings empivot optpivot; do
+      { printf "\\x0$i"; cat data/synth-a-$kind.txt; } >"$corpus/seed-$kind"
+      i=$((i + 1))
+    done
+  else
+    for f in data/*-"${suffix[$t]}".txt "$data_dir"/*-"${suffix[$t]}".txt; do
+      if [ -f "$f" ]; then cp -f "$f" "$corpus/seed-$(basename "$f")"; fi
+    done
+  fi
   echo "fuzz: $t for ${seconds}s ($(ls "$corpus" | wc -l) inputs in $corpus)"
   build-fuzz/fuzz/fuzz_"$t" "$corpus" -dict=fuzz/pa1.dict \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \

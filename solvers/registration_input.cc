@@ -12,6 +12,9 @@ namespace {
 // Relative size of the second principal extent below which a point set is
 // taken as collinear (or all points as one).
 constexpr double kCollinearRatio = 1e-6;
+// Points closer than this (mm) are one point to any tracker; below it the
+// cross-covariance underflows and the rotation is arbitrary.
+constexpr double kMinExtentMm = 1e-6;
 
 // Points per block of the rank update: 6 x 128 doubles stay in L1 cache.
 constexpr int kBlock = 128;
@@ -23,12 +26,20 @@ constexpr int kBlock = 128;
 // so m / trace^2 <= ratio^2 matches l2 / l1 <= ratio^2 (extents' ratio
 // <= kCollinearRatio) to within a factor of 9.
 void CheckSpread(const Eigen::Matrix3d& scatter, const char* which) {
+  // A NaN or Inf coordinate makes the sums non-finite: checked here for
+  // free instead of in a pass of its own.
+  if (!scatter.allFinite()) {
+    throw InputError(std::string("registration input: the ") + which +
+                     " points hold NaN or Inf; finite coordinates are needed");
+  }
   const Eigen::Matrix3d& s = scatter;
   const double trace = s.trace();
+  // trace = the sum of the squared principal extents.
+  const bool identical = trace <= kMinExtentMm * kMinExtentMm;
   const double minors = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0) +
                         s(1, 1) * s(2, 2) - s(1, 2) * s(2, 1) +
                         s(0, 0) * s(2, 2) - s(0, 2) * s(2, 0);
-  if (trace > 0.0 &&
+  if (!identical &&
       minors > kCollinearRatio * kCollinearRatio * trace * trace) {
     return;
   }
@@ -40,7 +51,7 @@ void CheckSpread(const Eigen::Matrix3d& scatter, const char* which) {
       solver.eigenvalues().reverse().cwiseMax(0.0).cwiseSqrt();
   std::ostringstream message;
   message << "degenerate registration: the " << which << " points are "
-          << (trace <= 0.0 ? "all identical" : "collinear")
+          << (identical ? "all identical" : "collinear")
           << " (principal extents " << extents.transpose()
           << "); 3 or more non-collinear points are needed";
   throw InputError(message.str());

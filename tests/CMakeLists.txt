@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
-add_library(ciscal_test_support STATIC app_runner.cc test_support.cc)
+add_library(ciscal_test_support STATIC test_support.cc)
 target_link_libraries(ciscal_test_support
   PUBLIC ciscal_solvers GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
@@ -35,23 +35,34 @@ foreach(test
     bernstein_distortion_test
     distortion_fit_test
     distortion_course_data_test
-    synthetic_distortion_test)
+    synthetic_distortion_test
+    bad_input_catalogue_test
+    degenerate_geometry_test
+    determinism_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
 
-target_compile_definitions(pa1_app_test PRIVATE
-  CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
-  CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
-add_dependencies(pa1_app_test pa1_app synth_app)
-target_compile_definitions(pivot_app_test PRIVATE
-  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
-  CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>"
-  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses"
-  CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>")
-add_dependencies(pivot_app_test pivot_app compare_app synth_app)
+target_sources(bad_input_catalogue_test PRIVATE input_catalogue.cc)
+
+# Tests that run the apps as a user does.
+foreach(test
+    pa1_app_test
+    pivot_app_test
+    bad_input_catalogue_test
+    degenerate_geometry_test
+    determinism_test)
+  target_compile_definitions(${test} PRIVATE
+    CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
+    CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>"
+    CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+    CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>"
+    CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses"
+    CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${test} pa1_app synth_app pivot_app compare_app)
+endforeach()
 target_compile_definitions(pose_io_test PRIVATE
   CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
 
@@ -62,7 +73,8 @@ add_test(NAME find_package_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
 
-# Tests of the accuracy harness, which lives in bench/.
+# Tests of the accuracy harness (bench/); left out of the lean sanitizer
+# build, which sets CISCAL_BUILD_BENCH=OFF.
 if(CISCAL_BUILD_BENCH)
   foreach(test accuracy_sweep_test accuracy_app_test distortion_sweep_test)
     add_executable(${test} ${test}.cc)

@@ -4,7 +4,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "tests/app_runner.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -23,21 +22,21 @@ constexpr char kSweep[] =
 TEST(AccuracyApp, MergedShardsGiveTheSingleRunsCsv) {
   TempDir dir;
   const std::string d = "'" + dir.path() + "/";
-  const RunResult single = RunCommand(
+  const CommandResult single = RunCommand(
       Accuracy(kSweep + std::string("--threads=2 --out=") + d + "single.csv'"));
-  ASSERT_EQ(single.exit_code, 0) << single.output;
-  EXPECT_THAT(single.output, HasSubstr("base seed 5"));
+  ASSERT_EQ(single.exit_code, 0) << single.output();
+  EXPECT_THAT(single.output(), HasSubstr("base seed 5"));
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i);
-    const RunResult shard = RunCommand(Accuracy(
+    const CommandResult shard = RunCommand(Accuracy(
         kSweep + std::string("--threads=1 --shard=") + n + "/3 --out=" + d +
         "s" + n + ".csv' --trials_out=" + d + "t" + n + ".csv'"));
-    ASSERT_EQ(shard.exit_code, 0) << shard.output;
+    ASSERT_EQ(shard.exit_code, 0) << shard.output();
   }
-  const RunResult merge =
+  const CommandResult merge =
       RunCommand(Accuracy("--merge --out=" + d + "merged.csv' " + d +
                           "t2.csv' " + d + "t0.csv' " + d + "t1.csv'"));
-  ASSERT_EQ(merge.exit_code, 0) << merge.output;
+  ASSERT_EQ(merge.exit_code, 0) << merge.output();
   const std::string expected = ReadFileToString(dir.path() + "/single.csv");
   EXPECT_THAT(expected,
               HasSubstr("method,sigma_mm,outlier_fraction,trials,failures,"
@@ -54,19 +53,19 @@ TEST(AccuracyApp, BadFlagsAreReportedWithExitStatus1) {
         "--merge /nonexistent/trials.csv", "extra",
         "--sweep=distortion --strengths=1,-2", "--sweep=distortion --trials=0",
         "--sweep=distortion --sigmas=x", "--sweep=distortion extra"}) {
-    const RunResult run = RunCommand(Accuracy(args));
-    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output;
-    EXPECT_THAT(run.output, HasSubstr("error: ")) << args;
+    const CommandResult run = RunCommand(Accuracy(args));
+    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output();
+    EXPECT_THAT(run.output(), HasSubstr("error: ")) << args;
   }
 }
 
 TEST(AccuracyApp, RegistrationSweepWritesItsCsv) {
   TempDir dir;
-  const RunResult run = RunCommand(
+  const CommandResult run = RunCommand(
       Accuracy("--sweep=registration --points=4,8 --sigmas=0.5 --trials=50 "
                "--out='" +
                dir.path() + "/reg.csv'"));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(ReadFileToString(dir.path() + "/reg.csv"),
               HasSubstr("method,num_points,sigma_mm,trials,fre_rms_mm,"
                         "fre_predicted_mm,tre_rms_mm,tre_predicted_mm\nhorn,4,"
@@ -75,13 +74,13 @@ TEST(AccuracyApp, RegistrationSweepWritesItsCsv) {
 
 TEST(AccuracyApp, DistortionSweepWritesItsCsv) {
   TempDir dir;
-  const RunResult run = RunCommand(
+  const CommandResult run = RunCommand(
       Accuracy("--sweep=distortion --strengths=2 --sigmas=0.1 --trials=2 "
                "--seed=9 --out='" +
                dir.path() + "/dist.csv'"));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("base seed 9"));
-  EXPECT_THAT(run.output, HasSubstr("joint_corrected"));
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("base seed 9"));
+  EXPECT_THAT(run.output(), HasSubstr("joint_corrected"));
   EXPECT_THAT(ReadFileToString(dir.path() + "/dist.csv"),
               HasSubstr("method,strength_mm,sigma_mm,trials,failures,"
                         "post_rmse_mm,"));

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "core/pa1_io.h"
-#include "tests/app_runner.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -17,10 +16,10 @@ class Pa1AppTest : public testing::Test {
   void SetUp() override {
     root_ = dir_.path() + "/my set/s";  // a path with a space
     RunCommand("mkdir -p '" + dir_.path() + "/my set'");
-    const RunResult synth =
+    const CommandResult synth =
         RunCommand(std::string(CISCAL_SYNTH_APP) +
                    " --seed=3 --em_noise=0.1 --out_root='" + root_ + "'");
-    ASSERT_EQ(synth.exit_code, 0) << synth.output;
+    ASSERT_EQ(synth.exit_code, 0) << synth.output();
   }
   std::string Pa1App(const std::string& args) const {
     return std::string(CISCAL_PA1_APP) + " " + args;
@@ -31,11 +30,11 @@ class Pa1AppTest : public testing::Test {
 
 TEST_F(Pa1AppTest, WritesOutputAndReportsAgainstExpected) {
   const std::string out = dir_.path() + "/out dir";
-  const RunResult run =
+  const CommandResult run =
       RunCommand(Pa1App("'" + root_ + "' --output_dir='" + out + "'"));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("Against the expected output1"));
-  EXPECT_THAT(run.output, HasSubstr("vs true post"));
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("Against the expected output1"));
+  EXPECT_THAT(run.output(), HasSubstr("vs true post"));
   const Output1 written = ReadOutput1(out + "/s-output1.txt");
   const Output1 truth = ReadOutput1(root_ + "-output1.txt");
   EXPECT_LT((written.em_post - truth.em_post).norm(), 0.5);
@@ -60,36 +59,37 @@ TEST_F(Pa1AppTest, BadInputExitsOneWithMessageAndNoOutput) {
   const std::string text = ReadFileToString(empivot);
   dir_.Write("my set/s-empivot.txt", text.substr(0, text.size() / 2));
   const std::string out = dir_.path() + "/out";
-  const RunResult run =
+  const CommandResult run =
       RunCommand(Pa1App("'" + root_ + "' --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("error: " + empivot + ":"));
-  EXPECT_THAT(run.output, HasSubstr("truncated"));
+  EXPECT_THAT(run.output(), HasSubstr("error: " + empivot + ":"));
+  EXPECT_THAT(run.output(), HasSubstr("truncated"));
   EXPECT_FALSE(PathExists(out + "/s-output1.txt"));
 }
 
 TEST_F(Pa1AppTest, MissingFileRootAndBadFlags) {
-  RunResult run = RunCommand(Pa1App(dir_.path() + "/nothing"));
+  CommandResult run = RunCommand(Pa1App(dir_.path() + "/nothing"));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("nothing-calbody.txt: cannot open"));
+  EXPECT_THAT(run.output(), HasSubstr("nothing-calbody.txt: cannot open"));
   run = RunCommand(Pa1App("'" + root_ + "' --registration=icp"));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("valid: horn, svd"));
+  EXPECT_THAT(run.output(), HasSubstr("valid: horn, svd"));
   run = RunCommand(Pa1App(""));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("expected one file root"));
+  EXPECT_THAT(run.output(), HasSubstr("expected one file root"));
 }
 
 TEST_F(Pa1AppTest, CorrectDistortionReportsTheFitAndBothPosts) {
   const std::string out = dir_.path() + "/out";
-  const RunResult run = RunCommand(
+  const CommandResult run = RunCommand(
       Pa1App("'" + root_ + "' --correct_distortion --output_dir=" + out));
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("EM probe      post"));
-  EXPECT_THAT(run.output, HasSubstr("EM corrected  post"));
-  EXPECT_THAT(run.output, HasSubstr("Distortion fit on 8 frames, 216 points"));
-  EXPECT_THAT(run.output, HasSubstr("cross-validated"));
-  EXPECT_THAT(run.output, HasSubstr("EM corrected  vs true post"));
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("EM probe      post"));
+  EXPECT_THAT(run.output(), HasSubstr("EM corrected  post"));
+  EXPECT_THAT(run.output(),
+              HasSubstr("Distortion fit on 8 frames, 216 points"));
+  EXPECT_THAT(run.output(), HasSubstr("cross-validated"));
+  EXPECT_THAT(run.output(), HasSubstr("EM corrected  vs true post"));
   EXPECT_TRUE(PathExists(out + "/s-output1.txt"));
 }
 
@@ -100,21 +100,21 @@ TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewFramesAndBadDegree) {
                 .exit_code,
             0);
   const std::string out = dir_.path() + "/out";
-  RunResult run =
+  CommandResult run =
       RunCommand(Pa1App(few + " --correct_distortion --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output,
+  EXPECT_THAT(run.output(),
               HasSubstr("error: distortion fit needs at least 3 calibration "
                         "frames"));
   EXPECT_FALSE(PathExists(out + "/few-output1.txt"));
   run = RunCommand(
       Pa1App("'" + root_ + "' --correct_distortion --distortion_max_degree=0"));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("between 1 and 8, got 0"));
+  EXPECT_THAT(run.output(), HasSubstr("between 1 and 8, got 0"));
   // Without the flag two frames are enough, as before.
   run = RunCommand(Pa1App(few + " --output_dir=" + out));
-  EXPECT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, testing::Not(HasSubstr("EM corrected")));
+  EXPECT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), testing::Not(HasSubstr("EM corrected")));
 }
 
 TEST(Pa1AppCourseTest, CorrectDistortionWritesTheCorrectedEmPost) {
@@ -126,15 +126,16 @@ TEST(Pa1AppCourseTest, CorrectDistortionWritesTheCorrectedEmPost) {
   TempDir dir;
   const std::string plain = dir.path() + "/plain",
                     fixed = dir.path() + "/fixed";
-  RunResult run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
-                             " --output_dir=" + plain);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  CommandResult run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
+                                 " --output_dir=" + plain);
+  ASSERT_EQ(run.exit_code, 0) << run.output();
   run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
                    " --correct_distortion --output_dir=" + fixed);
-  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.output();
   // One warning for all the extrapolated markers, not one per marker.
-  EXPECT_THAT(run.output, HasSubstr("extrapolates 71 of 72 points"));
-  EXPECT_EQ(run.output.find("extrapolates"), run.output.rfind("extrapolates"));
+  EXPECT_THAT(run.output(), HasSubstr("extrapolates 71 of 72 points"));
+  EXPECT_EQ(run.output().find("extrapolates"),
+            run.output().rfind("extrapolates"));
   const Output1 uncorrected = ReadOutput1(plain + "/pa1-debug-c-output1.txt");
   const Output1 corrected = ReadOutput1(fixed + "/pa1-debug-c-output1.txt");
   EXPECT_GT((uncorrected.em_post - truth).norm(), 3.0);
@@ -146,10 +147,10 @@ TEST(Pa1AppCourseTest, CorrectDistortionWritesTheCorrectedEmPost) {
 }
 
 TEST_F(Pa1AppTest, HelpExplainsTheFlags) {
-  const RunResult run = RunCommand(Pa1App("--helpshort"));
-  EXPECT_THAT(run.output, HasSubstr("-output_dir"));
-  EXPECT_THAT(run.output, HasSubstr("-registration"));
-  EXPECT_THAT(run.output, HasSubstr("-correct_distortion"));
+  const CommandResult run = RunCommand(Pa1App("--helpshort"));
+  EXPECT_THAT(run.output(), HasSubstr("-output_dir"));
+  EXPECT_THAT(run.output(), HasSubstr("-registration"));
+  EXPECT_THAT(run.output(), HasSubstr("-correct_distortion"));
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <regex>
 
 #include "core/pa1_io.h"
-#include "tests/app_runner.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -31,15 +30,15 @@ class PivotAppTest : public testing::Test {
  protected:
   void SetUp() override {
     root_ = dir_.path() + "/s";
-    const RunResult synth =
+    const CommandResult synth =
         RunCommand(std::string(CISCAL_SYNTH_APP) +
                    " --seed=5 --em_noise=0.3 --optical_noise=0.05"
                    " --pivot_frames=20 --out_root=" +
                    root_);
-    ASSERT_EQ(synth.exit_code, 0) << synth.output;
+    ASSERT_EQ(synth.exit_code, 0) << synth.output();
     truth_ = ReadAuxiliary(root_ + "-auxilliary1.txt");
   }
-  RunResult Pivot(const std::string& args) const {
+  CommandResult Pivot(const std::string& args) const {
     return RunCommand(std::string(CISCAL_PIVOT_APP) + " " + args);
   }
   std::string Em() const { return "--empivot=" + root_ + "-empivot.txt"; }
@@ -53,9 +52,9 @@ TEST_F(PivotAppTest, JsonHasTheDocumentedFieldsForEveryMethod) {
        {"--method=horn", "--method=ceres --model=pose",
         "--method=ceres --model=markers --loss=huber --loss_scale=2"}) {
     SCOPED_TRACE(method);
-    const RunResult run = Pivot(Em() + " " + method + " --format=json");
-    ASSERT_EQ(run.exit_code, 0) << run.output;
-    const std::string& json = run.stdout_text;
+    const CommandResult run = Pivot(Em() + " " + method + " --format=json");
+    ASSERT_EQ(run.exit_code, 0) << run.output();
+    const std::string& json = run.out;
     EXPECT_THAT(json, testing::StartsWith("{"));
     for (const char* key : {"\"method\"", "\"tip\"", "\"post\"", "\"rms_mm\"",
                             "\"post_sigma_mm\"", "\"rejected_frames\""}) {
@@ -71,22 +70,20 @@ TEST_F(PivotAppTest, JsonHasTheDocumentedFieldsForEveryMethod) {
 
 TEST_F(PivotAppTest, OpticalRecordingNeedsTheCalbody) {
   const std::string opt = "--optpivot=" + root_ + "-optpivot.txt";
-  RunResult run = Pivot(opt);
+  CommandResult run = Pivot(opt);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("--optpivot needs --calbody"));
+  EXPECT_THAT(run.output(), HasSubstr("--optpivot needs --calbody"));
   run = Pivot(opt + " --calbody=" + root_ + "-calbody.txt --format=json");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_LT(
-      (JsonVec3(run.stdout_text, "post") - *truth_.opt_post_actual).norm(),
-      0.3);
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_LT((JsonVec3(run.out, "post") - *truth_.opt_post_actual).norm(), 0.3);
 }
 
 TEST_F(PivotAppTest, TextReportHasTheQualityLine) {
-  const RunResult run = Pivot(Em());
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("frames used"));
-  EXPECT_THAT(run.output, HasSubstr("rotation spread"));
-  EXPECT_THAT(run.output, HasSubstr("post 95% radius"));
+  const CommandResult run = Pivot(Em());
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("frames used"));
+  EXPECT_THAT(run.output(), HasSubstr("rotation spread"));
+  EXPECT_THAT(run.output(), HasSubstr("post 95% radius"));
 }
 
 TEST_F(PivotAppTest, RefusesBadFlagsAndInputs) {
@@ -105,9 +102,9 @@ TEST_F(PivotAppTest, RefusesBadFlagsAndInputs) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
-    const RunResult run = Pivot(c.args);
-    EXPECT_EQ(run.exit_code, 1) << run.output;
-    EXPECT_THAT(run.output, HasSubstr(c.message));
+    const CommandResult run = Pivot(c.args);
+    EXPECT_EQ(run.exit_code, 1) << run.output();
+    EXPECT_THAT(run.output(), HasSubstr(c.message));
   }
 }
 
@@ -115,9 +112,9 @@ TEST_F(PivotAppTest, TruncatedFileNamesFileAndLine) {
   const std::string text = ReadFileToString(root_ + "-empivot.txt");
   const std::string cut =
       dir_.Write("cut-empivot.txt", text.substr(0, text.size() * 2 / 3));
-  const RunResult run = Pivot("--empivot=" + cut);
+  const CommandResult run = Pivot("--empivot=" + cut);
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr(cut + ":"));
+  EXPECT_THAT(run.output(), HasSubstr(cut + ":"));
 }
 
 TEST_F(PivotAppTest, PoseRecordingsInEveryFormat) {
@@ -125,31 +122,31 @@ TEST_F(PivotAppTest, PoseRecordingsInEveryFormat) {
   for (const std::string file :
        {"pivot-matrices.txt", "pivot-matrices", "pivot.igs.mha", "pivot.csv"}) {
     SCOPED_TRACE(file);
-    const RunResult run = Pivot("--poses=" + dir + "/" + file +
-                                " --loss=huber --loss_scale=3 --format=json");
-    ASSERT_EQ(run.exit_code, 0) << run.output;
-    EXPECT_THAT(run.stdout_text, HasSubstr("\"model\": \"pose\""));
+    const CommandResult run =
+        Pivot("--poses=" + dir + "/" + file +
+              " --loss=huber --loss_scale=3 --format=json");
+    ASSERT_EQ(run.exit_code, 0) << run.output();
+    EXPECT_THAT(run.out, HasSubstr("\"model\": \"pose\""));
     // data/README.md: every fixture holds the same poses about (200, 200, 200).
-    EXPECT_LT((JsonVec3(run.stdout_text, "post") - Vec3(200, 200, 200)).norm(),
-              1.0);
-    EXPECT_THAT(run.stdout_text, HasSubstr("translation_spread_mm"));
+    EXPECT_LT((JsonVec3(run.out, "post") - Vec3(200, 200, 200)).norm(), 1.0);
+    EXPECT_THAT(run.out, HasSubstr("translation_spread_mm"));
   }
-  const RunResult text = Pivot("--poses=" + dir + "/pivot.igs.mha");
-  EXPECT_THAT(text.output, HasSubstr("2 of 20 frames skipped"));
-  EXPECT_THAT(text.output, HasSubstr("tool frame"));
+  const CommandResult text = Pivot("--poses=" + dir + "/pivot.igs.mha");
+  EXPECT_THAT(text.output(), HasSubstr("2 of 20 frames skipped"));
+  EXPECT_THAT(text.output(), HasSubstr("tool frame"));
 }
 
 TEST_F(PivotAppTest, PoseRecordingRefusals) {
   const std::string mha = std::string(CISCAL_POSE_DATA_DIR) + "/pivot.igs.mha";
-  RunResult run = Pivot("--poses=" + mha + " --model=markers");
+  CommandResult run = Pivot("--poses=" + mha + " --model=markers");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("marker model needs the raw marker"));
+  EXPECT_THAT(run.output(), HasSubstr("marker model needs the raw marker"));
   run = Pivot("--poses=" + mha + " --min_rotation_deg=170");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("rotation"));
+  EXPECT_THAT(run.output(), HasSubstr("rotation"));
   run = Pivot("--poses=" + mha + " --transform=NeedleToReference");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("StylusToReference"));
+  EXPECT_THAT(run.output(), HasSubstr("StylusToReference"));
   // A static recording: the same pose 10 times.
   std::string still;
   for (int i = 0; i < 10; ++i) {
@@ -157,33 +154,33 @@ TEST_F(PivotAppTest, PoseRecordingRefusals) {
   }
   run = Pivot("--poses=" + dir_.Write("still.txt", still));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("rotation"));
+  EXPECT_THAT(run.output(), HasSubstr("rotation"));
 }
 
 TEST_F(PivotAppTest, DistortionCorrectionOfAnEmRecording) {
-  RunResult run = Pivot(Em() + " --calreadings=" + root_ + "-calreadings.txt");
+  CommandResult run =
+      Pivot(Em() + " --calreadings=" + root_ + "-calreadings.txt");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output, HasSubstr("--calreadings needs --calbody"));
+  EXPECT_THAT(run.output(), HasSubstr("--calreadings needs --calbody"));
   run = Pivot(Em() + " --calreadings=" + root_ + "-calreadings.txt --calbody=" +
               root_ + "-calbody.txt --format=json");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.stdout_text, HasSubstr("Distortion fit on 8 frames"));
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("Distortion fit on 8 frames"));
   // An undistorted set: the correction must not make the post worse.
-  EXPECT_LT((JsonVec3(run.stdout_text, "post") - *truth_.em_post_actual).norm(),
-            1.5);
+  EXPECT_LT((JsonVec3(run.out, "post") - *truth_.em_post_actual).norm(), 1.5);
 }
 
 TEST_F(PivotAppTest, CompareAppTabulatesEveryMethodWithTheTruth) {
-  const RunResult run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " +
-                                   root_ + " --timing_runs=1");
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_THAT(run.output, HasSubstr("EM probe"));
-  EXPECT_THAT(run.output, HasSubstr("optical probe"));
-  EXPECT_THAT(run.output, HasSubstr("EM probe, distortion-corrected"));
-  EXPECT_THAT(run.output, HasSubstr("error mm"));
+  const CommandResult run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " +
+                                       root_ + " --timing_runs=1");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("EM probe"));
+  EXPECT_THAT(run.output(), HasSubstr("optical probe"));
+  EXPECT_THAT(run.output(), HasSubstr("EM probe, distortion-corrected"));
+  EXPECT_THAT(run.output(), HasSubstr("error mm"));
   for (const char* row : {"horn (closed form)", "pose trivial", "pose tukey",
                           "markers trivial", "markers cauchy"}) {
-    EXPECT_THAT(run.output, HasSubstr(row));
+    EXPECT_THAT(run.output(), HasSubstr(row));
   }
 }
 

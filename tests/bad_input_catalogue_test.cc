@@ -297,6 +297,19 @@ TEST_P(GoodVariantAppTest, GivesTheSameOutputFiles) {
   const CommandResult run =
       RunCommand(app.command(dir.path() + "/my data/s", out_dir));
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  if (app.output == CatalogueOutput::kExitCode) return;
+  if (app.output == CatalogueOutput::kStdout) {
+    const auto with_root = [](std::string text, const std::string& root) {
+      for (size_t at = text.find(root); at != std::string::npos;
+           at = text.find(root, at)) {
+        text.replace(at, root.size(), "ROOT");
+      }
+      return text;
+    };
+    EXPECT_EQ(with_root(run.out, dir.path() + "/my data/s"),
+              with_root(reference.out, good.root()));
+    return;
+  }
   int compared = 0;
   for (const auto& entry : std::filesystem::directory_iterator(expected_dir)) {
     const std::string name = entry.path().filename().string();

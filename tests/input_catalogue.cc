@@ -298,6 +298,44 @@ const std::vector<CatalogueApp>& CatalogueApps() {
          return std::string(CISCAL_PA1_APP) + " '" + root + "' --output_dir='" +
                 out_dir + "'";
        }},
+      // pivot_app and compare_app print their results and write no file.
+      {"pivot_app_empivot",
+       CISCAL_PIVOT_APP,
+       {"empivot"},
+       {},
+       [](const std::string& root, const std::string&) {
+         return std::string(CISCAL_PIVOT_APP) + " --empivot='" + root +
+                "-empivot.txt'";
+       },
+       CatalogueOutput::kStdout},
+      {"pivot_app_optpivot",
+       CISCAL_PIVOT_APP,
+       {"optpivot", "calbody"},
+       {},
+       [](const std::string& root, const std::string&) {
+         return std::string(CISCAL_PIVOT_APP) + " --optpivot='" + root +
+                "-optpivot.txt' --calbody='" + root + "-calbody.txt'";
+       },
+       CatalogueOutput::kStdout},
+      {"pivot_app_calreadings",
+       CISCAL_PIVOT_APP,
+       {"empivot", "calreadings", "calbody"},
+       {},
+       [](const std::string& root, const std::string&) {
+         return std::string(CISCAL_PIVOT_APP) + " --empivot='" + root +
+                "-empivot.txt' --calreadings='" + root +
+                "-calreadings.txt' --calbody='" + root + "-calbody.txt'";
+       },
+       CatalogueOutput::kStdout},
+      {"compare_app",
+       CISCAL_COMPARE_APP,
+       {"calbody", "calreadings", "empivot", "optpivot"},
+       {"auxilliary1"},
+       [](const std::string& root, const std::string&) {
+         return std::string(CISCAL_COMPARE_APP) + " '" + root +
+                "' --timing_runs=1 --losses=trivial";
+       },
+       CatalogueOutput::kExitCode},
   };
   return apps;
 }

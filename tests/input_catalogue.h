@@ -53,6 +53,11 @@ struct GoodVariant {
 };
 const std::vector<GoodVariant>& GoodVariants();
 
+// What of a program's run must not change when its input is written
+// differently: the files it writes, what it prints (with the data set's
+// root replaced), or only its success (output with run times in it).
+enum class CatalogueOutput { kFiles, kStdout, kExitCode };
+
 // A program that reads files of a data set root.
 struct CatalogueApp {
   std::string name;
@@ -64,6 +69,7 @@ struct CatalogueApp {
   std::function<std::string(const std::string& root,
                             const std::string& out_dir)>
       command;
+  CatalogueOutput output = CatalogueOutput::kFiles;
 };
 const std::vector<CatalogueApp>& CatalogueApps();
 

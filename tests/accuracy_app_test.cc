@@ -46,6 +46,33 @@ TEST(AccuracyApp, MergedShardsGiveTheSingleRunsCsv) {
   EXPECT_NE(ReadFileToString(dir.path() + "/s0.csv"), expected);
 }
 
+TEST(AccuracyApp, ThreadCountDoesNotChangeTheCsv) {
+  // Issue 6's determinism across --threads, byte for byte, for the pivot and
+  // the distortion sweeps.
+  TempDir dir;
+  const std::string d = "'" + dir.path() + "/";
+  const std::string distortion =
+      "--sweep=distortion --strengths=0,2 --sigmas=0.1 --trials=4 --seed=3 ";
+  for (const std::string threads : {"1", "2"}) {
+    ASSERT_EQ(RunCommand(Accuracy(kSweep + std::string("--threads=") + threads +
+                                  " --out=" + d + "pivot" + threads + ".csv'"))
+                  .exit_code,
+              0);
+    ASSERT_EQ(
+        RunCommand(Accuracy(distortion + "--threads=" + threads +
+                            " --out=" + d + "distortion" + threads + ".csv'"))
+            .exit_code,
+        0);
+  }
+  for (const char* sweep : {"pivot", "distortion"}) {
+    SCOPED_TRACE(sweep);
+    const std::string one =
+        ReadFileToString(dir.path() + "/" + sweep + "1.csv");
+    EXPECT_FALSE(one.empty());
+    EXPECT_EQ(ReadFileToString(dir.path() + "/" + sweep + "2.csv"), one);
+  }
+}
+
 TEST(AccuracyApp, BadFlagsAreReportedWithExitStatus1) {
   for (const char* args :
        {"--shard=3/3", "--shard=x", "--sigmas=0,-1", "--methods=nope",

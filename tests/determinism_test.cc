@@ -1,6 +1,6 @@
 // Determinism: the same inputs and seed give byte-identical output files,
-// from run to run and process to process. There is no --threads flag yet
-// (everything runs on one thread); when one comes, its values belong here.
+// from run to run and process to process. The one program with --threads,
+// bench/accuracy, is checked across thread counts in accuracy_app_test.cc.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

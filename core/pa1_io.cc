@@ -1,6 +1,7 @@
 #include "core/pa1_io.h"
 
 #include <glog/logging.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -169,6 +170,10 @@ void WriteFileAtomically(const std::string& path, const std::string& content) {
   std::string temp = path + ".tmp.XXXXXX";
   const int fd = mkstemp(temp.data());
   if (fd < 0) throw InputError(path + ": cannot create file");
+  // mkstemp creates the file 0600; give it the mode a plain create would.
+  const mode_t mask = umask(0);
+  umask(mask);
+  fchmod(fd, 0666 & ~mask);
   const bool written = write(fd, content.data(), content.size()) ==
                        static_cast<ssize_t>(content.size());
   const bool closed = close(fd) == 0;

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "core/error.h"
 #include "core/synthetic.h"
@@ -139,6 +140,16 @@ TEST_F(Pa1IoTest, AtomicWriteLeavesNoFileWhenFolderIsMissing) {
   EXPECT_THROW(WriteOutput1(Path("no/such/dir/x-output1.txt"), data_.truth),
                InputError);
   EXPECT_FALSE(PathExists(Path("no")));
+}
+
+TEST_F(Pa1IoTest, WrittenFilesGetTheUsualMode) {
+  // Not mkstemp's 0600: other users may read a calibration result.
+  WriteOutput1(Path("m-output1.txt"), data_.truth);
+  struct stat info;
+  ASSERT_EQ(stat(Path("m-output1.txt").c_str(), &info), 0);
+  const mode_t mask = umask(0);
+  umask(mask);
+  EXPECT_EQ(info.st_mode & 0777, 0666 & ~mask);
 }
 
 TEST(BaseName, LastComponent) {

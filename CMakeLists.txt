@@ -35,6 +35,12 @@ if(CISCAL_SANITIZE OR CISCAL_BUILD_FUZZ)
       -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_compile_options(${ciscal_sanitize_flags} -g)
   add_link_options(${ciscal_sanitize_flags})
+  # Under ASan, Eigen stops trusting malloc's alignment and frees through its
+  # own aligned allocator, while the uninstrumented Ceres library allocates
+  # Eigen matrices (e.g. covariances) with plain malloc: freeing those is a
+  # mismatch that ASan reports. glibc's and ASan's malloc both align to 16,
+  # so keep Eigen on plain malloc, as Ceres was built.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 if(CISCAL_BUILD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

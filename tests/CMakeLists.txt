@@ -66,12 +66,16 @@ endforeach()
 target_compile_definitions(pose_io_test PRIVATE
   CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
 
-add_test(NAME find_package_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+# A consumer built without the sanitizer flags cannot link instrumented
+# libraries, so the sanitizer build leaves this test out.
+if(NOT CISCAL_SANITIZE)
+  add_test(NAME find_package_consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+endif()
 
 # Tests of the accuracy harness (bench/); left out of the lean sanitizer
 # build, which sets CISCAL_BUILD_BENCH=OFF.

@@ -1,17 +1,13 @@
 #include "core/pose_io.h"
 
 #include <glog/logging.h>
-#include <sys/stat.h>
 
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -199,30 +195,6 @@ using PlusFields = std::map<std::string, std::map<int, PlusField>>;
 [[noreturn]] void FailAt(const std::string& source, long long line,
                          const std::string& message) {
   throw InputError(source + ":" + std::to_string(line) + ": " + message);
-}
-
-// The content of the file up to TextReader's size limit, raw: the header is
-// text, the image data after it may be anything.
-std::string ReadLeadingBytes(const std::string& path) {
-  struct stat info;
-  if (stat(path.c_str(), &info) != 0) {
-    throw InputError(path + ": cannot open file: " + std::strerror(errno));
-  }
-  if (S_ISDIR(info.st_mode)) {
-    throw InputError(path + ": is a folder, expected a PLUS sequence file");
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw InputError(path + ": cannot open file: " + std::strerror(errno));
-  }
-  std::string content(static_cast<size_t>(std::min<long long>(
-                          info.st_size, TextReader::kMaxFileBytes)),
-                      '\0');
-  if (!file.read(content.data(),
-                 static_cast<std::streamsize>(content.size()))) {
-    throw InputError(path + ": cannot read file");
-  }
-  return content;
 }
 
 // Selects the transform to read among the names the file holds (in a
@@ -506,7 +478,12 @@ PoseRecording ReadPoseMatrices(const std::string& path) {
 
 PoseRecording ReadPlusSequence(const std::string& path,
                                const std::string& transform_name) {
-  return ParsePlusSequenceHeader(path, ReadLeadingBytes(path), transform_name);
+  return ParsePlusSequenceHeader(
+      path,
+      // The header is text; the image data after it may be anything.
+      ReadFileBytes(path, "a PLUS sequence file", TextReader::kMaxFileBytes,
+                    /*keep_first=*/true),
+      transform_name);
 }
 
 PoseRecording ParsePlusSequenceHeader(const std::string& source,

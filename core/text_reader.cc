@@ -112,31 +112,40 @@ bool ParseFiniteDouble(const std::string& token, double* value) {
   return true;
 }
 
-TextReader::TextReader(const std::string& path) : path_(path) {
+std::string ReadFileBytes(const std::string& path, const std::string& expected,
+                          long long max_bytes, bool keep_first) {
   struct stat info;
   if (stat(path.c_str(), &info) != 0) {
     throw InputError(path + ": cannot open file: " + std::strerror(errno));
   }
   if (S_ISDIR(info.st_mode)) {
-    throw InputError(path + ": is a folder, expected a data file");
+    throw InputError(path + ": is a folder, expected " + expected);
   }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     throw InputError(path + ": cannot open file: " + std::strerror(errno));
   }
   file.seekg(0, std::ios::end);
-  const std::streamoff size = file.tellg();
+  std::streamoff size = file.tellg();
   if (size < 0) throw InputError(path + ": cannot read file");
-  if (size > kMaxFileBytes) {
-    throw InputError(path + ": file is " + std::to_string(size) +
-                     " bytes, more than the " + std::to_string(kMaxFileBytes) +
-                     " a data file may have");
+  if (size > max_bytes) {
+    if (!keep_first) {
+      throw InputError(path + ": file is " + std::to_string(size) +
+                       " bytes, more than the " + std::to_string(max_bytes) +
+                       " " + expected + " may have");
+    }
+    size = max_bytes;
   }
   file.seekg(0);
-  content_.resize(static_cast<size_t>(size));
-  if (!file.read(content_.data(), size)) {
+  std::string content(static_cast<size_t>(size), '\0');
+  if (!file.read(content.data(), size)) {
     throw InputError(path + ": cannot read file");
   }
+  return content;
+}
+
+TextReader::TextReader(const std::string& path)
+    : path_(path), content_(ReadFileBytes(path, "a data file", kMaxFileBytes)) {
   if (StartsWith(content_, "\xFF\xFE") || StartsWith(content_, "\xFE\xFF")) {
     current_line_ = 1;
     Fail("UTF-16 text; expected ASCII or UTF-8 (save it as plain text)");

@@ -78,6 +78,13 @@ std::vector<std::string> SplitAndTrim(const std::string& text, char separator);
 // ASCII shown as \xNN, for one-line error messages.
 std::string QuoteForMessage(const std::string& text, size_t max_chars = 60);
 
+// The raw bytes of `path`: all of them, refusing a file over `max_bytes`, or
+// with `keep_first` only its first `max_bytes` (a header followed by binary
+// data). Throws InputError for a missing file, a folder (`expected` names
+// what was wanted, e.g. "a data file") or a read error.
+std::string ReadFileBytes(const std::string& path, const std::string& expected,
+                          long long max_bytes, bool keep_first = false);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_CORE_TEXT_READER_H_

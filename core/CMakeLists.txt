@@ -1,10 +1,14 @@
 add_library(ciscal_core
+  calibration_writers.cc
   pa1_io.cc
   pose_io.cc
+  pose_io_internal.cc
   point_cloud.cc
   synthetic.cc
   synthetic_distortion.cc
   text_reader.cc
+  transform_repository.cc
+  ndi_tooltracker_csv.cc
 )
 add_library(ciscal::core ALIAS ciscal_core)
 set_target_properties(ciscal_core PROPERTIES EXPORT_NAME core)

@@ -13,38 +13,27 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/ndi_tooltracker_csv.h"
 #include "core/pa1_io.h"
+#include "core/pose_io_internal.h"
 #include "core/text_reader.h"
+#include "core/transform_repository.h"
 
 namespace ciscal {
 namespace {
 
+using pose_io_internal::AddPose;
+using pose_io_internal::EndsWith;
+using pose_io_internal::FormatNumber;
+using pose_io_internal::IsIdentityPlaceholder;
+using pose_io_internal::Join;
+using pose_io_internal::Lower;
+using pose_io_internal::PoseFromQuaternion;
+using pose_io_internal::SplitCsv;
+using pose_io_internal::ToRigid;
+
 constexpr char kCsvPoseColumns[][3] = {"Tx", "Ty", "Tz", "Q0",
                                        "Qx", "Qy", "Qz"};
-
-std::string Lower(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(c));
-  return text;
-}
-
-bool EndsWith(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() &&
-         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string Join(const std::vector<std::string>& parts) {
-  std::string joined;
-  for (const std::string& part : parts) {
-    joined += (joined.empty() ? "" : ", ") + part;
-  }
-  return joined;
-}
-
-std::string FormatNumber(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
 
 // Parses the white-space separated numbers of `text` into *values; returns
 // an error message (empty on success) naming `what`.
@@ -61,43 +50,6 @@ std::string ParseNumbers(const std::string& text, const std::string& what,
     }
     values->push_back(value);
   }
-  return "";
-}
-
-// Checks that `m` is a rigid transform within kRigidTolerance; returns the
-// problem (empty when rigid) and sets *pose to it with its rotation made
-// exactly orthonormal.
-std::string ToRigid(const Eigen::Matrix4d& m, Rigid3* pose) {
-  const Eigen::RowVector4d last_row(0, 0, 0, 1);
-  const double row_error = (m.row(3) - last_row).cwiseAbs().maxCoeff();
-  if (row_error > kRigidTolerance) {
-    std::ostringstream row;
-    row << m.row(3);
-    return "not a rigid transform: the last row is " +
-           QuoteForMessage(row.str()) + ", expected 0 0 0 1";
-  }
-  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-  const double orthonormal_error =
-      (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (orthonormal_error > kRigidTolerance) {
-    return "not a rigid transform: the rotation part is not orthonormal "
-           "(|R^T R - I| reaches " +
-           FormatNumber("%.3g", orthonormal_error) + ", tolerance " +
-           FormatNumber("%g", kRigidTolerance) + "; scaled or sheared?)";
-  }
-  if (r.determinant() < 0.0) {
-    return "not a rigid transform: the rotation part has determinant " +
-           FormatNumber("%.3g", r.determinant()) +
-           " (a reflection), expected +1";
-  }
-  const Vec3 t = m.topRightCorner<3, 1>();
-  if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
-    return "expected a translation within +-1e9 mm, found " +
-           FormatNumber("%.3g", t.cwiseAbs().maxCoeff());
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
-      r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  *pose = MakeRigid(svd.matrixU() * svd.matrixV().transpose(), t);
   return "";
 }
 
@@ -118,26 +70,23 @@ std::string FormatMatrixRow(const Eigen::Matrix4d& m, int row) {
   return text;
 }
 
-void AddPose(const Rigid3& pose, int frame_index, PoseRecording* recording) {
-  recording->poses.push_back(pose);
-  recording->frame_indices.push_back(frame_index);
-}
-
 // ---- matrices -------------------------------------------------------------
 
-// Appends the matrices of one file; `first_frame` numbers its first matrix.
-void ReadMatrixFile(const std::string& path, int first_frame,
-                    PoseRecording* recording) {
+// Appends the matrices of one file, numbering them on from *next_frame.
+// `stem` names the file's frames in a folder (empty for a single file:
+// frames are then named by their number).
+void ReadMatrixFile(const std::string& path, const std::string& stem,
+                    int* next_frame, PoseRecording* recording) {
   TextReader reader(path);
   Eigen::Matrix4d m;
   int row = 0;
-  int num_matrices = 0;
+  std::vector<std::pair<Rigid3, bool>> matrices;  // pose, placeholder
   std::string line;
   std::vector<double> values;
   while (reader.NextLine(&line)) {
     const std::string data = line.substr(0, line.find('#'));
     const std::string matrix_name =
-        "matrix " + std::to_string(num_matrices + 1) + " of the file";
+        "matrix " + std::to_string(matrices.size() + 1) + " of the file";
     const std::string problem = ParseNumbers(
         data, "row " + std::to_string(row + 1) + " of " + matrix_name, &values);
     if (!problem.empty()) reader.Fail(problem);
@@ -160,17 +109,28 @@ void ReadMatrixFile(const std::string& path, int first_frame,
     if (!rigid_problem.empty()) {
       reader.Fail(matrix_name + " (ending here) is " + rigid_problem);
     }
-    AddPose(pose, first_frame + num_matrices, recording);
-    ++num_matrices;
+    matrices.emplace_back(pose, IsIdentityPlaceholder(m));
     row = 0;
   }
   if (row != 0) {
-    reader.Fail("matrix " + std::to_string(num_matrices + 1) + " ends after " +
-                std::to_string(row) +
+    reader.Fail("matrix " + std::to_string(matrices.size() + 1) +
+                " ends after " + std::to_string(row) +
                 " of its 4 rows (truncated?); expected 4 rows of 4 numbers");
   }
-  if (num_matrices == 0) {
+  if (matrices.empty()) {
     reader.Fail("no matrix in the file; expected 4 rows of 4 numbers");
+  }
+  for (size_t k = 0; k < matrices.size(); ++k) {
+    const int frame = (*next_frame)++;
+    const std::string id =
+        stem.empty()
+            ? std::to_string(frame)
+            : stem + (matrices.size() == 1 ? "" : "#" + std::to_string(k + 1));
+    if (matrices[k].second) {
+      recording->skipped.push_back({frame, "identity placeholder", id});
+    } else {
+      AddPose(matrices[k].first, frame, id, recording);
+    }
   }
 }
 
@@ -197,57 +157,65 @@ using PlusFields = std::map<std::string, std::map<int, PlusField>>;
   throw InputError(source + ":" + std::to_string(line) + ": " + message);
 }
 
-// Selects the transform to read among the names the file holds (in a
-// Transform or a TransformStatus field).
-std::string ChooseTransform(const std::string& source,
-                            const PlusFields& transforms,
-                            const PlusFields& statuses,
-                            const std::string& requested) {
+// The names of the transforms the file holds (in a Transform or a
+// TransformStatus field).
+std::vector<std::string> TransformNames(const PlusFields& transforms,
+                                        const PlusFields& statuses) {
   std::set<std::string> unique;
   for (const auto& entry : transforms) unique.insert(entry.first);
   for (const auto& entry : statuses) unique.insert(entry.first);
-  const std::vector<std::string> names(unique.begin(), unique.end());
+  return std::vector<std::string>(unique.begin(), unique.end());
+}
+
+// The chain of stored transforms that gives the requested one: the stored
+// transform itself, or a composition (core/transform_repository.h). Sets
+// *name to the requested name without a trailing "Transform".
+std::vector<TransformStep> ChooseTransform(
+    const std::string& source, const std::vector<std::string>& names,
+    const std::string& requested, std::string* name) {
   if (names.empty()) {
     throw InputError(source +
                      ": no Seq_FrameNNNN_<From>To<To>Transform field; "
                      "expected a PLUS tracked-frame sequence");
   }
-  std::string name = requested;
-  if (EndsWith(name, "Transform")) name.resize(name.size() - 9);
-  if (name.empty()) {
-    if (names.size() == 1) return names[0];
+  *name = requested;
+  if (EndsWith(*name, "Transform")) name->resize(name->size() - 9);
+  if (name->empty()) {
+    if (names.size() == 1) {
+      *name = names[0];
+      return {{names[0], false}};
+    }
     throw InputError(source + ": the file holds " +
                      std::to_string(names.size()) + " transforms (" +
                      Join(names) + "); choose one (--transform=NAME)");
   }
-  if (unique.count(name) == 0) {
-    throw InputError(source + ": no transform named " +
-                     QuoteForMessage(requested) + "; the file holds " +
-                     Join(names));
+  if (std::find(names.begin(), names.end(), *name) != names.end()) {
+    return {{*name, false}};
   }
-  return name;
+  std::string from, to;
+  std::vector<TransformStep> chain;
+  if (SplitTransformName(*name, &from, &to)) {
+    chain = FindTransformChain(names, from, to);
+  }
+  if (chain.empty()) {
+    throw InputError(
+        source + ": no transform named " + QuoteForMessage(requested) +
+        "; the file holds " + Join(names) +
+        (from.empty()
+             ? " (and the name is not <From>To<To>)"
+             : ", and no chain of them leads from " + from + " to " + to));
+  }
+  return chain;
 }
 
 // ---- CSV ------------------------------------------------------------------
-
-std::string Unquote(const std::string& field) {
-  if (field.size() >= 2 && field.front() == '"' && field.back() == '"') {
-    return field.substr(1, field.size() - 2);
-  }
-  return field;
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields = SplitAndTrim(line, ',');
-  for (std::string& field : fields) field = Unquote(field);
-  return fields;
-}
 
 // Column positions the CSV reader uses; -1 when absent.
 struct CsvColumns {
   int pose[7] = {-1, -1, -1, -1, -1, -1, -1};  // kCsvPoseColumns order
   int error = -1;
   int state = -1;
+  int frame = -1;
   std::string state_name;  // as the header spells it
   int needed = 0;          // fields a row must have
 };
@@ -271,6 +239,7 @@ CsvColumns FindCsvColumns(const std::vector<std::string>& header,
       if (name == Lower(kCsvPoseColumns[k])) assign(&columns.pose[k], i);
     }
     if (name == "error" || name == "rms error") assign(&columns.error, i);
+    if (name == "frame") assign(&columns.frame, i);
     if (name == "state" || name == "status") {
       assign(&columns.state, i);
       columns.state_name = header[i];
@@ -307,7 +276,11 @@ CsvRow ParseCsvRow(const std::vector<std::string>& fields,
   }
   int num_empty = 0;
   for (int k = 0; k < 7; ++k) num_empty += fields[columns.pose[k]].empty();
-  if (columns.state >= 0 && Lower(fields[columns.state]) == "missing") {
+  // NDI still measures a tool partly out of its volume; other states than
+  // OK mean the pose fields hold no measurement.
+  const std::string state =
+      columns.state >= 0 ? Lower(fields[columns.state]) : "";
+  if (!state.empty() && state != "ok" && state != "partially out of volume") {
     row.skip_reason = columns.state_name + " " + fields[columns.state];
     return row;
   }
@@ -326,20 +299,13 @@ CsvRow ParseCsvRow(const std::vector<std::string>& fields,
                                  : QuoteForMessage(field, 40)));
     }
   }
-  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-  if (std::fabs(q.norm() - 1.0) > kRigidTolerance) {
-    reader.Fail(
-        "not a rigid rotation: the quaternion (Q0, Qx, Qy, Qz) has "
-        "norm " +
-        FormatNumber("%.6g", q.norm()) + ", expected 1 (within " +
-        FormatNumber("%g", kRigidTolerance) + ")");
+  const std::string problem = PoseFromQuaternion(
+      v[3], v[4], v[5], v[6], Vec3(v[0], v[1], v[2]), &row.pose);
+  if (!problem.empty()) reader.Fail(problem);
+  if (IsIdentityPlaceholder(row.pose.matrix())) {
+    row.skip_reason = "identity placeholder";
+    return row;
   }
-  const Vec3 t(v[0], v[1], v[2]);
-  if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
-    reader.Fail("expected a translation within +-1e9 mm, found " +
-                FormatNumber("%.3g", t.cwiseAbs().maxCoeff()));
-  }
-  row.pose = MakeRigid(q.normalized().toRotationMatrix(), t);
   if (columns.error >= 0) {
     const std::string& field = fields[columns.error];
     if (!ParseFiniteDouble(field, &row.error_mm) || row.error_mm < 0.0) {
@@ -409,7 +375,7 @@ PoseFormat DetectPoseFormat(const std::string& path) {
 PoseRecording MakePoseRecording(const std::vector<Rigid3>& poses) {
   PoseRecording recording;
   for (size_t i = 0; i < poses.size(); ++i) {
-    AddPose(poses[i], static_cast<int>(i), &recording);
+    AddPose(poses[i], static_cast<int>(i), std::to_string(i), &recording);
   }
   return recording;
 }
@@ -432,11 +398,16 @@ PoseRecording ReadPoseRecording(const std::string& path,
   const PoseFormat format = options.format == PoseFormat::kAuto
                                 ? DetectPoseFormat(path)
                                 : options.format;
+  if (!options.tool.empty() && format != PoseFormat::kCsv) {
+    throw InputError(path + ": a tool was chosen (" +
+                     QuoteForMessage(options.tool) +
+                     ") but only NDI ToolTracker CSV files hold several tools");
+  }
   switch (format) {
     case PoseFormat::kPlus:
       return ReadPlusSequence(path, options.transform_name);
     case PoseFormat::kCsv:
-      return ReadPoseCsv(path);
+      return ReadPoseCsv(path, options.tool);
     case PoseFormat::kAuto:
     case PoseFormat::kMatrices:
       break;
@@ -449,8 +420,9 @@ PoseRecording ReadPoseMatrices(const std::string& path) {
   recording.source = path;
   recording.format = PoseFormat::kMatrices;
   std::error_code error;
+  int next_frame = 0;
   if (!std::filesystem::is_directory(path, error)) {
-    ReadMatrixFile(path, 0, &recording);
+    ReadMatrixFile(path, "", &next_frame, &recording);
     return recording;
   }
   std::vector<std::string> files;
@@ -471,44 +443,53 @@ PoseRecording ReadPoseMatrices(const std::string& path) {
   }
   std::sort(files.begin(), files.end());
   for (const std::string& file : files) {
-    ReadMatrixFile(file, static_cast<int>(recording.poses.size()), &recording);
+    ReadMatrixFile(file, std::filesystem::path(file).stem().string(),
+                   &next_frame, &recording);
   }
   return recording;
 }
 
 PoseRecording ReadPlusSequence(const std::string& path,
-                               const std::string& transform_name) {
-  return ParsePlusSequenceHeader(
-      path,
-      // The header is text; the image data after it may be anything.
-      ReadFileBytes(path, "a PLUS sequence file", TextReader::kMaxFileBytes,
-                    /*keep_first=*/true),
-      transform_name);
+                               const std::string& transform_name,
+                               long long max_header_bytes) {
+  // The header is text; the image data after it may be anything.
+  const std::string header =
+      ReadFileBytes(path, "a PLUS sequence file", max_header_bytes,
+                    /*keep_first=*/true);
+  std::error_code ignored;
+  const auto size = std::filesystem::file_size(path, ignored);
+  const bool cut = !ignored && size > header.size();
+  return ParsePlusSequenceHeader(path, header, transform_name, cut);
 }
 
 PoseRecording ParsePlusSequenceHeader(const std::string& source,
                                       const std::string& header,
-                                      const std::string& transform_name) {
+                                      const std::string& transform_name,
+                                      bool cut) {
   const bool nrrd = header.compare(0, 4, "NRRD") == 0;
+  // A cut header ends inside a line: only the whole lines are parsed.
+  const size_t parsed_size =
+      cut ? header.find_last_of("\r\n") + 1 : header.size();
   PlusFields transforms, statuses;
   std::set<int> frames;
   long long line_number = 0;
+  bool ended = false;  // at ElementDataFile, or NRRD's blank line
   // A UTF-8 byte order mark is not part of the first key.
   size_t pos = header.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
-  while (pos < header.size()) {
-    size_t end = header.find('\n', pos);
+  while (pos < parsed_size && !ended) {
+    // A line ends at LF, CRLF or a lone CR, as in every ciscal reader.
+    size_t end = header.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = header.size();
     std::string line = header.substr(pos, end - pos);
-    pos = end + 1;
+    pos = end + (header.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find('\0') != std::string::npos) {
       FailAt(source, line_number,
              "binary data inside the header; expected text lines up to " +
                  std::string(nrrd ? "a blank line" : "ElementDataFile"));
     }
     if (IsBlankLine(line)) {
-      if (nrrd) break;  // NRRD's header ends at the first blank line
+      ended = nrrd;  // NRRD's header ends at the first blank line
       continue;
     }
     if (line[0] == '#' || (nrrd && line_number == 1)) continue;
@@ -521,7 +502,10 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
     std::string key = TrimLine(line.substr(0, equals));
     if (nrrd && !key.empty() && key.back() == ':') key.pop_back();  // ":="
     const std::string value = TrimLine(line.substr(equals + 1));
-    if (key == "ElementDataFile") break;  // the image data follows
+    if (key == "ElementDataFile") {
+      ended = true;  // the image data follows
+      continue;
+    }
     if (key.compare(0, 9, "Seq_Frame") != 0) continue;
     const size_t underscore = key.find('_', 9);
     const std::string digits = key.substr(9, underscore - 9);
@@ -551,49 +535,86 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
                  " field; expected one");
     }
   }
+  if (cut && !ended) {
+    throw InputError(
+        source + ": the header does not end within the first " +
+        std::to_string(header.size()) + " bytes (no " +
+        (nrrd ? "blank line" : "ElementDataFile line") +
+        " there); a longer header is not read, rather than read in part");
+  }
 
   PoseRecording recording;
   recording.source = source;
   recording.format = PoseFormat::kPlus;
-  recording.transform_name =
-      ChooseTransform(source, transforms, statuses, transform_name);
-  const std::string field = recording.transform_name + "Transform";
-  const auto& matrices = transforms[recording.transform_name];
-  const auto& states = statuses[recording.transform_name];
+  const std::vector<TransformStep> chain =
+      ChooseTransform(source, TransformNames(transforms, statuses),
+                      transform_name, &recording.transform_name);
+  if (chain.size() > 1) {
+    recording.notes.push_back(recording.transform_name + " = " +
+                              DescribeTransformChain(chain) +
+                              " (composed per frame)");
+  }
+  int frames_without_status = 0;
   std::vector<double> values;
+  std::vector<Rigid3> parts(chain.size());
   for (int frame : frames) {
-    const auto matrix = matrices.find(frame);
-    const auto state = states.find(frame);
-    const bool has_status = state != states.end();
-    if (has_status && Lower(state->second.value) != "ok") {
-      recording.skipped.push_back(
-          {frame, "TransformStatus " + state->second.value});
-      continue;
-    }
-    if (matrix == matrices.end()) {
-      if (has_status) {
-        FailAt(source, state->second.line,
-               "frame " + std::to_string(frame) + " has status OK but no " +
-                   field + " field");
+    // The first reason the frame cannot be used, if any.
+    std::string skip;
+    bool has_status = true;
+    for (size_t i = 0; i < chain.size() && skip.empty(); ++i) {
+      const std::string field = chain[i].name + "Transform";
+      // One transform read: the reasons name no transform, as before.
+      const std::string prefix = chain.size() == 1 ? "" : chain[i].name;
+      const auto& matrices = transforms[chain[i].name];
+      const auto& states = statuses[chain[i].name];
+      const auto matrix = matrices.find(frame);
+      const auto state = states.find(frame);
+      has_status = has_status && state != states.end();
+      if (state != states.end() && Lower(state->second.value) != "ok") {
+        skip = prefix + "TransformStatus " + state->second.value;
+        break;
       }
-      recording.skipped.push_back({frame, "no " + field});
+      if (matrix == matrices.end()) {
+        if (state != states.end()) {
+          FailAt(source, state->second.line,
+                 "frame " + std::to_string(frame) + " has status OK but no " +
+                     field + " field");
+        }
+        skip = "no " + field;
+        break;
+      }
+      const PlusField& text = matrix->second;
+      std::string problem = ParseNumbers(text.value, field, &values);
+      if (problem.empty() && values.size() != 16) {
+        problem = "expected 16 numbers (" + field +
+                  ", a 4x4 matrix row-major), found " +
+                  std::to_string(values.size());
+      }
+      if (problem.empty()) problem = ToRigid(FromValues(values), &parts[i]);
+      if (!problem.empty()) FailAt(source, text.line, problem);
+      if (IsIdentityPlaceholder(FromValues(values))) {
+        skip = "identity placeholder " + field;
+      }
+    }
+    if (!skip.empty()) {
+      recording.skipped.push_back({frame, skip, std::to_string(frame)});
       continue;
     }
-    const PlusField& text = matrix->second;
-    std::string problem = ParseNumbers(text.value, field, &values);
-    if (problem.empty() && values.size() != 16) {
-      problem = "expected 16 numbers (" + field + ", a 4x4 matrix row-major)" +
-                ", found " + std::to_string(values.size());
-    }
-    Rigid3 pose;
-    if (problem.empty()) problem = ToRigid(FromValues(values), &pose);
-    if (!problem.empty()) FailAt(source, text.line, problem);
-    AddPose(pose, frame, &recording);
+    frames_without_status += !has_status;
+    AddPose(ComposeTransformChain(chain, parts), frame, std::to_string(frame),
+            &recording);
+  }
+  if (frames_without_status > 0) {
+    recording.notes.push_back(
+        std::to_string(frames_without_status) + " of " +
+        std::to_string(frames.size()) +
+        " frames have no TransformStatus field (older PLUS versions wrote "
+        "none): their poses are used as valid");
   }
   return recording;
 }
 
-PoseRecording ReadPoseCsv(const std::string& path) {
+PoseRecording ReadPoseCsv(const std::string& path, const std::string& tool) {
   TextReader reader(path);
   std::string line;
   if (!reader.NextLine(&line) || IsBlankLine(line)) {
@@ -602,6 +623,14 @@ PoseRecording ReadPoseCsv(const std::string& path) {
         (line.empty() ? std::string("nothing") : QuoteForMessage(line)));
   }
   const std::vector<std::string> header = SplitCsv(line);
+  if (IsNdiToolTrackerHeader(header)) {
+    return ParseNdiToolTrackerCsv(header, tool, &reader);
+  }
+  if (!tool.empty()) {
+    reader.Fail("a tool was chosen (" + QuoteForMessage(tool) +
+                ") but the file is no NDI ToolTracker export (its header "
+                "does not start with \"Tools\"); expected one tool per file");
+  }
   const CsvColumns columns = FindCsvColumns(header, &reader);
   PoseRecording recording;
   recording.source = path;
@@ -609,14 +638,18 @@ PoseRecording ReadPoseCsv(const std::string& path) {
   int row = 0;
   while (reader.NextLine(&line)) {
     if (IsBlankLine(line)) continue;
-    const CsvRow parsed = ParseCsvRow(SplitCsv(line), header, columns, reader);
+    const std::vector<std::string> fields = SplitCsv(line);
+    const CsvRow parsed = ParseCsvRow(fields, header, columns, reader);
+    const std::string id = columns.frame >= 0 && !fields[columns.frame].empty()
+                               ? fields[columns.frame]
+                               : std::to_string(row);
     if (parsed.skip_reason.empty()) {
-      AddPose(parsed.pose, row, &recording);
+      AddPose(parsed.pose, row, id, &recording);
       if (columns.error >= 0) {
         recording.tracking_error_mm.push_back(parsed.error_mm);
       }
     } else {
-      recording.skipped.push_back({row, parsed.skip_reason});
+      recording.skipped.push_back({row, parsed.skip_reason, id});
     }
     ++row;
   }

@@ -2,9 +2,11 @@
 #define CISCAL_CORE_POSE_IO_H_
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "core/text_reader.h"
 
 namespace ciscal {
 
@@ -16,7 +18,7 @@ enum class PoseFormat {
   kAuto,      // chosen from the path, see DetectPoseFormat
   kMatrices,  // 4x4 homogeneous matrices as text, a file or a folder of files
   kPlus,      // PLUS toolkit sequence header (.mha, .igs.mha, .nrrd)
-  kCsv,       // CSV with Tx, Ty, Tz, Q0, Qx, Qy, Qz columns (NDI export)
+  kCsv,       // CSV: NDI ToolTracker's export, or Tx..Qz columns (NDI Track)
 };
 
 // "auto", "matrices", "plus" or "csv"; throws InputError listing them for
@@ -45,23 +47,41 @@ inline constexpr int kCsvQuaternionDecimals = 6;
 
 // A frame that a reader left out, and why.
 struct SkippedFrame {
+  SkippedFrame(int index, std::string why, std::string id = "")
+      : frame_index(index), reason(std::move(why)), frame_id(std::move(id)) {}
   int frame_index = 0;
-  std::string reason;  // e.g. "TransformStatus MISSING", "State Missing"
+  std::string reason;    // e.g. "TransformStatus MISSING", "State Missing"
+  std::string frame_id;  // the user's id, as PoseRecording::frame_ids
 };
 
 struct PoseRecording {
   std::string source;                         // the file or folder read
   PoseFormat format = PoseFormat::kMatrices;  // the format read, never kAuto
   std::string transform_name;  // PLUS: the transform read, e.g. StylusToRef
+  std::string tool_name;       // NDI ToolTracker: the tool read
   std::vector<Rigid3> poses;   // tool to tracker (or reference), mm
   // For each pose, its frame in the source: the matrix's position (0-based,
   // over the sorted files of a folder), PLUS's Seq_FrameNNNN number, or the
   // CSV data row (0-based, header excluded).
   std::vector<int> frame_indices;
+  // For each pose, the frame as the user knows it: the file name without
+  // its extension in a folder of matrices (with "#k" when a file holds
+  // several), the matrix number (0-based) in one file, PLUS's frame number,
+  // the CSV's "Frame" column (the data row when it has none).
+  std::vector<std::string> frame_ids;
   std::vector<SkippedFrame> skipped;  // ascending frame index
   // One per pose when the source has a tracking error (CSV "Error" or
   // "RMS Error" column), empty otherwise.
   std::vector<double> tracking_error_mm;
+  // NDI ToolTracker: per pose, the tool's markers as the tracker measured
+  // them (3xM, tracker frame, mm; marker = R(q) m + T), for the joint marker
+  // model. Empty when the file has none or some used frame lacks a marker
+  // (then `notes` says which).
+  std::vector<PointCloud> markers;
+  // What the user should know about how the poses were obtained: the chain
+  // a PLUS transform was composed from, placeholders left out, missing
+  // status fields, unusable marker columns.
+  std::vector<std::string> notes;
 };
 
 // Frames 0..n-1, nothing skipped.
@@ -74,8 +94,14 @@ std::string DescribeSkipped(const PoseRecording& recording);
 struct PoseReadOptions {
   PoseFormat format = PoseFormat::kAuto;
   // PLUS: the transform to read, e.g. "StylusToReference" (a trailing
-  // "Transform" is accepted). Empty reads the only one the file holds.
+  // "Transform" is accepted). Empty reads the only one the file holds. A
+  // transform the file does not hold is composed from those it does, as
+  // PLUS's transform repository does (core/transform_repository.h).
   std::string transform_name;
+  // NDI ToolTracker CSV: the tool to read, a case-insensitive substring of
+  // its name ("Port 2: NDI 8700338  s/n:34800042" matches "Port 2",
+  // "8700338" or "34800042"). Empty reads the only tool of the file.
+  std::string tool;
 };
 
 // Reads `path` in options.format (detected when kAuto).
@@ -90,22 +116,35 @@ PoseRecording ReadPoseMatrices(const std::string& path);
 
 // Reads the text header of a PLUS sequence file (up to ElementDataFile in a
 // MetaImage, up to the first blank line in a NRRD file); image data after it
-// is not read. Frames whose <name>TransformStatus is not OK, or which lack
-// the transform, are skipped and listed. A frame without a status field is
-// used (older PLUS versions wrote none).
-PoseRecording ReadPlusSequence(const std::string& path,
-                               const std::string& transform_name);
+// is not read. Lines end at LF, CRLF or a lone CR. A header that does not
+// end within the first `max_header_bytes` is refused, never cut. Frames
+// whose <name>TransformStatus is not OK, or which lack the transform, are
+// skipped and listed; so is an exact identity matrix, the placeholder PLUS
+// writes for a frame it has no pose for. A frame without a status field is
+// used (older PLUS versions wrote none), with a note saying so.
+PoseRecording ReadPlusSequence(
+    const std::string& path, const std::string& transform_name,
+    long long max_header_bytes = TextReader::kMaxFileBytes);
 // The same from header text already in memory; `source` names it in errors.
+// `cut` says that the file goes on after `header`: a header without its end
+// (ElementDataFile, or NRRD's blank line) is then refused.
 PoseRecording ParsePlusSequenceHeader(const std::string& source,
                                       const std::string& header,
-                                      const std::string& transform_name);
+                                      const std::string& transform_name,
+                                      bool cut = false);
 
-// A header row naming Tx, Ty, Tz (mm) and Q0, Qx, Qy, Qz (unit quaternion,
-// Q0 the scalar part) in any order and case; other columns are allowed and
-// ignored, except an "Error" or "RMS Error" column (kept as the tracking
-// error) and a "State" or "Status" column: a row whose state is Missing, or
-// whose pose fields are all empty, is skipped.
-PoseRecording ReadPoseCsv(const std::string& path);
+// A file whose first header field is "Tools" is NDI ToolTracker's export,
+// read by ReadNdiToolTrackerCsv (core/ndi_tooltracker_csv.h) with `tool`.
+// Otherwise, as NDI Track and scripts write it: a header row naming Tx, Ty,
+// Tz (mm) and Q0, Qx, Qy, Qz (unit quaternion, Q0 the scalar part) in any
+// order and case; other columns are allowed and ignored, except "Frame"
+// (the frame ids), "Error" or "RMS Error" (the tracking error) and "State"
+// or "Status": a row is used when its state is OK, empty or "Partially Out
+// of Volume" (NDI still measures the pose) and skipped otherwise; a row
+// whose pose fields are all empty, or whose pose is exactly the identity
+// (q = 1 0 0 0, T = 0: a placeholder), is skipped too.
+PoseRecording ReadPoseCsv(const std::string& path,
+                          const std::string& tool = "");
 
 // Writers. Skipped frames cannot be written as matrices (they are left
 // out); PLUS writes them with an identity transform and status MISSING, CSV

@@ -17,3 +17,15 @@ foreach(fuzzer ${ciscal_fuzzers})
   target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
 endforeach()
 add_custom_target(fuzzers DEPENDS ${ciscal_fuzzers})
+
+# Exports (issue 12): one target per pose reader, built from
+# pose_reader_fuzzer.cc, and one for NDI ToolTracker's CSV.
+foreach(format Matrices Plus Csv Ndi)
+  string(TOLOWER ${format} name)
+  add_executable(fuzz_pose_${name} pose_reader_fuzzer.cc)
+  target_compile_definitions(fuzz_pose_${name} PRIVATE
+    CISCAL_FUZZ_POSE_FORMAT=${format})
+  target_link_libraries(fuzz_pose_${name} PRIVATE ciscal_core ciscal_warnings)
+  target_link_options(fuzz_pose_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzzers fuzz_pose_${name})
+endforeach()

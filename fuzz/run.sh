@@ -11,7 +11,8 @@ seconds=${1:-30}
 shift || true
 targets=("$@")
 ((${#targets[@]})) ||
-  targets=(calbody calreadings empivot optpivot output1 auxiliary pipeline)
+  targets=(calbody calreadings empivot optpivot output1 auxiliary pipeline
+           pose_matrices pose_plus pose_csv pose_ndi)
 
 CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
   -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
@@ -20,6 +21,7 @@ CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
 # Seeds: the project's synthetic set and, when present, the course data.
 # Generated here, never committed: the course files stay in shared/.
 data_dir=${CISCAL_DATA_DIR:-../shared/data/pa1}
+shared=$data_dir/..
 declare -A suffix=([calbody]=calbody [calreadings]=calreadings
                    [empivot]=empivot [optpivot]=optpivot [output1]=output1
                    [auxiliary]=auxilliary1)
@@ -27,7 +29,31 @@ mkdir -p build-fuzz/artifacts
 for t in "${targets[@]}"; do
   corpus=build-fuzz/corpus/$t
   mkdir -p "$corpus"
-  if [ "$t" = pipeline ]; then
+  dict=fuzz/pa1.dict
+  if [ "${t#pose_}" != "$t" ]; then
+    # Pose readers: data/poses and, when present, the shared exports (the
+    # NDI sample cut to its first rows, to keep inputs small).
+    dict=fuzz/pose.dict
+    case $t in
+      pose_matrices)
+        seeds=(data/poses/pivot-matrices.txt data/poses/pivot-matrices/000*.txt)
+        for f in "$shared"/real/sksurgery-pivot-1151/137847641*.txt; do
+          seeds+=("$f")
+        done ;;
+      pose_plus)
+        seeds=(data/poses/pivot.igs.mha
+               "$shared"/real/plus/ReferenceToRASCalibration.igs.mha) ;;
+      pose_csv) seeds=(data/poses/pivot.csv) ;;
+      pose_ndi) seeds=() ;;
+    esac
+    for f in "${seeds[@]}"; do
+      if [ -f "$f" ]; then cp -f "$f" "$corpus/seed-$(basename "$f")"; fi
+    done
+    ndi=$shared/formats/ndi-tooltracker-two-tools.csv
+    if [ "$t" = pose_ndi ] && [ -f "$ndi" ]; then
+      head -n 12 "$ndi" >"$corpus/seed-ndi-head"
+    fi
+  elif [ "$t" = pipeline ]; then
     # The first byte picks the file of data/synth-a that the rest replaces.
     i=0
     for kind in calbody calreadings empivot optpivot; do
@@ -40,7 +66,7 @@ for t in "${targets[@]}"; do
     done
   fi
   echo "fuzz: $t for ${seconds}s ($(ls "$corpus" | wc -l) inputs in $corpus)"
-  build-fuzz/fuzz/fuzz_"$t" "$corpus" -dict=fuzz/pa1.dict \
+  build-fuzz/fuzz/fuzz_"$t" "$corpus" -dict="$dict" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -artifact_prefix=build-fuzz/artifacts/"$t"- -print_final_stats=1
 done

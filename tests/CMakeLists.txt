@@ -10,7 +10,15 @@ target_link_libraries(ciscal_test_support
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
 
+# Exports (issue 12, issue 15 items 4, 6, 7): tracker export readers, PLUS
+# transform chains, calibration writers.
+set(ciscal_exports_tests
+    ndi_tooltracker_csv_test
+    transform_repository_test
+    calibration_writers_test)
+
 foreach(test
+    ${ciscal_exports_tests}
     point_cloud_test
     text_reader_test
     pa1_io_test
@@ -90,3 +98,4 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
 endif()
+

@@ -177,6 +177,9 @@ std::string PlusFrame(int frame, const std::string& name,
 
 constexpr char kPlusHead[] = "ObjectType = Image\nNDims = 3\nDimSize = 0 0 3\n";
 constexpr char kIdentityLine[] = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
+// A translation: a pose a tracker could report (an exact identity is the
+// placeholder PLUS writes for a frame without a pose).
+constexpr char kShiftedLine[] = "1 0 0 5 0 1 0 6 0 0 1 7 0 0 0 1";
 
 TEST(PlusSequence, SkipsFramesWhoseStatusIsNotOkAndCountsThem) {
   TempDir dir;
@@ -185,7 +188,7 @@ TEST(PlusSequence, SkipsFramesWhoseStatusIsNotOkAndCountsThem) {
       std::string(kPlusHead) +
           PlusFrame(0, "StylusToReference", kRotatedLine, "OK") +
           PlusFrame(1, "StylusToReference", kIdentityLine, "MISSING") +
-          PlusFrame(2, "StylusToReference", kIdentityLine, "OK") +
+          PlusFrame(2, "StylusToReference", kShiftedLine, "OK") +
           PlusFrame(3, "StylusToReference", kIdentityLine, "INVALID") +
           PlusFrame(4, "StylusToReference", kIdentityLine, "MISSING") +
           "ElementDataFile = LOCAL\n");
@@ -207,8 +210,8 @@ TEST(PlusSequence, ChoosesTheTransformByNameAndListsTheAvailableOnes) {
   const std::string path = dir.Write(
       "two.mha", std::string(kPlusHead) +
                      PlusFrame(0, "StylusToTracker", kRotatedLine, "OK") +
-                     PlusFrame(0, "ReferenceToTracker", kIdentityLine, "OK") +
-                     PlusFrame(1, "StylusToTracker", kIdentityLine, "OK") +
+                     PlusFrame(0, "ReferenceToTracker", kShiftedLine, "OK") +
+                     PlusFrame(1, "StylusToTracker", kShiftedLine, "OK") +
                      "ElementDataFile = LOCAL\n");
   // Frame 1 has no ReferenceToTracker field at all: skipped, not an error.
   const PoseRecording reference =
@@ -221,17 +224,21 @@ TEST(PlusSequence, ChoosesTheTransformByNameAndListsTheAvailableOnes) {
               ThrowsMessage<InputError>(HasSubstr(
                   path + ": the file holds 2 transforms (ReferenceToTracker, "
                          "StylusToTracker); choose one")));
-  EXPECT_THAT([&] { ReadPlusSequence(path, "StylusToReference"); },
+  EXPECT_THAT([&] { ReadPlusSequence(path, "NeedleToReference"); },
               ThrowsMessage<InputError>(HasSubstr(
-                  path + ": no transform named \"StylusToReference\"; the file "
-                         "holds ReferenceToTracker, StylusToTracker")));
+                  path + ": no transform named \"NeedleToReference\"; the file "
+                         "holds ReferenceToTracker, StylusToTracker, and no "
+                         "chain of them leads from Needle to Reference")));
+  EXPECT_THAT([&] { ReadPlusSequence(path, "Stylus"); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("(and the name is not <From>To<To>)")));
 }
 
 TEST(PlusSequence, ReadsOnlyTheCrlfHeaderBeforeBinaryImageData) {
   TempDir dir;
   std::string header = std::string(kPlusHead) +
                        PlusFrame(0, "ProbeToTracker", kRotatedLine, "OK") +
-                       PlusFrame(1, "ProbeToTracker", kIdentityLine, "OK") +
+                       PlusFrame(1, "ProbeToTracker", kShiftedLine, "OK") +
                        "ElementDataFile = LOCAL\n";
   std::string content;
   for (char c : header)
@@ -309,6 +316,82 @@ TEST(PlusSequence, MalformedFieldsFailAtTheirLine) {
                   "rec.mha: no Seq_FrameNNNN_<From>To<To>Transform field")));
 }
 
+// Issue 15 item 6: a lone CR ends a line as LF and CRLF do. Before, the
+// MISSING status after a CR was swallowed and the identity placeholder used.
+TEST(PlusSequence, LoneCrEndsALineAsLfAndCrlfDo) {
+  const std::string lf =
+      std::string(kPlusHead) +
+      PlusFrame(0, "StylusToReference", kRotatedLine, "OK") +
+      PlusFrame(1, "StylusToReference", kIdentityLine, "MISSING") +
+      PlusFrame(2, "StylusToReference", kShiftedLine, "OK") +
+      "ElementDataFile = LOCAL\n";
+  std::string cr = lf, crlf, mixed = lf;
+  for (char& c : cr) c = c == '\n' ? '\r' : c;
+  for (char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  // Only the line before frame 1's status ends with a lone CR.
+  mixed[mixed.find("\nSeq_Frame0001_StylusToReferenceTransformStatus")] = '\r';
+  for (const std::string& text :
+       std::vector<std::string>{lf, cr, crlf, mixed}) {
+    const PoseRecording rec = ParsePlusSequenceHeader("rec.mha", text, "");
+    EXPECT_EQ(rec.frame_indices, (std::vector<int>{0, 2}));
+    EXPECT_EQ(DescribeSkipped(rec),
+              "1 of 3 frames skipped: 1 TransformStatus MISSING");
+    EXPECT_TRUE(rec.notes.empty());
+  }
+  // A CR-only file whose line 4 is malformed is refused at line 4.
+  std::string bad = std::string(kPlusHead) + "NoEqualsSign\n";
+  for (char& c : bad) c = c == '\n' ? '\r' : c;
+  EXPECT_THAT([&] { ParsePlusSequenceHeader("rec.mha", bad, ""); },
+              ThrowsMessage<InputError>(
+                  HasSubstr("rec.mha:4: expected \"Key = value\"")));
+}
+
+// Placeholders never enter a fit unnoticed: PLUS's identity for a frame
+// without a pose is skipped and counted, even without a status field, and a
+// file without status fields says so.
+TEST(PlusSequence, IdentityPlaceholdersAndMissingStatusFieldsAreReported) {
+  const PoseRecording rec = ParsePlusSequenceHeader(
+      "old.mha",
+      std::string(kPlusHead) +
+          PlusFrame(0, "StylusToReference", kRotatedLine, "") +
+          PlusFrame(1, "StylusToReference", kIdentityLine, "") +
+          PlusFrame(2, "StylusToReference", kShiftedLine, ""),
+      "");
+  EXPECT_EQ(rec.frame_ids, (std::vector<std::string>{"0", "2"}));
+  EXPECT_EQ(DescribeSkipped(rec),
+            "1 of 3 frames skipped: 1 identity placeholder "
+            "StylusToReferenceTransform");
+  EXPECT_EQ(rec.skipped.at(0).frame_id, "1");
+  ASSERT_EQ(rec.notes.size(), 1u);
+  EXPECT_THAT(rec.notes[0],
+              HasSubstr("2 of 3 frames have no TransformStatus field"));
+}
+
+// Issue 15 item 4: a header longer than the reader's limit is refused, not
+// cut (before, the frames past 256 MiB were silently dropped).
+TEST(PlusSequence, HeaderLongerThanTheLimitIsRefusedNotCut) {
+  TempDir dir;
+  std::string header = std::string(kPlusHead);
+  for (int frame = 0; frame < 40; ++frame) {
+    header += PlusFrame(frame, "StylusToReference", kShiftedLine, "OK");
+  }
+  const std::string path =
+      dir.Write("long.mha", header + "ElementDataFile = LOCAL\n");
+  EXPECT_EQ(ReadPlusSequence(path, "", header.size() + 100).poses.size(), 40u);
+  EXPECT_THAT(
+      [&] { ReadPlusSequence(path, "", header.size() / 2); },
+      ThrowsMessage<InputError>(HasSubstr(
+          path + ": the header does not end within the first " +
+          std::to_string(header.size() / 2) +
+          " bytes (no ElementDataFile line there); a longer header is not "
+          "read")));
+  // Image data past the limit is fine: the header ends before it.
+  const std::string image =
+      dir.Write("image.mha", header + "ElementDataFile = LOCAL\n" +
+                                 std::string(header.size(), '\xAB'));
+  EXPECT_EQ(ReadPlusSequence(image, "", header.size() + 100).poses.size(), 40u);
+}
+
 TEST(PlusSequence, MissingFileIsAnInputError) {
   EXPECT_THAT([] { ReadPlusSequence("/nonexistent/rec.mha", ""); },
               ThrowsMessage<InputError>(
@@ -380,6 +463,48 @@ INSTANTIATE_TEST_SUITE_P(
                       "2: expected a non-negative number in column "
                       "\"Error\", found \"-1\""}),
     CaseName);
+
+// Issue 15 item 6: "1,0,0,0,0,0,0" in state "Out of Volume" is a
+// placeholder, not a pose; item 7: the Frame column names the frames.
+TEST(PoseCsv, PlaceholderRowsAreSkippedAndFramesKeepTheirIds) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("ndi.csv",
+                "Frame,State,Q0,Qx,Qy,Qz,Tx,Ty,Tz\n"
+                "1001,OK,1,0,0,0,10,20,30\n"
+                "1002,Out of Volume,1,0,0,0,0,0,0\n"
+                "1003,Partially Out of Volume,0,1,0,0,10,20,30\n"
+                "1004,,1,0,0,0,0,0,0\n"
+                "1005,Too Few Markers,0,1,0,0,10,20,30\n");
+  const PoseRecording rec = ReadPoseCsv(path);
+  EXPECT_EQ(rec.frame_ids, (std::vector<std::string>{"1001", "1003"}));
+  EXPECT_EQ(DescribeSkipped(rec),
+            "3 of 5 frames skipped: 1 State Out of Volume, 1 State Too Few "
+            "Markers, 1 identity placeholder");
+  ASSERT_EQ(rec.skipped.size(), 3u);
+  EXPECT_EQ(rec.skipped[0].frame_id, "1002");
+  EXPECT_EQ(rec.skipped[1].frame_id, "1004");
+}
+
+TEST(PoseMatrices, FolderFramesAreNamedByTheirFilesAndPlaceholdersSkipped) {
+  TempDir dir;
+  dir.Write("1378476416922755200.txt", kIdentityRows);
+  dir.Write("1378476416967758000.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n");
+  dir.Write("1378476417016760800.txt",
+            std::string(kRotatedLine) + "\n" + kIdentityRows);
+  const PoseRecording rec = ReadPoseMatrices(dir.path());
+  EXPECT_EQ(rec.frame_ids, (std::vector<std::string>{"1378476416922755200",
+                                                     "1378476417016760800#1",
+                                                     "1378476417016760800#2"}));
+  EXPECT_EQ(rec.frame_indices, (std::vector<int>{0, 2, 3}));
+  ASSERT_EQ(rec.skipped.size(), 1u);
+  EXPECT_EQ(rec.skipped[0].frame_id, "1378476416967758000");
+  EXPECT_EQ(rec.skipped[0].reason, "identity placeholder");
+  // One file: frames are named by their number.
+  const PoseRecording one = ReadPoseMatrices(
+      dir.Write("one.txt", std::string(kIdentityRows) + kRotatedLine + "\n"));
+  EXPECT_EQ(one.frame_ids, (std::vector<std::string>{"0", "1"}));
+}
 
 // ---- formats and round trips ---------------------------------------------
 

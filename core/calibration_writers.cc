@@ -1,0 +1,220 @@
+#include "core/calibration_writers.h"
+
+#include <glog/logging.h>
+
+#include <cctype>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/pa1_io.h"
+#include "core/pose_io_internal.h"
+#include "core/text_reader.h"
+
+namespace ciscal {
+namespace {
+
+using pose_io_internal::EndsWith;
+using pose_io_internal::Lower;
+
+// Enough digits that a tip survives the text to 1e-6 mm and far beyond.
+std::string Number(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof(buffer), "%.17g", value == 0.0 ? 0.0 : value);
+  return buffer;
+}
+
+std::string Numbers(const std::vector<double>& values) {
+  std::string text;
+  for (double value : values) text += (text.empty() ? "" : " ") + Number(value);
+  return text;
+}
+
+std::string RotationNote(const TipCalibration& calibration) {
+  return calibration.rotation_calibrated
+             ? "rotation: calibrated (the tip frame's axes from the shaft "
+               "direction)"
+             : "rotation: identity (pivot calibration gives the tip position "
+               "only; no shaft direction was calibrated)";
+}
+
+// `text` on one line: control characters shown as '?'.
+std::string OneLine(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    out += u < 0x20 || u == 0x7f ? '?' : c;
+  }
+  return out;
+}
+
+// `text` on one line and safe inside an XML comment or attribute value.
+std::string XmlSafe(const std::string& text) {
+  std::string out;
+  for (char c : OneLine(text)) {
+    if (c == '&') {
+      out += "&amp;";
+    } else if (c == '<') {
+      out += "&lt;";
+    } else if (c == '>') {
+      out += "&gt;";
+    } else if (c == '"') {
+      out += "&quot;";
+    } else if (c == '-' && !out.empty() && out.back() == '-') {
+      out += " -";  // "--" may not appear in a comment
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void CheckFrameName(const std::string& name) {
+  if (name.empty() || !std::isupper(static_cast<unsigned char>(name[0])) ||
+      name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvw"
+                             "xyz0123456789") != std::string::npos) {
+    throw InputError("frame name " + QuoteForMessage(name) +
+                     ": expected a PLUS coordinate frame name (letters and "
+                     "digits, starting with a capital, e.g. StylusTip)");
+  }
+}
+
+std::string PlusXml(const TipCalibration& c) {
+  CheckFrameName(c.from_frame);
+  CheckFrameName(c.to_frame);
+  const Eigen::Matrix4d m = TipToTool(c).matrix();
+  std::vector<double> entries;
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 4; ++col) entries.push_back(m(row, col));
+  }
+  return "<!-- ciscal pivot calibration" +
+         (c.source.empty() ? "" : " of " + XmlSafe(c.source)) + "; " +
+         RotationNote(c) + "; Error: RMS residual in mm -->\n" +
+         "<Transform From=\"" + c.from_frame + "\" To=\"" + c.to_frame +
+         "\"\n  Matrix=\"" + Numbers(entries) + "\"\n  Error=\"" +
+         Number(c.error_mm) + "\" Date=\"" + XmlSafe(c.date) + "\" />\n";
+}
+
+std::string ItkTfm(const TipCalibration& c) {
+  const Eigen::Matrix4d lps_ras = Eigen::Vector4d(-1, -1, 1, 1).asDiagonal();
+  const Eigen::Matrix4d m = lps_ras * TipToTool(c).inverse().matrix() * lps_ras;
+  std::vector<double> parameters;
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col < 3; ++col) parameters.push_back(m(row, col));
+  }
+  for (int row = 0; row < 3; ++row) parameters.push_back(m(row, 3));
+  return "#Insight Transform File V1.0\n"
+         "# ciscal pivot calibration, " +
+         c.from_frame + "To" + c.to_frame +
+         (c.source.empty() ? "" : " from " + OneLine(c.source)) + "\n" + "# " +
+         RotationNote(c) + "\n" + "# Tip " +
+         Numbers({c.tip_mm.x(), c.tip_mm.y(), c.tip_mm.z()}) +
+         " mm in the tool frame; RMS residual " + Number(c.error_mm) +
+         " mm.\n"
+         "# As ITK stores transforms: LPS coordinates and the resampling\n"
+         "# (from parent) direction, i.e. C T^-1 C with T the tip-to-tool\n"
+         "# transform and C = diag(-1,-1,1); 3D Slicer loads it as T.\n"
+         "#Transform 0\n"
+         "Transform: AffineTransform_double_3_3\n"
+         "Parameters: " +
+         Numbers(parameters) + "\n" + "FixedParameters: 0 0 0\n";
+}
+
+std::string MatrixText(const TipCalibration& c) {
+  const Eigen::Matrix4d m = TipToTool(c).matrix();
+  std::string text;
+  for (int row = 0; row < 4; ++row) {
+    text += Numbers({m(row, 0), m(row, 1), m(row, 2), m(row, 3)}) + "\n";
+  }
+  return text + "# ciscal pivot calibration: " + c.from_frame + "To" +
+         c.to_frame + " (tip to tool, mm)" +
+         (c.source.empty() ? "" : " from " + OneLine(c.source)) + "\n# " +
+         RotationNote(c) + "\n# RMS residual " + Number(c.error_mm) + " mm\n";
+}
+
+}  // namespace
+
+CalibrationFormat ParseCalibrationFormat(const std::string& name) {
+  for (CalibrationFormat format :
+       {CalibrationFormat::kPlusXml, CalibrationFormat::kItkTfm,
+        CalibrationFormat::kMatrix, CalibrationFormat::kJson}) {
+    if (name == CalibrationFormatName(format)) return format;
+  }
+  throw InputError("unknown output format " + QuoteForMessage(name) +
+                   "; expected plus-xml, itk-tfm, matrix or json");
+}
+
+const char* CalibrationFormatName(CalibrationFormat format) {
+  switch (format) {
+    case CalibrationFormat::kPlusXml:
+      return "plus-xml";
+    case CalibrationFormat::kItkTfm:
+      return "itk-tfm";
+    case CalibrationFormat::kMatrix:
+      return "matrix";
+    case CalibrationFormat::kJson:
+      return "json";
+  }
+  LOG(FATAL) << "unknown CalibrationFormat " << static_cast<int>(format);
+}
+
+CalibrationFormat CalibrationFormatFromPath(const std::string& path) {
+  const std::string name = Lower(path);
+  if (EndsWith(name, ".xml")) return CalibrationFormat::kPlusXml;
+  if (EndsWith(name, ".tfm")) return CalibrationFormat::kItkTfm;
+  if (EndsWith(name, ".txt") || EndsWith(name, ".4x4")) {
+    return CalibrationFormat::kMatrix;
+  }
+  if (EndsWith(name, ".json")) return CalibrationFormat::kJson;
+  throw InputError(path +
+                   ": cannot tell the output format from the name; expected "
+                   ".xml (plus-xml), .tfm (itk-tfm), .txt or .4x4 (matrix), "
+                   ".json, or a format named (--output_format)");
+}
+
+std::string CurrentPlusDate() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%m%d%y_%H%M%S", &local);
+  return buffer;
+}
+
+Rigid3 TipToTool(const TipCalibration& calibration) {
+  return MakeRigid(calibration.rotation, calibration.tip_mm);
+}
+
+std::string FormatCalibration(CalibrationFormat format,
+                              const TipCalibration& calibration) {
+  CHECK(calibration.rotation_calibrated ||
+        calibration.rotation == Eigen::Matrix3d::Identity())
+      << "an uncalibrated tip rotation must be the identity";
+  switch (format) {
+    case CalibrationFormat::kPlusXml:
+      return PlusXml(calibration);
+    case CalibrationFormat::kItkTfm:
+      return ItkTfm(calibration);
+    case CalibrationFormat::kMatrix:
+      return MatrixText(calibration);
+    case CalibrationFormat::kJson:
+      break;
+  }
+  LOG(FATAL) << "FormatCalibration: the JSON report is the app's";
+}
+
+void WriteCalibrationOutput(const std::string& path, const std::string& content,
+                            const std::vector<std::string>& inputs) {
+  for (const std::string& input : inputs) {
+    std::error_code error;
+    if (path == input || std::filesystem::equivalent(path, input, error)) {
+      throw InputError(path + ": is an input of this run (" +
+                       QuoteForMessage(input, 200) +
+                       "); refusing to overwrite it, choose another output");
+    }
+  }
+  WriteFileAtomically(path, content);
+}
+
+}  // namespace ciscal

@@ -22,6 +22,7 @@ add_library(ciscal_solvers
   registration_refine.cc
   robust_loss.cc
   svd_registration.cc
+  tool_frame.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)
 set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)

@@ -99,3 +99,8 @@ if(CISCAL_BUILD_BENCH)
   add_dependencies(accuracy_app_test accuracy)
 endif()
 
+
+# Exports: files in NDI ToolTracker's layout, for its reader's tests and the
+# bad-input catalogue.
+target_sources(ndi_tooltracker_csv_test PRIVATE ndi_fixture.cc)
+target_sources(bad_input_catalogue_test PRIVATE ndi_fixture.cc)

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/pose_io.h"
 #include "core/synthetic.h"
 #include "tests/input_catalogue.h"
 #include "tests/test_support.h"
@@ -443,6 +444,89 @@ TEST_P(BadCommandTest, ExitsOneWithOneLineAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadCommandTest,
                          testing::ValuesIn(BadCommands()),
                          [](const auto& info) { return info.param.name; });
+
+// ---- pose recordings (issue 12) ------------------------------------------
+
+void PrintTo(const PoseBadInput& c, std::ostream* os) { *os << c.name; }
+
+class PoseBadInputTest : public testing::TestWithParam<PoseBadInput> {};
+
+TEST_P(PoseBadInputTest, ReaderRefusesWithFileLineAndWhatWasExpected) {
+  TempDir dir;
+  const std::string path = dir.Write(GetParam().file, GetParam().text);
+  try {
+    ReadPoseRecording(path);
+    ADD_FAILURE() << "read without complaint";
+  } catch (const InputError& error) {
+    CheckMessage(error.what(), path, GetParam().expected);
+  }
+}
+
+TEST_P(PoseBadInputTest, PivotAppExitsOneWithTheReadersMessage) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("my data " + GetParam().file, GetParam().text);
+  const CommandResult run =
+      RunCommand(std::string(CISCAL_PIVOT_APP) + " --poses='" + path + "'");
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.out, "");
+  ASSERT_THAT(run.err, StartsWith("error: "));
+  ASSERT_EQ(run.err.find('\n'), run.err.size() - 1) << "not one line";
+  CheckMessage(run.err.substr(7, run.err.size() - 8), path,
+               GetParam().expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PoseBadInputTest,
+                         testing::ValuesIn(PoseBadInputs()),
+                         [](const auto& info) { return info.param.name; });
+
+struct PoseVariantCase {
+  const PoseGoodInput* input;
+  const GoodVariant* variant;
+};
+
+void PrintTo(const PoseVariantCase& c, std::ostream* os) {
+  *os << c.input->name << " / " << c.variant->name;
+}
+
+class PoseGoodVariantTest : public testing::TestWithParam<PoseVariantCase> {};
+
+// CR, CRLF, tabs, a byte order mark, blank lines, padding: the same poses,
+// frame ids and skipped frames (issue 15 item 6: a lone CR ends a line).
+TEST_P(PoseGoodVariantTest, ReadsAsTheGoodFile) {
+  TempDir dir;
+  const PoseGoodInput& good = *GetParam().input;
+  const PoseRecording expected =
+      ReadPoseRecording(dir.Write("good-" + good.file, good.text));
+  const PoseRecording read = ReadPoseRecording(
+      dir.Write(good.file, GetParam().variant->make(good.text)));
+  ASSERT_EQ(read.poses.size(), expected.poses.size());
+  for (size_t k = 0; k < read.poses.size(); ++k) {
+    EXPECT_EQ(read.poses[k].matrix(), expected.poses[k].matrix()) << k;
+  }
+  EXPECT_EQ(read.frame_ids, expected.frame_ids);
+  EXPECT_EQ(DescribeSkipped(read), DescribeSkipped(expected));
+  EXPECT_EQ(read.markers.size(), expected.markers.size());
+}
+
+std::vector<PoseVariantCase> AllPoseVariantCases() {
+  std::vector<PoseVariantCase> cases;
+  for (const PoseGoodInput& input : PoseGoodInputs()) {
+    for (const GoodVariant& variant : GoodVariants()) {
+      // Commas separate CSV fields; they are not optional there.
+      if (variant.name == "points_without_commas") continue;
+      cases.push_back({&input, &variant});
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, PoseGoodVariantTest,
+                         testing::ValuesIn(AllPoseVariantCases()),
+                         [](const auto& info) {
+                           return info.param.input->name + "_" +
+                                  info.param.variant->name;
+                         });
 
 }  // namespace
 }  // namespace ciscal

@@ -1,6 +1,7 @@
 #include "tests/input_catalogue.h"
 
 #include "core/pa1_io.h"
+#include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -338,6 +339,114 @@ const std::vector<CatalogueApp>& CatalogueApps() {
        CatalogueOutput::kExitCode},
   };
   return apps;
+}
+
+const std::vector<PoseBadInput>& PoseBadInputs() {
+  static const std::vector<PoseBadInput> cases = [] {
+    const int width = 60;
+    const std::string head = NdiHeaderRow(1, width);
+    const std::string good =
+        NdiPadded("1," + NdiToolFields(kNdiTool1, 1, true, 0), width);
+    const std::string tracked = "1," + NdiToolFields(kNdiTool1, 2, true, 20);
+    std::string short_row = tracked.substr(0, tracked.rfind(",OK,"));
+    std::string not_a_number = tracked;
+    not_a_number.replace(not_a_number.find(",0,0,"), 5, ",0,abc,");
+    std::string lost_in_ok = tracked;
+    lost_in_ok.replace(lost_in_ok.find(",0.1,4"), 4,
+                       std::string(",") + kNdiLost);
+    const std::string lost =
+        NdiPadded("1," + NdiToolFields(kNdiTool1, 2, false), width);
+    std::string bad_count = lost;
+    bad_count.replace(bad_count.find(",0,20,"), 6, ",0,999,");
+    const std::string two_tools =
+        NdiHeaderRow(2, 100) +
+        NdiPadded("2," + NdiToolFields(kNdiTool1, 1, true) + "," +
+                      NdiToolFields(kNdiTool2, 1, true),
+                  100);
+    return std::vector<PoseBadInput>{
+        {"ndi_row_shorter_than_its_markers",
+         "tt.csv",
+         head + good + short_row + "\n",
+         {3,
+          "tool \"Port 1: NDI 8700449  s/n:34800017\" announces 4 "
+          "markers, which need columns 15 to 30, but the row has 26 "
+          "(truncated row?)"}},
+        {"ndi_unknown_tool",
+         "tt.csv",
+         head + good +
+             NdiPadded("1," + NdiToolFields(kNdiTool2, 2, true, 0), width),
+         {3,
+          "column 2: unknown tool \"Port 2: NDI 8700338  s/n:34800042\"; "
+          "the header names \"Port 1: NDI 8700449  s/n:34800017\""}},
+        {"ndi_not_a_number",
+         "tt.csv",
+         head + good + not_a_number + "\n",
+         {3,
+          "expected a number in column 8 (Qy of tool \"Port 1: NDI "
+          "8700449  s/n:34800017\"), found \"abc\""}},
+        {"ndi_lost_value_in_a_tracked_row",
+         "tt.csv",
+         head + good + lost_in_ok + "\n",
+         {3,
+          "column 13 (Error of tool \"Port 1: NDI 8700449  "
+          "s/n:34800017\"): NDI's lost-tool value -3.697314E+028 where "
+          "the State is OK"}},
+        {"ndi_all_rows_lost",
+         "tt.csv",
+         head + NdiPadded("1," + NdiToolFields(kNdiTool1, 1, false), width) +
+             lost,
+         {3,
+          "no row has tool \"Port 1: NDI 8700449  s/n:34800017\" in State "
+          "OK (2 Too Few Markers); expected at least one tracked frame"}},
+        {"ndi_bad_tool_count",
+         "tt.csv",
+         head + "x" + good.substr(1),
+         {2,
+          "expected the number of tools (a whole number from 1 to 1) in "
+          "column 1, found \"x\""}},
+        {"ndi_bad_marker_count",
+         "tt.csv",
+         head + bad_count,
+         {2,
+          "expected Markers (a whole number from 0 to 100) in column 14, "
+          "found \"999\""}},
+        {"ndi_bad_header",
+         "tt.csv",
+         "Tools,Port 1,Frame,Face,Status\n" + good,
+         {1, "header column 5: expected \"State\""}},
+        {"ndi_junk_padding",
+         "tt.csv",
+         head + good.substr(0, good.size() - 2) + "x\n",
+         {2,
+          "column 59: expected empty padding after the row's 1 tools, "
+          "found \"x\""}},
+        {"ndi_no_rows",
+         "tt.csv",
+         head,
+         {1, "expected data rows after the header row"}},
+        {"ndi_two_tools_none_chosen",
+         "tt.csv",
+         two_tools,
+         {1,
+          "the file holds 2 tools (\"Port 1: NDI 8700449  s/n:34800017\", "
+          "\"Port 2: NDI 8700338  s/n:34800042\"); choose one"}},
+    };
+  }();
+  return cases;
+}
+
+const std::vector<PoseGoodInput>& PoseGoodInputs() {
+  static const std::vector<PoseGoodInput> inputs = {
+      {"matrices", "pivot-matrices.txt",
+       ReadFileToString(std::string(CISCAL_POSE_DATA_DIR) +
+                        "/pivot-matrices.txt")},
+      {"plus", "pivot.igs.mha",
+       ReadFileToString(std::string(CISCAL_POSE_DATA_DIR) + "/pivot.igs.mha")},
+      {"csv", "pivot.csv",
+       ReadFileToString(std::string(CISCAL_POSE_DATA_DIR) + "/pivot.csv")},
+      {"ndi", "tt.csv", NdiOneToolFile(12)},
+  };
+  return inputs;
 }
 
 }  // namespace ciscal

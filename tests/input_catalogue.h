@@ -73,6 +73,26 @@ struct CatalogueApp {
 };
 const std::vector<CatalogueApp>& CatalogueApps();
 
+// Bad pose recordings (issue 12: malformed NDI ToolTracker exports), read
+// by ReadPoseRecording and by pivot_app --poses.
+struct PoseBadInput {
+  std::string name;
+  std::string file;  // its name; the extension selects the reader
+  std::string text;
+  Expectation expected;
+};
+const std::vector<PoseBadInput>& PoseBadInputs();
+
+// Good pose recordings and variants that must read exactly as they do
+// (line ends, byte order mark): the fixtures of data/poses and an NDI
+// ToolTracker file.
+struct PoseGoodInput {
+  std::string name;
+  std::string file;
+  std::string text;
+};
+const std::vector<PoseGoodInput>& PoseGoodInputs();
+
 }  // namespace ciscal
 
 #endif  // CISCAL_TESTS_INPUT_CATALOGUE_H_

@@ -6,12 +6,12 @@ target_link_libraries(ciscal_app_main
 # Flags and reports shared by the pivot calibration apps.
 add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)
 target_link_libraries(ciscal_pivot_cli
-  PUBLIC ciscal_app_main ciscal_solvers
+  PUBLIC ciscal_app_main ciscal_pa1
   PRIVATE ciscal_warnings)
 
 foreach(app pa1_app synth_app synth_poses_app)
   add_executable(${app} ${app}.cc)
-  target_link_libraries(${app} PRIVATE ciscal_app_main ciscal_solvers
+  target_link_libraries(${app} PRIVATE ciscal_app_main ciscal_pa1
                         ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()

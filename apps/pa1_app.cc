@@ -11,9 +11,7 @@
 #include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
-#include "solvers/distortion_correction.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 
 DEFINE_string(output_dir, "OUTPUT",
               "Folder for <name>-output1.txt; created if missing.");
@@ -55,11 +53,11 @@ void MakeDirectory(const std::string& dir) {
   }
 }
 
-void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
+void PrintPost(const char* label, const PivotResult& pivot) {
   std::printf(
       "%-13s post %9.3f %9.3f %9.3f   residual RMS %.3f mm, "
       "rotation spread %.1f deg\n",
-      label, post.x(), post.y(), post.z(), pivot.rms_mm,
+      label, pivot.post.x(), pivot.post.y(), pivot.post.z(), pivot.rms_mm,
       pivot.rotation_spread_deg);
 }
 
@@ -112,26 +110,18 @@ int Run(const std::vector<std::string>& args) {
   // Its posts are all optional: none when there is no file.
   const Auxiliary truth =
       FileExists(auxiliary_path) ? ReadAuxiliary(auxiliary_path) : Auxiliary{};
-  PivotOptions options;
-  options.min_rotation_deg = FLAGS_min_rotation_deg;
-  Pa1Result result = RunPa1(input, method, options);
-  const Vec3 uncorrected_em_post = result.output.em_post;
-  const PivotResult uncorrected_em_pivot = result.em_pivot;
-  DistortionFit fit;
-  CorrectedFrames corrected;
+  Pa1Options options;
+  options.registration = method;
+  options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
   if (FLAGS_correct_distortion) {
     if (FLAGS_distortion_max_degree < 1 || FLAGS_distortion_max_degree > 8) {
       throw InputError("--distortion_max_degree must be between 1 and 8, got " +
                        std::to_string(FLAGS_distortion_max_degree));
     }
-    DistortionOptions distortion_options;
-    distortion_options.max_degree = FLAGS_distortion_max_degree;
-    fit = FitDistortionFromCalibration(input.calbody, input.calreadings, method,
-                                       distortion_options);
-    corrected = CorrectDistortion(fit.model, input.empivot.frames);
-    result.em_pivot = CalibrateMarkerPivot(corrected.frames, method, options);
-    result.output.em_post = result.em_pivot.post;
+    options.distortion.emplace();
+    options.distortion->max_degree = FLAGS_distortion_max_degree;
   }
+  const Pa1Result result = RunPa1(input, options);
 
   MakeDirectory(FLAGS_output_dir);
   const std::string out_path =
@@ -141,13 +131,14 @@ int Run(const std::vector<std::string>& args) {
 
   std::printf("%s -> %s (registration %s, %.1f ms CPU)\n", root.c_str(),
               out_path.c_str(), FLAGS_registration.c_str(), cpu_ms);
-  PrintPost("EM probe", uncorrected_em_post, uncorrected_em_pivot);
-  if (FLAGS_correct_distortion) {
-    PrintPost("EM corrected", result.output.em_post, result.em_pivot);
+  PrintPost("EM probe", result.em_pivot);
+  if (result.corrected_em_pivot) {
+    PrintPost("EM corrected", *result.corrected_em_pivot);
   }
-  PrintPost("Optical probe", result.output.opt_post, result.opt_pivot);
-  if (FLAGS_correct_distortion) {
-    std::fputs(DescribeDistortionFit(fit).c_str(), stdout);
+  PrintPost("Optical probe", result.opt_pivot);
+  if (result.distortion) {
+    const CorrectedFrames& corrected = result.distortion->empivot;
+    std::fputs(DescribeDistortionFit(result.distortion->fit).c_str(), stdout);
     std::printf(
         "  EM pivot markers outside the calibration volume: %d of %d, up to "
         "%.1f mm\n",
@@ -156,8 +147,8 @@ int Run(const std::vector<std::string>& args) {
   if (has_expected) PrintReport(result.output, expected);
   if (truth.em_post_actual) {
     std::printf("  EM post       vs true post %.4f mm\n",
-                (uncorrected_em_post - *truth.em_post_actual).norm());
-    if (FLAGS_correct_distortion) {
+                (result.em_pivot.post - *truth.em_post_actual).norm());
+    if (result.corrected_em_pivot) {
       std::printf("  EM corrected  vs true post %.4f mm\n",
                   (result.output.em_post - *truth.em_post_actual).norm());
     }

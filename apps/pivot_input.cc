@@ -8,9 +8,7 @@
 #include "core/error.h"
 #include "core/pa1_io.h"
 #include "core/pose_io.h"
-#include "solvers/distortion_correction.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/pose_quality.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
@@ -89,14 +87,13 @@ namespace {
 void CorrectEmDistortion(const CalBody& calbody,
                          const std::vector<CalFrame>& calreadings,
                          RegistrationMethod registration, PivotInput* input) {
-  const DistortionFit fit =
-      FitDistortionFromCalibration(calbody, calreadings, registration);
-  const CorrectedFrames corrected = CorrectDistortion(fit.model, input->frames);
-  input->frames = corrected.frames;
-  std::string description = DescribeDistortionFit(fit);
+  EmCorrection correction =
+      CorrectEmPivot(calbody, calreadings, input->frames, registration);
+  const CorrectedFrames& corrected = correction.empivot;
+  std::string description = DescribeDistortionFit(correction.fit);
   description.pop_back();  // the final newline
   input->notes.push_back(description);
-  if (fit.degree > 0 && corrected.num_outside > 0) {
+  if (correction.fit.degree > 0 && corrected.num_outside > 0) {
     input->notes.push_back(
         std::to_string(corrected.num_outside) + " of " +
         std::to_string(corrected.num_points) +
@@ -105,6 +102,7 @@ void CorrectEmDistortion(const CalBody& calbody,
             static_cast<int>(std::lround(corrected.max_outside_mm))) +
         " mm from it");
   }
+  input->frames = std::move(correction.empivot.frames);
 }
 
 PivotInput PoseInputFromFlags() {

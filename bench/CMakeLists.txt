@@ -6,7 +6,7 @@ add_library(ciscal_bench STATIC
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench
-  PUBLIC ciscal_solvers
+  PUBLIC ciscal_pa1
   PRIVATE ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)

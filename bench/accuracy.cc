@@ -3,7 +3,6 @@
 // Cramér–Rao bound; merges the per-trial files of shards.
 
 #include <gflags/gflags.h>
-#include <glog/logging.h>
 
 #include <chrono>
 #include <cmath>
@@ -125,9 +124,6 @@ int RunDistortion() {
       "degree-%d distortion over the calibration volume\n",
       static_cast<unsigned long long>(config.base_seed), config.trials,
       config.threads, config.distortion_degree);
-  // CorrectDistortion warns once per recording about extrapolated points;
-  // here that would repeat every trial, and the CSV counts them instead.
-  FLAGS_minloglevel = google::GLOG_ERROR;
   const auto start = std::chrono::steady_clock::now();
   const std::vector<DistortionSummary> rows =
       RunDistortionSweep(config, ProgressPrinter());

@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 #include "core/synthetic_distortion.h"
-#include "solvers/distortion_correction.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/pivot_estimate.h"
 
 namespace ciscal {
@@ -55,10 +55,11 @@ TrialResult RunTrial(const DistortionSweepConfig& config, double strength,
                                  config.distortion_degree, strength, &rng);
   DistortEmMeasurements(distortion, sigma, &rng, &data);
 
-  const DistortionFit fit = FitDistortionFromCalibration(
-      data.calbody, data.calreadings, config.registration, config.fit);
-  const CorrectedFrames corrected =
-      CorrectDistortion(fit.model, data.empivot.frames);
+  const EmCorrection correction =
+      CorrectEmPivot(data.calbody, data.calreadings, data.empivot.frames,
+                     config.registration, config.fit);
+  const DistortionFit& fit = correction.fit;
+  const CorrectedFrames& corrected = correction.empivot;
   TrialResult result;
   result.degree = fit.degree;
   result.num_markers = corrected.num_points;

@@ -9,6 +9,7 @@
 #include "bench/accuracy_sweep.h"
 #include "core/synthetic.h"
 #include "solvers/distortion_fit.h"
+#include "solvers/registration.h"
 
 namespace ciscal {
 

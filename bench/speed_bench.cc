@@ -9,8 +9,8 @@
 #include <map>
 
 #include "core/synthetic.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/horn_registration.h"
-#include "solvers/pa1_pipeline.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_joint.h"
 #include "solvers/probe_poses.h"
@@ -162,7 +162,7 @@ BENCHMARK(BM_JointTrial)->Threads(1)->Threads(2)->UseRealTime();
 void BM_Pa1Pipeline(benchmark::State& state) {
   const Pa1Input input = ReadPa1Input(CISCAL_SYNTH_A_ROOT);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(RunPa1(input, RegistrationMethod::kHorn));
+    benchmark::DoNotOptimize(RunPa1(input));
   }
   state.SetItemsProcessed(state.iterations());
 }
@@ -170,8 +170,7 @@ BENCHMARK(BM_Pa1Pipeline);
 
 void BM_Pa1PipelineWithFiles(benchmark::State& state) {
   for (auto _ : state) {
-    benchmark::DoNotOptimize(
-        RunPa1(ReadPa1Input(CISCAL_SYNTH_A_ROOT), RegistrationMethod::kHorn));
+    benchmark::DoNotOptimize(RunPa1(ReadPa1Input(CISCAL_SYNTH_A_ROOT)));
   }
   state.SetItemsProcessed(state.iterations());
 }

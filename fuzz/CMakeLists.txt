@@ -10,7 +10,7 @@ endforeach()
 add_executable(fuzz_pipeline pipeline_fuzzer.cc)
 target_compile_definitions(fuzz_pipeline PRIVATE
   CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(fuzz_pipeline PRIVATE ciscal_solvers ciscal_warnings)
+target_link_libraries(fuzz_pipeline PRIVATE ciscal_pa1 ciscal_warnings)
 list(APPEND ciscal_fuzzers fuzz_pipeline)
 
 foreach(fuzzer ${ciscal_fuzzers})

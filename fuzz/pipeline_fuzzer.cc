@@ -14,7 +14,7 @@
 
 #include "core/error.h"
 #include "fuzz/work_dir.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 
 namespace {
 
@@ -55,8 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
   }
   try {
-    const Pa1Result result =
-        RunPa1(ReadPa1Input(root), RegistrationMethod::kHorn);
+    const Pa1Result result = RunPa1(ReadPa1Input(root));
     CHECK(result.output.em_post.allFinite() &&
           result.output.opt_post.allFinite() &&
           result.em_pivot.tip.allFinite() && result.opt_pivot.tip.allFinite())

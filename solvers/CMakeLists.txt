@@ -4,7 +4,6 @@ add_library(ciscal_solvers
   distortion_correction.cc
   distortion_fit.cc
   horn_registration.cc
-  pa1_pipeline.cc
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc
   pivot_crlb.cc

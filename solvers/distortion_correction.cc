@@ -1,7 +1,5 @@
 #include "solvers/distortion_correction.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 
 namespace ciscal {
@@ -20,12 +18,6 @@ CorrectedFrames CorrectDistortion(const BernsteinDistortion& model,
     }
     result.num_points += frame.size();
     result.frames.emplace_back(model.Correct(frame.points()));
-  }
-  if (result.num_outside > 0 && model.NumCoefficients() > 0) {
-    LOG(WARNING) << "distortion correction extrapolates " << result.num_outside
-                 << " of " << result.num_points
-                 << " points outside the calibration volume, up to "
-                 << result.max_outside_mm << " mm from it";
   }
   return result;
 }

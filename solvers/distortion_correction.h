@@ -18,8 +18,8 @@ struct CorrectedFrames {
 };
 
 // Applies `model` to every point of every frame (e.g. an EM pivot
-// recording's markers, before the pivot calibration). Logs one warning for
-// all the points a non-identity model extrapolates outside its fitted box.
+// recording's markers, before the pivot calibration), counting the points it
+// extrapolates outside its fitted box; callers report them.
 CorrectedFrames CorrectDistortion(const BernsteinDistortion& model,
                                   const std::vector<PointCloud>& frames);
 

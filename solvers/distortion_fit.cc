@@ -9,7 +9,6 @@
 #include <string>
 
 #include "core/error.h"
-#include "solvers/pa1_pipeline.h"
 
 namespace ciscal {
 namespace {
@@ -176,17 +175,6 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
   }
   fit.fit_rms_mm = std::sqrt(sum_squares / fit.num_points);
   return fit;
-}
-
-DistortionFit FitDistortionFromCalibration(const CalBody& calbody,
-                                           const std::vector<CalFrame>& frames,
-                                           RegistrationMethod method,
-                                           const DistortionOptions& options) {
-  std::vector<PointCloud> measured;
-  measured.reserve(frames.size());
-  for (const CalFrame& frame : frames) measured.push_back(frame.object_em);
-  return FitDistortion(measured, ComputeCExpected(calbody, frames, method),
-                       options);
 }
 
 std::string DescribeDistortionFit(const DistortionFit& fit) {

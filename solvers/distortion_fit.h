@@ -4,9 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/pa1_io.h"
+#include "core/point_cloud.h"
 #include "solvers/bernstein_distortion.h"
-#include "solvers/registration.h"
 
 namespace ciscal {
 
@@ -58,12 +57,6 @@ struct DistortionFit {
 DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
                             const std::vector<PointCloud>& expected,
                             const DistortionOptions& options = {});
-
-// FitDistortion on a PA1 calibration: measured C of each calreadings frame
-// against C_expected = F_D^-1 F_A c (ComputeCExpected).
-DistortionFit FitDistortionFromCalibration(
-    const CalBody& calbody, const std::vector<CalFrame>& frames,
-    RegistrationMethod method, const DistortionOptions& options = {});
 
 // Two lines for people: the chosen model (or that none was chosen) and the
 // uncorrected, fitted and cross-validated residuals.

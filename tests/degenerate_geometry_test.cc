@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/probe_poses.h"
 #include "tests/test_support.h"
 
@@ -76,7 +76,7 @@ TEST(DegenerateGeometry, ProbeFrameWithOtherMarkerCountNamesTheFrame) {
 TEST(DegenerateGeometry, PipelineNamesTheFrameAndTheRegistration) {
   Pa1Dataset data = GoodData();
   data.calbody.object_optical = Collinear(8);
-  EXPECT_THAT([&] { RunPa1(InputOf(data), RegistrationMethod::kHorn); },
+  EXPECT_THAT([&] { RunPa1(InputOf(data)); },
               ThrowsMessage<InputError>(HasSubstr(
                   "calibration frame 1, F_A (a_i onto A_i): degenerate "
                   "registration: the model points are collinear")));

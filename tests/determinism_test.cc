@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "core/synthetic.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -92,8 +92,7 @@ TEST(Determinism, LibraryGivesBitIdenticalResultsInOneProcess) {
     scenario.em_noise_mm = 0.5;
     const Pa1Dataset data = GeneratePa1Dataset(scenario, &rng);
     return RunPa1(
-        Pa1Input{data.calbody, data.calreadings, data.empivot, data.optpivot},
-        RegistrationMethod::kHorn);
+        Pa1Input{data.calbody, data.calreadings, data.empivot, data.optpivot});
   };
   const Pa1Result a = run(), b = run();
   // Exact equality on purpose: nothing random or order-dependent may leak in.

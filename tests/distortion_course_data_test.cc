@@ -7,9 +7,7 @@
 #include <string>
 
 #include "core/pa1_io.h"
-#include "solvers/distortion_correction.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -25,13 +23,12 @@ EmPosts CorrectCourseSet(const std::string& name) {
   const std::string root = CourseDataDir() + "/pa1-debug-" + name;
   const Pa1Input input = ReadPa1Input(root);
   const Auxiliary auxiliary = ReadAuxiliary(root + "-auxilliary1.txt");
-  constexpr RegistrationMethod kHorn = RegistrationMethod::kHorn;
-  const DistortionFit fit =
-      FitDistortionFromCalibration(input.calbody, input.calreadings, kHorn);
-  const CorrectedFrames corrected =
-      CorrectDistortion(fit.model, input.empivot.frames);
-  EmPosts posts{CalibrateMarkerPivot(input.empivot.frames, kHorn).post,
-                CalibrateMarkerPivot(corrected.frames, kHorn).post,
+  Pa1Options options;
+  options.distortion.emplace();
+  const Pa1Result result = RunPa1(input, options);
+  const DistortionFit& fit = result.distortion->fit;
+  const CorrectedFrames& corrected = result.distortion->empivot;
+  EmPosts posts{result.em_pivot.post, result.corrected_em_pivot->post,
                 auxiliary.em_post_actual.value()};
   std::printf(
       "set %s: degree %d ridge %.0e, C RMS %.4f -> fit %.4f, cv %.4f mm; EM "

@@ -13,8 +13,8 @@
 #include "core/error.h"
 #include "core/synthetic.h"
 #include "core/synthetic_distortion.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/distortion_correction.h"
-#include "solvers/pa1_pipeline.h"
 
 namespace ciscal {
 namespace {

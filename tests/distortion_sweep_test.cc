@@ -3,22 +3,12 @@
 
 #include "bench/distortion_sweep.h"
 
-#include <glog/logging.h>
 #include <gtest/gtest.h>
 
 #include <sstream>
 
 namespace ciscal {
 namespace {
-
-// CorrectDistortion's once-per-recording extrapolation warning would repeat
-// for every trial; the sweep counts those points instead.
-class QuietLogs : public testing::Environment {
- public:
-  void SetUp() override { FLAGS_minloglevel = google::GLOG_ERROR; }
-};
-testing::Environment* const kQuietLogs =
-    testing::AddGlobalTestEnvironment(new QuietLogs);
 
 const char* const kMethods[] = {"algebraic_uncorrected", "algebraic_corrected",
                                 "joint_uncorrected", "joint_corrected"};

@@ -132,10 +132,11 @@ TEST(Pa1AppCourseTest, CorrectDistortionWritesTheCorrectedEmPost) {
   run = RunCommand(std::string(CISCAL_PA1_APP) + " " + root +
                    " --correct_distortion --output_dir=" + fixed);
   ASSERT_EQ(run.exit_code, 0) << run.output();
-  // One warning for all the extrapolated markers, not one per marker.
-  EXPECT_THAT(run.output(), HasSubstr("extrapolates 71 of 72 points"));
-  EXPECT_EQ(run.output().find("extrapolates"),
-            run.output().rfind("extrapolates"));
+  // The extrapolated markers are reported once, by the app, not also logged.
+  const std::string outside = "outside the calibration volume: 71 of 72";
+  EXPECT_THAT(run.output(), HasSubstr(outside));
+  EXPECT_EQ(run.output().find(outside), run.output().rfind(outside));
+  EXPECT_THAT(run.output(), testing::Not(HasSubstr("WARNING")));
   const Output1 uncorrected = ReadOutput1(plain + "/pa1-debug-c-output1.txt");
   const Output1 corrected = ReadOutput1(fixed + "/pa1-debug-c-output1.txt");
   EXPECT_GT((uncorrected.em_post - truth).norm(), 3.0);

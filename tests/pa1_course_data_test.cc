@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/pa1_io.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -53,7 +53,7 @@ TEST_P(CourseDataTest, MatchesExpectedOutputWithBothRegistrations) {
   for (RegistrationMethod method :
        {RegistrationMethod::kHorn, RegistrationMethod::kSvd}) {
     SCOPED_TRACE(RegistrationMethodName(method));
-    const Pa1Result result = RunPa1(input, method);
+    const Pa1Result result = RunPa1(input, Pa1Options{method, {}, {}});
     EXPECT_LT((result.output.em_post - expected.em_post).cwiseAbs().maxCoeff(),
               kPostTolerance);
     EXPECT_LT(
@@ -71,8 +71,7 @@ TEST_P(CourseDataTest, OpticalPostIsTheTruePostNotTheSeedReportsBug) {
   // and missed the optical post by about 75 mm; the true post is known.
   const Auxiliary truth = ReadAuxiliary(Root() + "-auxilliary1.txt");
   ASSERT_TRUE(truth.opt_post_actual.has_value());
-  const Pa1Result result =
-      RunPa1(ReadPa1Input(Root()), RegistrationMethod::kHorn);
+  const Pa1Result result = RunPa1(ReadPa1Input(Root()));
   EXPECT_LT((result.output.opt_post - *truth.opt_post_actual).norm(), 0.05);
 }
 
@@ -107,8 +106,7 @@ TEST(CourseCleanSets, CExpectedRmsWithinTheIssuesTolerance) {
   for (const char* name : {"a", "d"}) {
     SCOPED_TRACE(name);
     const std::string root = dir + "/pa1-debug-" + name;
-    const Pa1Result result =
-        RunPa1(ReadPa1Input(root), RegistrationMethod::kHorn);
+    const Pa1Result result = RunPa1(ReadPa1Input(root));
     EXPECT_LT(RmsDifference(result.output.c_expected,
                             ReadOutput1(root + "-output1.txt").c_expected),
               0.015);
@@ -121,8 +119,7 @@ TEST(CourseUnknownSets, RunWithoutError) {
   for (const char* name : {"h", "i", "j", "k"}) {
     SCOPED_TRACE(name);
     const Pa1Result result =
-        RunPa1(ReadPa1Input(dir + "/pa1-unknown-" + std::string(name)),
-               RegistrationMethod::kHorn);
+        RunPa1(ReadPa1Input(dir + "/pa1-unknown-" + std::string(name)));
     EXPECT_EQ(result.output.c_expected.size(), 8u);
     EXPECT_GE(result.em_pivot.rotation_spread_deg, 15.0);
   }

@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/probe_poses.h"
 
 namespace ciscal {

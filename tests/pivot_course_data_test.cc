@@ -9,7 +9,7 @@
 #include <string>
 
 #include "core/pa1_io.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/pivot_estimate.h"
 #include "tests/test_support.h"
 

@@ -204,7 +204,7 @@ std::string FormatCalibration(CalibrationFormat format,
   LOG(FATAL) << "FormatCalibration: the JSON report is the app's";
 }
 
-void WriteCalibrationOutput(const std::string& path, const std::string& content,
+void RefuseToOverwriteInput(const std::string& path,
                             const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {
     std::error_code error;
@@ -214,6 +214,11 @@ void WriteCalibrationOutput(const std::string& path, const std::string& content,
                        "); refusing to overwrite it, choose another output");
     }
   }
+}
+
+void WriteCalibrationOutput(const std::string& path, const std::string& content,
+                            const std::vector<std::string>& inputs) {
+  RefuseToOverwriteInput(path, inputs);
   WriteFileAtomically(path, content);
 }
 

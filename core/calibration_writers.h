@@ -72,6 +72,11 @@ Rigid3 TipToTool(const TipCalibration& calibration);
 std::string FormatCalibration(CalibrationFormat format,
                               const TipCalibration& calibration);
 
+// Throws InputError when `path` is one of `inputs` (the same file, also
+// through another name or a link).
+void RefuseToOverwriteInput(const std::string& path,
+                            const std::vector<std::string>& inputs);
+
 // Writes `content` to `path` whole or not at all (core's
 // WriteFileAtomically); refuses with InputError when `path` is one of
 // `inputs` (the same file, also through another name or a link), so a

@@ -16,8 +16,12 @@ int AppMain(int argc, char** argv, const std::string& usage,
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
   const std::vector<std::string> args(argv + 1, argv + argc);
+  return RunReportingInputErrors([&] { return body(args); });
+}
+
+int RunReportingInputErrors(const std::function<int()>& body) {
   try {
-    return body(args);
+    return body();
   } catch (const InputError& error) {
     std::cerr << "error: " << error.what() << "\n";
     return 1;

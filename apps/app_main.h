@@ -14,6 +14,11 @@ namespace ciscal {
 int AppMain(int argc, char** argv, const std::string& usage,
             const std::function<int(const std::vector<std::string>&)>& body);
 
+// The error handling of AppMain alone, for programs that parse their own
+// command line (speed_bench, through Google Benchmark): runs `body`, and
+// turns an InputError into "error: ..." on stderr and exit status 1.
+int RunReportingInputErrors(const std::function<int()>& body);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_APPS_APP_MAIN_H_

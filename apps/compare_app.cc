@@ -14,6 +14,10 @@
 #include "core/text_reader.h"
 #include "solvers/robust_loss.h"
 
+DEFINE_string(methods, "all",
+              "Comma-separated pivot method ids (solvers/pivot_methods.cc), "
+              "or all; methods that need the markers are left out for a "
+              "pose recording.");
 DEFINE_string(losses, "trivial,huber,softl1,cauchy,arctan,tolerant,tukey",
               "Comma-separated robust losses to run with each Ceres model.");
 DEFINE_int32(timing_runs, 5,
@@ -30,17 +34,15 @@ struct Row {
 };
 
 // Runs `method` FLAGS_timing_runs times and keeps the median wall time.
-Row RunMethod(const std::string& name, const PivotInput& input,
-              PivotMethod method, const RefineOptions& refine,
-              RegistrationMethod registration) {
+Row RunMethod(const PivotInput& input, const PivotMethodInfo& method,
+              const PivotCalibrationOptions& options) {
   Row row;
-  row.name = name;
+  row.name = PivotMethodRowName(method, options);
   std::vector<double> times;
   for (int i = 0; i < FLAGS_timing_runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      row.estimate = EstimatePivotFromInput(
-          input, method, refine, PivotOptionsFromFlags(), registration);
+      row.estimate = EstimatePivotFromInput(input, method, options);
     } catch (const InputError& error) {
       // One method refusing the data (e.g. a loss that rejects nearly every
       // frame) does not stop the comparison.
@@ -57,6 +59,12 @@ Row RunMethod(const std::string& name, const PivotInput& input,
   return row;
 }
 
+std::string Fixed4(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4f", value);
+  return text;
+}
+
 void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
   std::printf("\n%s (%s, %zu frames)\n", input.label.c_str(),
               input.source.c_str(),
@@ -64,8 +72,9 @@ void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
   for (const std::string& note : input.notes) {
     std::printf("  %s\n", note.c_str());
   }
-  std::printf("%-18s %28s %28s %8s %8s %8s %5s %8s", "method", "post (mm)",
-              "tip (mm)", "RMS", "post sd", "post r95", "rej", "time ms");
+  std::printf("%-18s %28s %28s %8s %8s %8s %8s %5s %8s", "method", "post (mm)",
+              "tip (mm)", "tip-post", "markers", "post sd", "post r95", "rej",
+              "time ms");
   if (input.true_post) std::printf(" %9s", "error mm");
   std::printf("\n");
   for (const Row& row : rows) {
@@ -76,13 +85,17 @@ void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
     const PivotEstimate& e = row.estimate;
     const Vec3& p = e.pivot.post;
     const Vec3& t = e.pivot.tip;
-    const double post_sd =
-        e.post.valid ? std::sqrt(e.post.covariance.trace()) : NAN;
+    // Dashes: a residual the method does not have, or no covariance.
+    const bool markers = e.residual == PivotResidual::kMarkerDistance;
+    const std::string rms = Fixed4(e.pivot.rms_mm);
+    const bool valid = e.post.valid;
     std::printf(
-        "%-18s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.4f %8.4f %8.4f "
-        "%5zu %8.3f",
+        "%-18s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8s %8s %8s "
+        "%8s %5zu %8.3f",
         row.name.c_str(), p.x(), p.y(), p.z(), t.x(), t.y(), t.z(),
-        e.pivot.rms_mm, post_sd, PostRadius95(e), e.rejected_frames.size(),
+        markers ? "-" : rms.c_str(), markers ? rms.c_str() : "-",
+        valid ? Fixed4(std::sqrt(e.post.covariance.trace())).c_str() : "-",
+        valid ? Fixed4(PostRadius95(e)).c_str() : "-", e.rejected_frames.size(),
         row.milliseconds);
     if (input.true_post) std::printf(" %9.4f", (p - *input.true_post).norm());
     std::printf("\n");
@@ -94,33 +107,46 @@ int Run(const std::vector<std::string>& args) {
     throw InputError("expected at most one file root (see --help)");
   }
   if (FLAGS_timing_runs < 1) throw InputError("--timing_runs must be >= 1");
-  const RegistrationMethod registration = RegistrationFromFlags();
-  const std::vector<PivotInput> inputs =
-      args.empty() ? std::vector<PivotInput>{PivotInputFromFlags(registration)}
-                   : PivotInputsFromFileRoot(args[0], registration);
-  std::vector<std::string> losses;
-  for (const std::string& loss : SplitAndTrim(FLAGS_losses, ',')) {
-    losses.push_back(loss);
+  const PivotCalibrationOptions base = CalibrationOptionsFromFlags();
+  base.Validate();
+  std::vector<const PivotMethodInfo*> methods;
+  if (FLAGS_methods == "all") {
+    for (const PivotMethodInfo& method : PivotMethods()) {
+      methods.push_back(&method);
+    }
+  } else {
+    for (const std::string& id : SplitAndTrim(FLAGS_methods, ',')) {
+      methods.push_back(&FindPivotMethod(id));
+    }
   }
-  const RefineOptions base = RefineOptionsFromFlags();
+  std::vector<LossType> losses;
+  for (const std::string& loss : SplitAndTrim(FLAGS_losses, ',')) {
+    losses.push_back(ParseLossType(loss));
+  }
+  const std::vector<PivotInput> inputs =
+      args.empty()
+          ? std::vector<PivotInput>{PivotInputFromFlags(base.registration)}
+          : PivotInputsFromFileRoot(args[0], base.registration);
   std::printf(
-      "post sd: sqrt(trace) of the post covariance; post r95: its 95%% "
-      "ellipsoid's largest semi-axis; rej: frames the robust loss "
-      "rejected; loss scale %.3g mm\n",
-      base.loss.scale_mm);
+      "tip-post: RMS over the frames of |F_k tip - post|; markers: RMS "
+      "marker distance of the marker model; post sd: sqrt(trace) of the "
+      "post covariance; post r95: its 95%% ellipsoid's largest semi-axis; "
+      "rej: frames the method rejected; loss scale %.3g mm\n",
+      base.refine.loss.scale_mm);
   for (const PivotInput& input : inputs) {
     std::vector<Row> rows;
-    rows.push_back(RunMethod("horn (closed form)", input,
-                             PivotMethod::kAlgebraic, base, registration));
-    std::vector<PivotMethod> models = {PivotMethod::kPose};
-    if (input.poses.empty()) models.push_back(PivotMethod::kMarkers);
-    for (PivotMethod model : models) {
-      for (const std::string& loss : losses) {
-        RefineOptions refine = base;
-        refine.loss.name = loss;
-        rows.push_back(
-            RunMethod(std::string(PivotMethodName(model)) + " " + loss, input,
-                      model, refine, registration));
+    for (const PivotMethodInfo* method : methods) {
+      if (!input.poses.empty() && method->needs == PivotInputKind::kMarkers) {
+        continue;
+      }
+      if (!method->takes_loss) {
+        rows.push_back(RunMethod(input, *method, base));
+        continue;
+      }
+      for (LossType loss : losses) {
+        PivotCalibrationOptions options = base;
+        options.refine.loss.type = loss;
+        rows.push_back(RunMethod(input, *method, options));
       }
     }
     PrintTable(input, rows);

@@ -13,8 +13,10 @@
 DECLARE_string(poses);  // apps/pivot_input.cc
 
 DEFINE_string(method, "ceres",
-              "horn: the closed form (Horn per frame, algebraic pivot); "
-              "ceres: refines it with the --model below.");
+              "horn: the closed form (per-frame registration by "
+              "--registration, algebraic pivot); ceres: refines it with the "
+              "--model below; or any method id of compare_app's list "
+              "(solvers/pivot_methods.cc).");
 DEFINE_string(model, "",
               "Ceres model: pose (sum_k rho(|F_k tip - post|^2) over the "
               "per-frame poses) or markers (joint maximum likelihood over "
@@ -25,42 +27,45 @@ DEFINE_string(format, "text", "Output: text (for people) or json.");
 namespace ciscal {
 namespace {
 
-PivotRun RunFromFlags() {
-  PivotRun run;
-  run.registration = RegistrationFromFlags();
-  run.refine = RefineOptionsFromFlags();
-  if (FLAGS_method == "horn") {
-    run.method = "horn";
-    run.model = PivotMethod::kAlgebraic;
-  } else if (FLAGS_method == "ceres") {
-    run.method = "ceres";
-    const std::string model = !FLAGS_model.empty()
-                                  ? FLAGS_model
-                                  : (FLAGS_poses.empty() ? "markers" : "pose");
-    if (model != "pose" && model != "markers") {
-      throw InputError("unknown --model \"" + model +
-                       "\"; valid: pose, markers");
+// --method=horn|ceres [--model=...] as documented, or a registry id.
+const PivotMethodInfo& MethodFromFlags() {
+  if (FLAGS_method == "horn") return FindPivotMethod("algebraic");
+  if (FLAGS_method != "ceres") {
+    std::string valid = "horn, ceres";
+    for (const PivotMethodInfo& method : PivotMethods()) {
+      if (FLAGS_method == method.id) {
+        if (!FLAGS_model.empty()) {
+          throw InputError("--model goes with --method=ceres");
+        }
+        return method;
+      }
+      valid += std::string(", ") + method.id;
     }
-    run.model = ParsePivotMethod(model);
-  } else {
     throw InputError("unknown --method \"" + FLAGS_method +
-                     "\"; valid: horn, ceres");
+                     "\"; valid: " + valid);
   }
-  if (FLAGS_format != "text" && FLAGS_format != "json") {
-    throw InputError("unknown --format \"" + FLAGS_format +
-                     "\"; valid: text, json");
+  const std::string model = !FLAGS_model.empty()
+                                ? FLAGS_model
+                                : (FLAGS_poses.empty() ? "markers" : "pose");
+  if (model != "pose" && model != "markers") {
+    throw InputError("unknown --model \"" + model + "\"; valid: pose, markers");
   }
-  return run;
+  return FindPivotMethod(model);
 }
 
 int Run(const std::vector<std::string>& args) {
   if (!args.empty()) {
     throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
   }
-  const PivotRun run = RunFromFlags();
-  const PivotInput input = PivotInputFromFlags(run.registration);
-  const PivotEstimate estimate = EstimatePivotFromInput(
-      input, run.model, run.refine, PivotOptionsFromFlags(), run.registration);
+  if (FLAGS_format != "text" && FLAGS_format != "json") {
+    throw InputError("unknown --format \"" + FLAGS_format +
+                     "\"; valid: text, json");
+  }
+  const PivotRun run{&MethodFromFlags(), CalibrationOptionsFromFlags()};
+  run.options.Validate();
+  const PivotInput input = PivotInputFromFlags(run.options.registration);
+  const PivotEstimate estimate =
+      EstimatePivotFromInput(input, *run.method, run.options);
   std::cout << (FLAGS_format == "json" ? PivotReportJson(input, run, estimate)
                                        : PivotReportText(input, run, estimate));
   return 0;

@@ -56,29 +56,15 @@ DEFINE_double(min_rotation_deg, 15.0,
 
 namespace ciscal {
 
-RegistrationMethod RegistrationFromFlags() {
-  return ParseRegistrationMethod(FLAGS_registration);
-}
-
-RefineOptions RefineOptionsFromFlags() {
-  RefineOptions options;
-  options.loss.name = FLAGS_loss;
-  options.loss.scale_mm = FLAGS_loss_scale;
-  options.loss.scale2_mm = FLAGS_loss_scale2;
-  options.noise_sigma_mm = FLAGS_noise_sigma;
-  options.max_iterations = FLAGS_max_iterations;
-  if (FLAGS_noise_sigma < 0.0) {
-    throw InputError("--noise_sigma must be >= 0 (0 estimates it)");
-  }
-  if (FLAGS_max_iterations < 1)
-    throw InputError("--max_iterations must be >= 1");
-  MakeLoss(options.loss);  // validates the name and scales
-  return options;
-}
-
-PivotOptions PivotOptionsFromFlags() {
-  PivotOptions options;
-  options.min_rotation_deg = FLAGS_min_rotation_deg;
+PivotCalibrationOptions CalibrationOptionsFromFlags() {
+  PivotCalibrationOptions options;
+  options.registration = ParseRegistrationMethod(FLAGS_registration);
+  options.refine.loss.type = ParseLossType(FLAGS_loss);
+  options.refine.loss.scale_mm = FLAGS_loss_scale;
+  options.refine.loss.scale2_mm = FLAGS_loss_scale2;
+  options.refine.noise_sigma_mm = FLAGS_noise_sigma;
+  options.refine.max_iterations = FLAGS_max_iterations;
+  options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
   return options;
 }
 
@@ -125,7 +111,7 @@ PivotInput PoseInputFromFlags() {
   if (!skipped.empty()) input.notes.push_back(skipped);
   // Refuse a static or barely rotated recording before solving.
   PoseQualityOptions quality;
-  quality.pivot = PivotOptionsFromFlags();
+  quality.pivot = CalibrationOptionsFromFlags().pivot;
   quality.min_translation_mm = FLAGS_min_translation_mm;
   CheckPoseQuality(input.poses, quality);
   return input;
@@ -195,14 +181,12 @@ std::vector<PivotInput> PivotInputsFromFileRoot(
 }
 
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
-                                     PivotMethod method,
-                                     const RefineOptions& refine,
-                                     const PivotOptions& pivot,
-                                     RegistrationMethod registration) {
+                                     const PivotMethodInfo& method,
+                                     const PivotCalibrationOptions& options) {
   PivotEstimate estimate =
       input.poses.empty()
-          ? EstimatePivot(input.frames, method, refine, pivot, registration)
-          : EstimatePivotFromPoses(input.poses, method, refine, pivot);
+          ? EstimatePivot(method, input.frames, options)
+          : EstimatePivotFromPoses(method, input.poses, options);
   // Report rejected frames by the source's numbering.
   if (!input.frame_numbers.empty()) {
     for (int& frame : estimate.rejected_frames) {

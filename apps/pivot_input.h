@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 #include "solvers/registration.h"
 
 namespace ciscal {
@@ -39,18 +39,16 @@ PivotInput PivotInputFromFlags(RegistrationMethod registration);
 std::vector<PivotInput> PivotInputsFromFileRoot(
     const std::string& root, RegistrationMethod registration);
 
-// Runs `method` on the input's markers or poses.
+// Runs `method` on the input's markers or poses, rejected frames numbered
+// as in the source.
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
-                                     PivotMethod method,
-                                     const RefineOptions& refine,
-                                     const PivotOptions& pivot,
-                                     RegistrationMethod registration);
+                                     const PivotMethodInfo& method,
+                                     const PivotCalibrationOptions& options);
 
-// The refinement and pivot options of the shared flags --loss, --loss_scale,
-// --loss_scale2, --noise_sigma, --max_iterations, --min_rotation_deg.
-RefineOptions RefineOptionsFromFlags();
-PivotOptions PivotOptionsFromFlags();
-RegistrationMethod RegistrationFromFlags();
+// The shared flags --registration, --loss, --loss_scale, --loss_scale2,
+// --noise_sigma, --max_iterations, --min_rotation_deg copied into the
+// options (names parsed; the library validates the values).
+PivotCalibrationOptions CalibrationOptionsFromFlags();
 
 }  // namespace ciscal
 

@@ -26,20 +26,6 @@ std::string Triple(const Vec3& v) {
   return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
 }
 
-std::string ModelDescription(const PivotRun& run) {
-  switch (run.model) {
-    case PivotMethod::kAlgebraic:
-      return "closed form (Horn per frame, algebraic least-squares pivot)";
-    case PivotMethod::kPose:
-      return "Ceres pose model sum_k rho(|F_k tip - post|^2), loss " +
-             run.refine.loss.name;
-    case PivotMethod::kMarkers:
-      return "Ceres joint marker model (maximum likelihood), loss " +
-             run.refine.loss.name;
-  }
-  return "";
-}
-
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) return "null";
   return Printf("%.10g", value);
@@ -103,7 +89,8 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   const PivotResult& pivot = estimate.pivot;
   std::ostringstream out;
   out << input.label << " from " << input.source << "\n";
-  out << "method   " << run.method << ": " << ModelDescription(run) << "\n";
+  out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
+      << DescribePivotMethod(*run.method, run.options) << "\n";
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
   if (estimate.post.valid) {
     out << "  sigma  " << Triple(estimate.post.sigma_mm)
@@ -139,7 +126,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << "\n";
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
-  if (run.model != PivotMethod::kAlgebraic) {
+  if (run.method->takes_loss) {
     out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
                   estimate.solver.iterations, estimate.solver.initial_cost,
                   estimate.solver.final_cost,
@@ -157,13 +144,15 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                             bool last = false) {
     out << "  " << JsonString(name) << ": " << value << (last ? "\n" : ",\n");
   };
-  field("method", JsonString(run.method));
-  field("model", JsonString(PivotMethodName(run.model)));
-  field("loss", JsonString(run.model == PivotMethod::kAlgebraic
-                               ? "trivial"
-                               : run.refine.loss.name));
-  field("loss_scale_mm", JsonNumber(run.refine.loss.scale_mm));
-  field("registration", JsonString(RegistrationMethodName(run.registration)));
+  const RefineOptions& refine = run.options.refine;
+  field("method", JsonString(PivotMethodLabel(*run.method, run.options)));
+  field("model", JsonString(run.method->id));
+  field("loss",
+        JsonString(run.method->takes_loss ? LossTypeToString(refine.loss.type)
+                                          : "trivial"));
+  field("loss_scale_mm", JsonNumber(refine.loss.scale_mm));
+  field("registration",
+        JsonString(RegistrationMethodName(run.options.registration)));
   field("probe", JsonString(input.label));
   field("input", JsonString(input.source));
   field("frames", std::to_string(pivot.frame_residuals_mm.size()));
@@ -198,11 +187,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("iterations", std::to_string(estimate.solver.iterations));
   field("initial_cost", JsonNumber(estimate.solver.initial_cost));
   field("final_cost", JsonNumber(estimate.solver.final_cost));
-  field("usable",
-        estimate.solver.usable || run.model == PivotMethod::kAlgebraic
-            ? "true"
-            : "false",
-        /*last=*/true);
+  field("usable", estimate.solver.usable ? "true" : "false", /*last=*/true);
   out << "}\n";
   return out.str();
 }

@@ -4,16 +4,14 @@
 #include <string>
 
 #include "apps/pivot_input.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 
 namespace ciscal {
 
 // What was asked for, printed beside the estimate.
 struct PivotRun {
-  const char* method;  // "horn" (closed form) or "ceres"
-  PivotMethod model;
-  RefineOptions refine;
-  RegistrationMethod registration;
+  const PivotMethodInfo* method;
+  PivotCalibrationOptions options;
 };
 
 // The estimate for people: tip, post, their uncertainty, and a quality

@@ -4,81 +4,40 @@
 
 #include "core/error.h"
 #include "solvers/horn_registration.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/pivot_sphere.h"
-#include "solvers/probe_geometry_average.h"
-#include "solvers/probe_poses.h"
-#include "solvers/robust_loss.h"
+#include "solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {
 
-constexpr RegistrationMethod kRegistration = RegistrationMethod::kHorn;
-// Robust loss scales, fixed for the whole sweep (the values of the ceres
-// branch's pivot_accuracy study): the pose model's |F_k tip - post| and the
-// joint model's RMS marker distance per frame at which a frame starts to be
-// down-weighted. Slips are 5-20 mm, noise at most about 1 mm.
-constexpr double kPoseLossScaleMm = 3.0;
-constexpr double kJointLossScaleMm = 1.5;
-
-MethodEstimate AlgebraicOn(const ProbePoses& probe) {
-  const PivotResult pivot = SolvePivotAlgebraic(probe.poses);
-  return {probe.geometry, pivot.tip, pivot.post};
-}
-
-RefineOptions Refine(const std::string& loss, double scale_mm) {
-  RefineOptions options;
-  options.loss.name = loss;
-  options.loss.scale_mm = scale_mm;
-  // The harness compares estimates only; covariances would triple the time.
-  options.compute_covariance = false;
-  return options;
-}
-
+// Every method of the registry (solvers/pivot_methods.h) from Horn's
+// first-frame poses; the Ceres ones with each loss at the registry's fixed
+// bench scale. Covariances are not computed: the harness compares estimates
+// only, and they would triple the time.
 std::vector<BenchMethod> MakeMethods() {
-  std::vector<BenchMethod> methods = {
-      // The PA1 report's method: first-frame geometry, Horn per frame,
-      // algebraic pivot (what CalibrateMarkerPivot computes).
-      {"algebraic_first_frame",
-       [](const std::vector<PointCloud>& frames) {
-         return AlgebraicOn(EstimateProbePoses(frames, kRegistration));
-       }},
-      {"algebraic_averaged",
-       [](const std::vector<PointCloud>& frames) {
-         return AlgebraicOn(
-             EstimateProbePosesAveraged(frames, kRegistration).probe);
-       }},
-      {"sphere",
-       [](const std::vector<PointCloud>& frames) {
-         const ProbePoses probe = EstimateProbePoses(frames, kRegistration);
-         const PivotResult pivot = SolvePivotSphere(frames, probe.poses);
-         return MethodEstimate{probe.geometry, pivot.tip, pivot.post};
-       }},
-  };
-  // The Ceres refinements from the first-frame closed form, with each loss.
-  for (const std::string& loss : ValidLossNames()) {
-    methods.push_back(
-        {"ceres_pose_" + loss, [loss](const std::vector<PointCloud>& frames) {
-           const ProbePoses probe = EstimateProbePoses(frames, kRegistration);
-           const PivotEstimate refined =
-               RefinePivotPoses(probe.poses, SolvePivotAlgebraic(probe.poses),
-                                Refine(loss, kPoseLossScaleMm));
-           return MethodEstimate{probe.geometry, refined.pivot.tip,
-                                 refined.pivot.post};
-         }});
-  }
-  for (const std::string& loss : ValidLossNames()) {
-    methods.push_back(
-        {"ceres_joint_" + loss, [loss](const std::vector<PointCloud>& frames) {
-           const ProbePoses probe = EstimateProbePoses(frames, kRegistration);
-           const PivotEstimate refined =
-               RefinePivotJoint(frames, probe, SolvePivotAlgebraic(probe.poses),
-                                Refine(loss, kJointLossScaleMm));
-           return MethodEstimate{refined.geometry, refined.pivot.tip,
-                                 refined.pivot.post};
-         }});
+  std::vector<BenchMethod> methods;
+  for (const PivotMethodInfo& info : PivotMethods()) {
+    const auto add = [&](const std::string& name,
+                         const PivotCalibrationOptions& options) {
+      const PivotMethodInfo* method = &info;
+      methods.push_back(
+          {name, [method, options](const std::vector<PointCloud>& frames) {
+             const PivotEstimate estimate =
+                 EstimatePivot(*method, frames, options);
+             return MethodEstimate{estimate.geometry, estimate.pivot.tip,
+                                   estimate.pivot.post};
+           }});
+    };
+    PivotCalibrationOptions options;
+    options.registration = RegistrationMethod::kHorn;
+    options.refine.compute_covariance = false;
+    if (!info.takes_loss) {
+      add(info.bench_name, options);
+      continue;
+    }
+    for (LossType loss : AllLossTypes()) {
+      options.refine.loss = {loss, info.bench_loss_scale_mm, 1.0};
+      add(std::string(info.bench_name) + "_" + LossTypeToString(loss), options);
+    }
   }
   return methods;
 }

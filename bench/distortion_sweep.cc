@@ -9,22 +9,22 @@
 #include "core/error.h"
 #include "core/synthetic_distortion.h"
 #include "solvers/distortion_correction.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {
 
 struct SweepMethod {
   const char* name;
-  PivotMethod pivot;
+  const char* pivot;  // id in solvers/pivot_methods.h
   bool corrected;
 };
 
 constexpr std::array<SweepMethod, 4> kMethods = {{
-    {"algebraic_uncorrected", PivotMethod::kAlgebraic, false},
-    {"algebraic_corrected", PivotMethod::kAlgebraic, true},
-    {"joint_uncorrected", PivotMethod::kMarkers, false},
-    {"joint_corrected", PivotMethod::kMarkers, true},
+    {"algebraic_uncorrected", "algebraic", false},
+    {"algebraic_corrected", "algebraic", true},
+    {"joint_uncorrected", "markers", false},
+    {"joint_corrected", "markers", true},
 }};
 
 // One trial of one cell; squared errors kept unrounded so that sums in
@@ -77,14 +77,15 @@ TrialResult RunTrial(const DistortionSweepConfig& config, double strength,
     }
   }
 
-  RefineOptions refine;
-  refine.compute_covariance = false;  // only the post is compared
+  PivotCalibrationOptions options;
+  options.registration = config.registration;
+  options.refine.compute_covariance = false;  // only the post is compared
   for (size_t m = 0; m < kMethods.size(); ++m) {
     const std::vector<PointCloud>& frames =
         kMethods[m].corrected ? corrected.frames : data.empivot.frames;
     try {
-      const PivotEstimate estimate = EstimatePivot(
-          frames, kMethods[m].pivot, refine, {}, config.registration);
+      const PivotEstimate estimate =
+          EstimatePivot(FindPivotMethod(kMethods[m].pivot), frames, options);
       result.post_error2[m] =
           (estimate.pivot.post - data.truth.em_post).squaredNorm();
     } catch (const InputError&) {

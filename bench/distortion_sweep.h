@@ -54,9 +54,10 @@ struct DistortionSummary {
 };
 
 // Rows ordered by strength, sigma, then method: algebraic and joint model
-// (EstimatePivot kAlgebraic, kMarkers), each uncorrected then corrected.
-// Every trial is seeded from (base seed, trial index) alone and sums are
-// taken in trial order, so the figures do not depend on `threads`.
+// (EstimatePivot with the registry's "algebraic" and "markers"), each
+// uncorrected then corrected. Every trial is seeded from (base seed, trial
+// index) alone and sums are taken in trial order, so the figures do not depend
+// on `threads`.
 std::vector<DistortionSummary> RunDistortionSweep(
     const DistortionSweepConfig& config, const ProgressCallback& progress = {});
 

@@ -12,8 +12,10 @@
 #include <cstdio>
 #include <vector>
 
+#include "apps/app_main.h"
+#include "core/error.h"
 #include "core/synthetic.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");
 DEFINE_uint64(seed, 1, "seed of the first trial; trial i uses seed + i");
@@ -36,8 +38,9 @@ struct Tally {
 
 void Run(const char* title, double outlier_fraction, const LossOptions& pose,
          const LossOptions& markers) {
-  const PivotMethod methods[] = {PivotMethod::kAlgebraic, PivotMethod::kPose,
-                                 PivotMethod::kMarkers};
+  const PivotMethodInfo* methods[] = {&FindPivotMethod("algebraic"),
+                                      &FindPivotMethod("pose"),
+                                      &FindPivotMethod("markers")};
   Tally tallies[3];
   for (int trial = 0; trial < FLAGS_trials; ++trial) {
     Rng rng(FLAGS_seed + trial);
@@ -46,10 +49,10 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
     scenario.outlier_fraction = outlier_fraction;
     const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
     for (int m = 0; m < 3; ++m) {
-      RefineOptions refine;
-      refine.loss = methods[m] == PivotMethod::kMarkers ? markers : pose;
+      PivotCalibrationOptions options;
+      options.refine.loss = m == 2 ? markers : pose;
       const PivotEstimate estimate =
-          EstimatePivot(rec.frames, methods[m], refine);
+          EstimatePivot(*methods[m], rec.frames, options);
       const Vec3 error = estimate.pivot.post - rec.post;
       Tally& tally = tallies[m];
       tally.squared_error += error.squaredNorm();
@@ -67,12 +70,10 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
   std::printf("  %-10s %-9s %-8s %10s %10s %14s\n", "method", "loss", "scale",
               "post RMSE", "95% cover", "rejected==true");
   for (int m = 0; m < 3; ++m) {
-    const LossOptions& loss =
-        methods[m] == PivotMethod::kMarkers ? markers : pose;
-    const bool closed_form = methods[m] == PivotMethod::kAlgebraic;
-    std::printf("  %-10s %-9s %-8.2f %10.4f %9.1f%% %13.1f%%\n",
-                PivotMethodName(methods[m]),
-                closed_form ? "-" : loss.name.c_str(),
+    const LossOptions& loss = m == 2 ? markers : pose;
+    const bool closed_form = !methods[m]->takes_loss;
+    std::printf("  %-10s %-9s %-8.2f %10.4f %9.1f%% %13.1f%%\n", methods[m]->id,
+                closed_form ? "-" : LossTypeToString(loss.type),
                 closed_form ? 0.0 : loss.scale_mm, tallies[m].Rmse(),
                 100.0 * tallies[m].covered / tallies[m].trials,
                 100.0 * tallies[m].exact_rejections / tallies[m].trials);
@@ -81,17 +82,31 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
               tallies[0].Rmse() / tallies[2].Rmse());
 }
 
+int RunAll(const std::vector<std::string>& args) {
+  if (!args.empty()) throw InputError("unexpected arguments (see --help)");
+  if (FLAGS_trials < 1) throw InputError("--trials must be >= 1");
+  const LossType outlier_loss = ParseLossType(FLAGS_outlier_loss);
+  const LossOptions pose{outlier_loss, FLAGS_pose_loss_scale, 1.0};
+  const LossOptions markers{outlier_loss, FLAGS_marker_loss_scale, 1.0};
+  pose.Validate();
+  markers.Validate();
+  const LossOptions trivial;
+  Run("Gaussian noise", 0.0, trivial, trivial);
+  Run("20% slipped frames, least squares", 0.2, trivial, trivial);
+  Run("20% slipped frames, robust", 0.2, pose, markers);
+  return 0;
+}
+
 }  // namespace
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  using ciscal::LossOptions;
-  const LossOptions trivial;
-  ciscal::Run("Gaussian noise", 0.0, trivial, trivial);
-  ciscal::Run("20% slipped frames, least squares", 0.2, trivial, trivial);
-  const LossOptions pose{FLAGS_outlier_loss, FLAGS_pose_loss_scale, 1.0};
-  const LossOptions markers{FLAGS_outlier_loss, FLAGS_marker_loss_scale, 1.0};
-  ciscal::Run("20% slipped frames, robust", 0.2, pose, markers);
-  return 0;
+  return ciscal::AppMain(
+      argc, argv,
+      "Seeded Monte-Carlo comparison of the closed form, the pose model and "
+      "the joint marker model: post RMSE, 95% coverage, rejections.\n"
+      "Usage: pivot_accuracy [--trials=1000] [--seed=1] [--noise_mm=0.5] "
+      "[--outlier_loss=cauchy] [--pose_loss_scale=3] "
+      "[--marker_loss_scale=1.5]",
+      ciscal::RunAll);
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <map>
 
+#include "apps/app_main.h"
 #include "core/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pa1_pipeline.h"
@@ -180,4 +181,13 @@ BENCHMARK(BM_Pa1PipelineWithFiles);
 }  // namespace
 }  // namespace ciscal
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, with a bad input reported as every program does.
+int main(int argc, char** argv) {
+  return ciscal::RunReportingInputErrors([&] {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+  });
+}

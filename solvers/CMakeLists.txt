@@ -8,14 +8,16 @@ add_library(ciscal_solvers
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc
   pivot_crlb.cc
-  pivot_estimate.cc
   pivot_joint.cc
+  pivot_methods.cc
   pivot_pose_refine.cc
   pivot_sphere.cc
+  pivot_types.cc
   point_uncertainty.cc
   pose_quality.cc
   probe_geometry_average.cc
   probe_poses.cc
+  refine_options.cc
   registration.cc
   registration_error_theory.cc
   registration_input.cc

@@ -45,6 +45,7 @@ double RotationSpreadDeg(const std::vector<Rigid3>& poses) {
 
 double CheckPivotPoses(const std::vector<Rigid3>& poses,
                        const PivotOptions& options) {
+  options.Validate();
   if (static_cast<int>(poses.size()) < options.min_frames) {
     throw InputError("pivot calibration needs at least " +
                      std::to_string(options.min_frames) + " frames, got " +

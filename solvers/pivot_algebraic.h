@@ -4,25 +4,9 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/pivot_types.h"
 
 namespace ciscal {
-
-struct PivotOptions {
-  int min_frames = 3;
-  // The largest angle between two frames' orientations must reach this; 15
-  // degrees is what PLUS asks for.
-  double min_rotation_deg = 15.0;
-};
-
-struct PivotResult {
-  Vec3 tip = Vec3::Zero();   // probe coordinates
-  Vec3 post = Vec3::Zero();  // tracker coordinates
-  // |F_k tip - post| per frame, and their RMS and maximum (mm).
-  std::vector<double> frame_residuals_mm;
-  double rms_mm = 0.0;
-  double max_mm = 0.0;
-  double rotation_spread_deg = 0.0;
-};
 
 // The largest angle (degrees) between the orientations of any two poses.
 double RotationSpreadDeg(const std::vector<Rigid3>& poses);

@@ -59,6 +59,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
                                const ProbePoses& initial_poses,
                                const PivotResult& initial,
                                const RefineOptions& options) {
+  options.Validate();
   CheckFrames(frames, initial_poses);
   const int n = initial_poses.geometry.size();
   const int num_frames = static_cast<int>(frames.size());
@@ -94,6 +95,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   problem.SetParameterBlockConstant(rotations[0].data());
 
   PivotEstimate estimate;
+  estimate.residual = PivotResidual::kMarkerDistance;
   estimate.solver = SolveProblem(options, &problem, ceres::DENSE_SCHUR);
 
   // Back to the PA1 probe frame: origin at the markers' centroid.

@@ -20,6 +20,7 @@ constexpr int kMinKeptFrames = 3;
 PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const PivotResult& initial,
                                const RefineOptions& options) {
+  options.Validate();
   std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
   const ceres::LossFunction* loss_view = loss.get();
   PivotEstimate estimate;

@@ -5,7 +5,7 @@
 
 #include "core/point_cloud.h"
 #include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_types.h"
 #include "solvers/refine_options.h"
 
 namespace ciscal {

@@ -26,6 +26,11 @@ double TranslationSpreadMm(const std::vector<Rigid3>& poses) {
 
 PoseQuality CheckPoseQuality(const std::vector<Rigid3>& poses,
                              const PoseQualityOptions& options) {
+  options.pivot.Validate();
+  if (!(options.min_translation_mm >= 0.0)) {
+    throw InputError("the minimum translation must be >= 0 mm, got " +
+                     std::to_string(options.min_translation_mm));
+  }
   PoseQuality quality;
   quality.num_frames = static_cast<int>(poses.size());
   if (quality.num_frames < options.pivot.min_frames) {

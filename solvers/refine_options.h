@@ -16,6 +16,10 @@ struct RefineOptions {
   // did not reject, divided by the degrees of freedom.
   double noise_sigma_mm = 0.0;
   bool compute_covariance = true;
+
+  // Throws InputError on bad loss options, an iteration limit below 1, or a
+  // negative or non-finite noise sigma.
+  void Validate() const;
 };
 
 // What the solver did.

@@ -72,6 +72,7 @@ RegistrationRefinement RefineRegistration(const PointCloud& from,
                                           const Rigid3& initial,
                                           const RefineOptions& options,
                                           const PointNoise& noise) {
+  options.Validate();
   CheckRegistrationInput(from, to);
   const std::vector<Eigen::Matrix3d> roots =
       SqrtInformation(noise, from.size());

@@ -1,5 +1,7 @@
 #include "solvers/robust_loss.h"
 
+#include <glog/logging.h>
+
 #include <cmath>
 #include <cstdio>
 
@@ -8,13 +10,17 @@
 namespace ciscal {
 namespace {
 
-std::string JoinedNames() {
-  std::string joined;
-  for (const std::string& name : ValidLossNames()) {
-    joined += (joined.empty() ? "" : ", ") + name;
-  }
-  return joined;
-}
+// The one table of losses: the enum, its name.
+struct LossEntry {
+  LossType type;
+  const char* name;
+};
+constexpr LossEntry kLosses[] = {
+    {LossType::kTrivial, "trivial"}, {LossType::kHuber, "huber"},
+    {LossType::kSoftLOne, "softl1"}, {LossType::kCauchy, "cauchy"},
+    {LossType::kArctan, "arctan"},   {LossType::kTolerant, "tolerant"},
+    {LossType::kTukey, "tukey"},
+};
 
 void CheckScale(const std::string& what, double value) {
   if (!(std::isfinite(value) && value > 0.0)) {
@@ -25,31 +31,73 @@ void CheckScale(const std::string& what, double value) {
 
 }  // namespace
 
-const std::vector<std::string>& ValidLossNames() {
-  static const std::vector<std::string> kNames = {
-      "trivial", "huber", "softl1", "cauchy", "arctan", "tolerant", "tukey"};
-  return kNames;
+const std::vector<LossType>& AllLossTypes() {
+  static const std::vector<LossType> kTypes = [] {
+    std::vector<LossType> types;
+    for (const LossEntry& entry : kLosses) types.push_back(entry.type);
+    return types;
+  }();
+  return kTypes;
+}
+
+const char* LossTypeToString(LossType type) {
+  for (const LossEntry& entry : kLosses) {
+    if (entry.type == type) return entry.name;
+  }
+  return "unknown";
+}
+
+bool StringToLossType(const std::string& name, LossType* type) {
+  for (const LossEntry& entry : kLosses) {
+    if (name == entry.name) {
+      *type = entry.type;
+      return true;
+    }
+  }
+  return false;
+}
+
+LossType ParseLossType(const std::string& name) {
+  LossType type = LossType::kTrivial;
+  if (StringToLossType(name, &type)) return type;
+  std::string valid;
+  for (const LossEntry& entry : kLosses) {
+    valid += (valid.empty() ? "" : ", ") + std::string(entry.name);
+  }
+  throw InputError("unknown loss '" + name + "'; valid losses: " + valid);
+}
+
+void LossOptions::Validate() const {
+  if (type == LossType::kTrivial) return;
+  CheckScale(std::string("the ") + LossTypeToString(type) + " loss scale",
+             scale_mm);
+  if (type == LossType::kTolerant) {
+    CheckScale("the tolerant loss's second scale", scale2_mm);
+  }
 }
 
 std::unique_ptr<ceres::LossFunction> MakeLoss(const LossOptions& options) {
-  const std::string& name = options.name;
-  if (name == "trivial") return std::make_unique<ceres::TrivialLoss>();
+  options.Validate();
   const double c = options.scale_mm;
-  const bool known = name == "huber" || name == "softl1" || name == "cauchy" ||
-                     name == "arctan" || name == "tolerant" || name == "tukey";
-  if (!known) {
-    throw InputError("unknown loss '" + name +
-                     "'; valid losses: " + JoinedNames());
+  switch (options.type) {
+    case LossType::kTrivial:
+      return std::make_unique<ceres::TrivialLoss>();
+    case LossType::kHuber:
+      return std::make_unique<ceres::HuberLoss>(c);
+    case LossType::kSoftLOne:
+      return std::make_unique<ceres::SoftLOneLoss>(c);
+    case LossType::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(c);
+    case LossType::kArctan:
+      return std::make_unique<ceres::ArctanLoss>(c * c);
+    case LossType::kTolerant:
+      return std::make_unique<ceres::TolerantLoss>(
+          c * c, options.scale2_mm * options.scale2_mm);
+    case LossType::kTukey:
+      return std::make_unique<ceres::TukeyLoss>(c);
   }
-  CheckScale("the " + name + " loss scale", c);
-  if (name == "huber") return std::make_unique<ceres::HuberLoss>(c);
-  if (name == "softl1") return std::make_unique<ceres::SoftLOneLoss>(c);
-  if (name == "cauchy") return std::make_unique<ceres::CauchyLoss>(c);
-  if (name == "arctan") return std::make_unique<ceres::ArctanLoss>(c * c);
-  if (name == "tukey") return std::make_unique<ceres::TukeyLoss>(c);
-  CheckScale("the tolerant loss's second scale", options.scale2_mm);
-  return std::make_unique<ceres::TolerantLoss>(
-      c * c, options.scale2_mm * options.scale2_mm);
+  LOG(FATAL) << "unhandled loss type " << static_cast<int>(options.type);
+  return nullptr;
 }
 
 LossOptions ScaledLossOptions(const LossOptions& options, double factor) {
@@ -73,8 +121,9 @@ void CheckKept(const LossOptions& loss, const std::string& what, int kept,
   if (kept >= min_kept) return;
   char scale[32];
   std::snprintf(scale, sizeof(scale), "%g", loss.scale_mm);
-  throw InputError("the " + loss.name + " loss with scale " + scale +
-                   " mm rejected " + std::to_string(total - kept) + " of " +
+  throw InputError(std::string("the ") + LossTypeToString(loss.type) +
+                   " loss with scale " + scale + " mm rejected " +
+                   std::to_string(total - kept) + " of " +
                    std::to_string(total) + " " + what +
                    ", leaving fewer than " + std::to_string(min_kept) +
                    "; the scale is too small for these residuals, choose a "

@@ -24,17 +24,38 @@ namespace ciscal {
 //   tolerant b log(1 + e^((s - a) / b)) - b log(1 + e^(-a / b)),
 //            a = c^2, b = scale2_mm^2          (TolerantLoss(a, b))
 //   trivial s (plain least squares; scales are ignored)
-struct LossOptions {
-  std::string name = "trivial";
-  double scale_mm = 1.0;
-  double scale2_mm = 1.0;  // the tolerant loss's width; ignored by the others
+enum class LossType {
+  kTrivial,
+  kHuber,
+  kSoftLOne,
+  kCauchy,
+  kArctan,
+  kTolerant,
+  kTukey,
 };
 
-// The names MakeLoss accepts, in a fixed order.
-const std::vector<std::string>& ValidLossNames();
+// Every loss, in the order of the table in robust_loss.cc (the order the
+// apps list and run them in).
+const std::vector<LossType>& AllLossTypes();
 
-// Builds the loss. Throws InputError, listing the valid names, on an unknown
-// name, and on a non-positive or non-finite scale.
+// "trivial", "huber", "softl1", "cauchy", "arctan", "tolerant", "tukey", as
+// Ceres' *ToString / StringTo* (StringToLossType returns false on an unknown
+// name and leaves *type alone).
+const char* LossTypeToString(LossType type);
+bool StringToLossType(const std::string& name, LossType* type);
+// StringToLossType that throws InputError, listing the valid names.
+LossType ParseLossType(const std::string& name);
+
+struct LossOptions {
+  LossType type = LossType::kTrivial;
+  double scale_mm = 1.0;
+  double scale2_mm = 1.0;  // the tolerant loss's width; ignored by the others
+
+  // Throws InputError on a non-positive or non-finite scale the loss uses.
+  void Validate() const;
+};
+
+// Builds the loss (validating the options first).
 std::unique_ptr<ceres::LossFunction> MakeLoss(const LossOptions& options);
 
 // The same loss with every scale multiplied by `factor` (> 0). A residual

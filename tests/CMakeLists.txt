@@ -90,3 +90,11 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
 endif()
+
+# structure-b (issue 10): every bench program goes through AppMain; the app
+# test checks pivot_accuracy's exit status too.
+if(CISCAL_BUILD_BENCH)
+  target_compile_definitions(accuracy_app_test PRIVATE
+    CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
+  add_dependencies(accuracy_app_test pivot_accuracy)
+endif()

@@ -86,6 +86,28 @@ TEST(AccuracyApp, BadFlagsAreReportedWithExitStatus1) {
   }
 }
 
+TEST(PivotAccuracyApp, BadFlagsAreReportedWithExitStatus1) {
+  // It ended in terminate ... InputError (exit 134) before it went through
+  // AppMain.
+  for (const char* args :
+       {"--outlier_loss=bogus", "--pose_loss_scale=-1 --trials=1", "--trials=0",
+        "extra"}) {
+    const CommandResult run =
+        RunCommand(std::string(CISCAL_PIVOT_ACCURACY_APP) + " " + args);
+    EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output();
+    EXPECT_THAT(run.output(), HasSubstr("error: ")) << args;
+  }
+  const CommandResult bogus = RunCommand(
+      std::string(CISCAL_PIVOT_ACCURACY_APP) + " --outlier_loss=bogus");
+  EXPECT_THAT(bogus.output(), HasSubstr("unknown loss 'bogus'; valid losses: "
+                                        "trivial, huber"));
+  const CommandResult run = RunCommand(std::string(CISCAL_PIVOT_ACCURACY_APP) +
+                                       " --trials=2 --seed=3");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.output(), HasSubstr("seeds 3..4"));
+  EXPECT_THAT(run.output(), HasSubstr("markers"));
+}
+
 TEST(AccuracyApp, RegistrationSweepWritesItsCsv) {
   TempDir dir;
   const CommandResult run = RunCommand(

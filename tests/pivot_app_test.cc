@@ -98,7 +98,13 @@ TEST_F(PivotAppTest, RefusesBadFlagsAndInputs) {
       {Em() + " --loss=bogus", "tukey"},
       {Em() + " --loss=huber --loss_scale=-1", "scale"},
       {"--empivot=" + dir_.path() + "/missing.txt", "missing.txt: cannot open"},
-      {Em() + " --min_rotation_deg=400", "too little rotation"},
+      {Em() + " --min_rotation_deg=170", "too little rotation"},
+      {Em() + " --min_rotation_deg=400", "between 0 and 180 degrees"},
+      {Em() + " --min_rotation_deg=-5", "between 0 and 180 degrees, got -5"},
+      {Em() + " --method=horn --min_rotation_deg=-5", "between 0 and 180"},
+      {Em() + " --noise_sigma=-1", "noise sigma must be"},
+      {Em() + " --max_iterations=0", "iteration limit must be >= 1"},
+      {Em() + " --method=sphere --model=pose", "--model goes with"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);
@@ -140,7 +146,8 @@ TEST_F(PivotAppTest, PoseRecordingRefusals) {
   const std::string mha = std::string(CISCAL_POSE_DATA_DIR) + "/pivot.igs.mha";
   CommandResult run = Pivot("--poses=" + mha + " --model=markers");
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output(), HasSubstr("marker model needs the raw marker"));
+  EXPECT_THAT(run.output(),
+              HasSubstr("'markers' needs the raw marker positions"));
   run = Pivot("--poses=" + mha + " --min_rotation_deg=170");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output(), HasSubstr("rotation"));
@@ -178,10 +185,57 @@ TEST_F(PivotAppTest, CompareAppTabulatesEveryMethodWithTheTruth) {
   EXPECT_THAT(run.output(), HasSubstr("optical probe"));
   EXPECT_THAT(run.output(), HasSubstr("EM probe, distortion-corrected"));
   EXPECT_THAT(run.output(), HasSubstr("error mm"));
-  for (const char* row : {"horn (closed form)", "pose trivial", "pose tukey",
-                          "markers trivial", "markers cauchy"}) {
+  for (const char* row :
+       {"horn (closed form)", "averaged", "sphere", "pose trivial",
+        "pose tukey", "markers trivial", "markers cauchy"}) {
     EXPECT_THAT(run.output(), HasSubstr(row));
   }
+}
+
+// The registration is named where the closed form is: --registration=svd
+// was labelled "Horn per frame" / "horn" although SVD ran.
+TEST_F(PivotAppTest, SvdRegistrationIsLabelledSvdEverywhere) {
+  CommandResult run = Pivot(Em() + " --method=horn --registration=svd");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("method   svd: closed form (SVD per frame, "
+                                 "algebraic least-squares pivot)"));
+  EXPECT_THAT(run.out, testing::Not(HasSubstr("Horn")));
+  run = Pivot(Em() + " --method=horn --registration=svd --format=json");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("\"method\": \"svd\""));
+  EXPECT_THAT(run.out, HasSubstr("\"registration\": \"svd\""));
+  run = Pivot(Em() + " --method=horn");
+  EXPECT_THAT(run.out, HasSubstr("method   horn: closed form (Horn per frame"));
+  run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " + Em() +
+                   " --registration=svd --timing_runs=1 --losses=trivial");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("\nsvd (closed form) "));
+  EXPECT_THAT(run.out, testing::Not(HasSubstr("horn")));
+}
+
+// Every registry method runs from pivot_app by its id, and compare_app
+// runs the ones a pose recording allows.
+TEST_F(PivotAppTest, EveryRegistryMethodRunsByItsId) {
+  for (const char* id :
+       {"algebraic", "averaged", "sphere", "pose", "markers"}) {
+    SCOPED_TRACE(id);
+    const CommandResult run =
+        Pivot(Em() + " --method=" + id + " --format=json");
+    ASSERT_EQ(run.exit_code, 0) << run.output();
+    EXPECT_THAT(run.out, HasSubstr(std::string("\"model\": \"") + id));
+    EXPECT_LT((JsonVec3(run.out, "post") - *truth_.em_post_actual).norm(), 1.5);
+  }
+  const std::string poses =
+      "--poses=" + std::string(CISCAL_POSE_DATA_DIR) + "/pivot.csv";
+  CommandResult run = Pivot(poses + " --method=sphere");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.output(), HasSubstr("'sphere' needs the raw marker"));
+  run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " + poses +
+                   " --timing_runs=1 --losses=huber --loss_scale=3");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("pose huber"));
+  EXPECT_THAT(run.out, testing::Not(HasSubstr("sphere")));
+  EXPECT_THAT(run.out, testing::Not(HasSubstr("markers huber")));
 }
 
 }  // namespace

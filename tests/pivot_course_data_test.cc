@@ -10,7 +10,7 @@
 
 #include "core/pa1_io.h"
 #include "solvers/pa1_pipeline.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -35,23 +35,24 @@ void ExpectRefinementsNearAlgebraic(const std::string& label,
                                     const std::optional<Vec3>& true_post,
                                     double max_shift_mm) {
   const PivotEstimate algebraic =
-      EstimatePivot(frames, PivotMethod::kAlgebraic);
-  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+      EstimatePivot(FindPivotMethod("algebraic"), frames);
+  for (const char* method : {"pose", "markers"}) {
     for (const LossOptions& loss :
-         {LossOptions{}, LossOptions{"huber", 1.0, 1.0}}) {
-      SCOPED_TRACE(label + " " + PivotMethodName(method) + " " + loss.name);
-      RefineOptions options;
-      options.loss = loss;
-      const PivotEstimate refined = EstimatePivot(frames, method, options);
+         {LossOptions{}, LossOptions{LossType::kHuber, 1.0, 1.0}}) {
+      const char* loss_name = LossTypeToString(loss.type);
+      SCOPED_TRACE(label + " " + method + " " + loss_name);
+      PivotCalibrationOptions options;
+      options.refine.loss = loss;
+      const PivotEstimate refined =
+          EstimatePivot(FindPivotMethod(method), frames, options);
       ASSERT_TRUE(refined.solver.usable) << refined.solver.report;
       const double shift = (refined.pivot.post - algebraic.pivot.post).norm();
       std::printf(
           "%s %-8s %-7s post shift %.4f mm, post sigma %.3f %.3f %.3f"
           " mm, rms %.3f mm, %zu rejected",
-          label.c_str(), PivotMethodName(method), loss.name.c_str(), shift,
-          refined.post.sigma_mm[0], refined.post.sigma_mm[1],
-          refined.post.sigma_mm[2], refined.pivot.rms_mm,
-          refined.rejected_frames.size());
+          label.c_str(), method, loss_name, shift, refined.post.sigma_mm[0],
+          refined.post.sigma_mm[1], refined.post.sigma_mm[2],
+          refined.pivot.rms_mm, refined.rejected_frames.size());
       if (true_post) {
         std::printf(", error vs auxiliary %.3f mm (algebraic %.3f)",
                     (refined.pivot.post - *true_post).norm(),

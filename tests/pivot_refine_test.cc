@@ -13,8 +13,8 @@
 #include "core/synthetic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_error_terms.h"
-#include "solvers/pivot_estimate.h"
 #include "solvers/pivot_joint.h"
+#include "solvers/pivot_methods.h"
 #include "solvers/pivot_pose_refine.h"
 #include "solvers/probe_poses.h"
 #include "tests/jacobian_check.h"
@@ -118,12 +118,13 @@ TEST(PivotPoseRefine, NoCovarianceWhenRotationsShareOneAxis) {
 
 TEST(PivotRefinements, UseAGivenNoiseLevel) {
   const ClosedForm c = SolveClosedForm(9, 0.5);
-  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
-    SCOPED_TRACE(PivotMethodName(method));
-    RefineOptions given;
-    given.noise_sigma_mm = 0.5;
-    const PivotEstimate estimated = EstimatePivot(c.rec.frames, method);
-    const PivotEstimate fixed = EstimatePivot(c.rec.frames, method, given);
+  for (const char* id : {"pose", "markers"}) {
+    SCOPED_TRACE(id);
+    const PivotMethodInfo& method = FindPivotMethod(id);
+    PivotCalibrationOptions given;
+    given.refine.noise_sigma_mm = 0.5;
+    const PivotEstimate estimated = EstimatePivot(method, c.rec.frames);
+    const PivotEstimate fixed = EstimatePivot(method, c.rec.frames, given);
     EXPECT_TRUE(estimated.noise_estimated);
     EXPECT_FALSE(fixed.noise_estimated);
     EXPECT_EQ(fixed.noise_sigma_mm, 0.5);
@@ -132,13 +133,14 @@ TEST(PivotRefinements, UseAGivenNoiseLevel) {
   }
   // The marker model's estimate of the marker noise is close to the truth.
   const PivotEstimate joint =
-      EstimatePivot(c.rec.frames, PivotMethod::kMarkers);
+      EstimatePivot(FindPivotMethod("markers"), c.rec.frames);
   EXPECT_NEAR(joint.noise_sigma_mm, 0.5, 0.1);
 }
 
 TEST(PivotJoint, ExactOnNoiseFreeMarkersWithThePa1Gauge) {
   const PivotRecording rec = Record(5, 0.0);
-  const PivotEstimate joint = EstimatePivot(rec.frames, PivotMethod::kMarkers);
+  const PivotEstimate joint =
+      EstimatePivot(FindPivotMethod("markers"), rec.frames);
   ASSERT_TRUE(joint.solver.usable) << joint.solver.report;
   EXPECT_LT((joint.pivot.post - rec.post).norm(), 1e-6);
   EXPECT_LT((joint.pivot.tip - TrueTipInProbeFrame(rec)).norm(), 1e-6);
@@ -181,10 +183,10 @@ TEST(PivotJoint, RedescendingLossKeepsTheCovariance) {
   // Tukey gives slipped frames a zero Jacobian; their rotations must not
   // make the post's covariance singular.
   const PivotRecording rec = Record(12, 0.1, 0.2);
-  RefineOptions options;
-  options.loss = {"tukey", 2.0, 1.0};
+  PivotCalibrationOptions options;
+  options.refine.loss = {LossType::kTukey, 2.0, 1.0};
   const PivotEstimate joint =
-      EstimatePivot(rec.frames, PivotMethod::kMarkers, options);
+      EstimatePivot(FindPivotMethod("markers"), rec.frames, options);
   EXPECT_EQ(joint.rejected_frames, rec.outlier_frames);
   ASSERT_TRUE(joint.post.valid);
   EXPECT_LT(MahalanobisSquared(joint.post, joint.pivot.post - rec.post),
@@ -193,14 +195,15 @@ TEST(PivotJoint, RedescendingLossKeepsTheCovariance) {
 
 TEST(PivotRefinements, RefuseALossThatRejectsAlmostEveryFrame) {
   const PivotRecording rec = Record(13, 0.5);
-  RefineOptions options;
-  options.loss = {"tukey", 0.01, 1.0};
-  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
-    SCOPED_TRACE(PivotMethodName(method));
-    EXPECT_THAT([&] { EstimatePivot(rec.frames, method, options); },
-                testing::ThrowsMessage<InputError>(HasSubstr(
-                    "tukey loss with scale 0.01 mm rejected 12 of 12 frames, "
-                    "leaving fewer than 3")));
+  PivotCalibrationOptions options;
+  options.refine.loss = {LossType::kTukey, 0.01, 1.0};
+  for (const char* id : {"pose", "markers"}) {
+    SCOPED_TRACE(id);
+    EXPECT_THAT(
+        [&] { EstimatePivot(FindPivotMethod(id), rec.frames, options); },
+        testing::ThrowsMessage<InputError>(
+            HasSubstr("tukey loss with scale 0.01 mm rejected 12 of 12 frames, "
+                      "leaving fewer than 3")));
   }
 }
 
@@ -214,11 +217,16 @@ TEST(PivotJoint, RefusesFramesWithADifferentMarkerCount) {
 
 // Post errors and 95%-ellipsoid coverage of every method over seeded trials.
 struct MonteCarlo {
-  double post_rmse[3] = {0.0, 0.0, 0.0};  // indexed by PivotMethod
+  double post_rmse[3] = {0.0, 0.0, 0.0};  // indexed by kMethodIds
   int covered[3] = {0, 0, 0};
   int exact_rejections[3] = {0, 0, 0};
   int trials = 0;
 };
+
+constexpr const char* kMethodIds[3] = {"algebraic", "pose", "markers"};
+constexpr int kAlgebraic = 0;
+constexpr int kPose = 1;
+constexpr int kMarkers = 2;
 
 MonteCarlo RunTrials(uint64_t first_seed, int trials, double sigma_mm,
                      double outlier_fraction, const LossOptions& pose_loss,
@@ -229,10 +237,10 @@ MonteCarlo RunTrials(uint64_t first_seed, int trials, double sigma_mm,
     const PivotRecording rec =
         Record(first_seed + trial, sigma_mm, outlier_fraction);
     for (int m = 0; m < 3; ++m) {
-      const PivotMethod method = static_cast<PivotMethod>(m);
-      RefineOptions options;
-      options.loss = method == PivotMethod::kMarkers ? marker_loss : pose_loss;
-      const PivotEstimate estimate = EstimatePivot(rec.frames, method, options);
+      PivotCalibrationOptions options;
+      options.refine.loss = m == kMarkers ? marker_loss : pose_loss;
+      const PivotEstimate estimate =
+          EstimatePivot(FindPivotMethod(kMethodIds[m]), rec.frames, options);
       const Vec3 error = estimate.pivot.post - rec.post;
       mc.post_rmse[m] += error.squaredNorm();
       mc.covered[m] +=
@@ -244,10 +252,6 @@ MonteCarlo RunTrials(uint64_t first_seed, int trials, double sigma_mm,
   for (double& rmse : mc.post_rmse) rmse = std::sqrt(rmse / trials);
   return mc;
 }
-
-constexpr int kAlgebraic = static_cast<int>(PivotMethod::kAlgebraic);
-constexpr int kPose = static_cast<int>(PivotMethod::kPose);
-constexpr int kMarkers = static_cast<int>(PivotMethod::kMarkers);
 
 const MonteCarlo& GaussianTrials() {
   // Seeds 1..200, sigma 0.5 mm, least squares.
@@ -283,8 +287,9 @@ TEST(PivotMethods, RobustLossRemovesSlippedFramesAndReportsThem) {
   // here) is itself above a fifth of the least-squares error, see
   // bench/pivot_accuracy.
   const MonteCarlo plain = RunTrials(1001, 100, 0.1, 0.2, {}, {});
-  const MonteCarlo robust = RunTrials(1001, 100, 0.1, 0.2, {"cauchy", 1.0, 1.0},
-                                      {"cauchy", 0.5, 1.0});
+  const MonteCarlo robust =
+      RunTrials(1001, 100, 0.1, 0.2, {LossType::kCauchy, 1.0, 1.0},
+                {LossType::kCauchy, 0.5, 1.0});
   std::printf(
       "20%% slipped, sigma 0.1 mm: post RMSE least squares %.3f, "
       "pose+cauchy(1 mm) %.3f, markers+cauchy(0.5 mm) %.3f; exact rejections "
@@ -299,20 +304,25 @@ TEST(PivotMethods, RobustLossRemovesSlippedFramesAndReportsThem) {
   EXPECT_EQ(plain.exact_rejections[kPose], 0);  // least squares rejects none
 }
 
-TEST(PivotEstimate, ParsesMethodNamesAndChecksTheLossFirst) {
-  EXPECT_EQ(ParsePivotMethod("algebraic"), PivotMethod::kAlgebraic);
-  EXPECT_EQ(ParsePivotMethod("pose"), PivotMethod::kPose);
-  EXPECT_EQ(ParsePivotMethod("markers"), PivotMethod::kMarkers);
-  EXPECT_THAT([] { ParsePivotMethod("joint"); },
+TEST(PivotMethodRegistry, FindsMethodsByIdAndChecksTheOptionsFirst) {
+  EXPECT_STREQ(FindPivotMethod("algebraic").id, "algebraic");
+  EXPECT_STREQ(FindPivotMethod("markers").id, "markers");
+  EXPECT_THAT([] { FindPivotMethod("joint"); },
               testing::ThrowsMessage<InputError>(
-                  HasSubstr("valid methods: algebraic, pose, markers")));
-  RefineOptions bad;
-  bad.loss = {"huber", -1.0, 1.0};
-  EXPECT_THAT([&] { EstimatePivot({}, PivotMethod::kPose, bad); },
+                  HasSubstr("valid methods: algebraic, averaged, sphere, "
+                            "pose, markers")));
+  PivotCalibrationOptions bad;
+  bad.refine.loss = {LossType::kHuber, -1.0, 1.0};
+  EXPECT_THAT([&] { EstimatePivot(FindPivotMethod("pose"), {}, bad); },
               testing::ThrowsMessage<InputError>(HasSubstr("huber loss")));
+  bad = {};
+  bad.pivot.min_rotation_deg = -5.0;
+  EXPECT_THAT([&] { EstimatePivot(FindPivotMethod("algebraic"), {}, bad); },
+              testing::ThrowsMessage<InputError>(
+                  HasSubstr("between 0 and 180 degrees, got -5")));
   const PivotRecording rec = Record(8, 0.2);
   const PivotEstimate algebraic =
-      EstimatePivot(rec.frames, PivotMethod::kAlgebraic);
+      EstimatePivot(FindPivotMethod("algebraic"), rec.frames);
   EXPECT_EQ(algebraic.poses.size(), rec.frames.size());
   EXPECT_EQ(algebraic.geometry.size(), 6);
   EXPECT_TRUE(algebraic.post.valid);

@@ -68,7 +68,7 @@ TEST(PosePivot, RobustPoseModelRecoversThePostDespite30PercentSlippedFrames) {
     const PivotEstimate closed =
         AlgebraicPivotUncertainty(rec.poses, closed_form);
     RefineOptions options;
-    options.loss = {"cauchy", 1.0, 1.0};
+    options.loss = {LossType::kCauchy, 1.0, 1.0};
     const PivotEstimate robust =
         RefinePivotPoses(rec.poses, closed_form, options);
     ASSERT_TRUE(closed.post.valid);

@@ -82,7 +82,7 @@ TEST(RegistrationRefine, RobustLossRejectsAMisplacedPoint) {
   c.to = PointCloud(moved);
   const Rigid3 horn = RegisterHorn(c.from, c.to);
   RefineOptions options;
-  options.loss = {"cauchy", 1.0, 1.0};
+  options.loss = {LossType::kCauchy, 1.0, 1.0};
   const RegistrationRefinement refined =
       RefineRegistration(c.from, c.to, horn, options);
   EXPECT_THAT(refined.rejected_points, testing::ElementsAre(3));
@@ -146,9 +146,10 @@ TEST(RegistrationRefine, RefusesBadNoiseModels) {
   EXPECT_THAT([&] { RefineRegistration(c.from, c.to, c.truth, {}, both); },
               testing::ThrowsMessage<InputError>(HasSubstr("not both")));
   RefineOptions bad_loss;
-  bad_loss.loss.name = "l2";
+  bad_loss.loss = {LossType::kCauchy, 0.0, 1.0};
   EXPECT_THAT([&] { RefineRegistration(c.from, c.to, c.truth, bad_loss); },
-              testing::ThrowsMessage<InputError>(HasSubstr("unknown loss")));
+              testing::ThrowsMessage<InputError>(
+                  HasSubstr("cauchy loss scale must be a positive")));
 }
 
 TEST(RegistrationRefine, RefusesDegeneratePointSets) {

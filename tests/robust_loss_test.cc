@@ -20,43 +20,52 @@ double Rho(const ceres::LossFunction& loss, double s) {
   return rho[0];
 }
 
-TEST(RobustLoss, BuildsEveryCeresLoss) {
-  EXPECT_THAT(ValidLossNames(),
+TEST(RobustLoss, BuildsEveryCeresLossAndNamesItBothWays) {
+  std::vector<std::string> names;
+  for (LossType type : AllLossTypes()) {
+    names.push_back(LossTypeToString(type));
+    SCOPED_TRACE(names.back());
+    LossType parsed = LossType::kTrivial;
+    EXPECT_TRUE(StringToLossType(names.back(), &parsed));
+    EXPECT_EQ(parsed, type);
+    EXPECT_EQ(ParseLossType(names.back()), type);
+    EXPECT_NE(MakeLoss({type, 2.0, 0.5}), nullptr);
+  }
+  EXPECT_THAT(names,
               testing::ElementsAre("trivial", "huber", "softl1", "cauchy",
                                    "arctan", "tolerant", "tukey"));
-  for (const std::string& name : ValidLossNames()) {
-    SCOPED_TRACE(name);
-    EXPECT_NE(MakeLoss({name, 2.0, 0.5}), nullptr);
-  }
+  LossType untouched = LossType::kCauchy;
+  EXPECT_FALSE(StringToLossType("Huber", &untouched));
+  EXPECT_EQ(untouched, LossType::kCauchy);
 }
 
 TEST(RobustLoss, ScaleIsAResidualDistanceInMm) {
   // Far below the scale every loss but the tolerant one is least squares.
   const double c = 2.0;
   const double small = 1e-4 * c * c;
-  for (const std::string& name : ValidLossNames()) {
-    if (name == "tolerant") continue;
-    SCOPED_TRACE(name);
-    const auto loss = MakeLoss({name, c, 1.0});
+  for (LossType type : AllLossTypes()) {
+    if (type == LossType::kTolerant) continue;
+    SCOPED_TRACE(LossTypeToString(type));
+    const auto loss = MakeLoss({type, c, 1.0});
     EXPECT_NEAR(Rho(*loss, small), small, 1e-3 * small);
     EXPECT_NEAR(RobustWeight(loss.get(), small), 1.0, 1e-3);
   }
   // Huber is quadratic up to |r| = c, then linear: 2 c |r| - c^2.
-  const auto huber = MakeLoss({"huber", c, 1.0});
+  const auto huber = MakeLoss({LossType::kHuber, c, 1.0});
   EXPECT_DOUBLE_EQ(Rho(*huber, c * c), c * c);
   EXPECT_DOUBLE_EQ(Rho(*huber, 9.0 * c * c), 2.0 * c * 3.0 * c - c * c);
   // The arctan loss is built with c^2, so it saturates at pi/2 c^2.
-  const auto arctan = MakeLoss({"arctan", c, 1.0});
+  const auto arctan = MakeLoss({LossType::kArctan, c, 1.0});
   EXPECT_NEAR(Rho(*arctan, 1e12), M_PI / 2.0 * c * c, 1e-6);
   // Tukey's cost stops growing at |r| = c.
-  const auto tukey = MakeLoss({"tukey", c, 1.0});
+  const auto tukey = MakeLoss({LossType::kTukey, c, 1.0});
   EXPECT_DOUBLE_EQ(Rho(*tukey, 4.0 * c * c), c * c / 3.0);
 }
 
 TEST(RobustLoss, RejectionThresholdsAreTheDocumentedOnes) {
   const double c = 1.5;
   const auto weight = [c](const std::string& name, double r) {
-    return RobustWeight(MakeLoss({name, c, 1.0}).get(), r * r);
+    return RobustWeight(MakeLoss({ParseLossType(name), c, 1.0}).get(), r * r);
   };
   EXPECT_NEAR(weight("huber", 2.0 * c), kRejectedWeight, 1e-12);
   EXPECT_NEAR(weight("cauchy", c), kRejectedWeight, 1e-12);
@@ -71,48 +80,46 @@ TEST(RobustLoss, RejectionThresholdsAreTheDocumentedOnes) {
 }
 
 TEST(RobustLoss, ScaledOptionsScaleBothScales) {
-  const LossOptions scaled = ScaledLossOptions({"tolerant", 2.0, 0.5}, 3.0);
-  EXPECT_EQ(scaled.name, "tolerant");
+  const LossOptions scaled =
+      ScaledLossOptions({LossType::kTolerant, 2.0, 0.5}, 3.0);
+  EXPECT_EQ(scaled.type, LossType::kTolerant);
   EXPECT_DOUBLE_EQ(scaled.scale_mm, 6.0);
   EXPECT_DOUBLE_EQ(scaled.scale2_mm, 1.5);
 }
 
 TEST(RobustLoss, UnknownNameListsTheValidOnes) {
-  EXPECT_THAT(
-      [] {
-        MakeLoss({"hubber", 1.0, 1.0});
-      },
-      testing::ThrowsMessage<InputError>(
-          AllOf(HasSubstr("unknown loss 'hubber'"),
-                HasSubstr("trivial, huber, softl1, cauchy, arctan, "
-                          "tolerant, tukey"))));
+  EXPECT_THAT([] { ParseLossType("hubber"); },
+              testing::ThrowsMessage<InputError>(
+                  AllOf(HasSubstr("unknown loss 'hubber'"),
+                        HasSubstr("trivial, huber, softl1, cauchy, arctan, "
+                                  "tolerant, tukey"))));
 }
 
 TEST(RobustLoss, RefusesNonPositiveScales) {
   EXPECT_THAT(
       [] {
-        MakeLoss({"cauchy", 0.0, 1.0});
+        MakeLoss({LossType::kCauchy, 0.0, 1.0});
       },
       testing::ThrowsMessage<InputError>(
           HasSubstr("cauchy loss scale must be a positive")));
   EXPECT_THAT(
       [] {
-        MakeLoss({"huber", -1.0, 1.0});
+        MakeLoss({LossType::kHuber, -1.0, 1.0});
       },
       testing::ThrowsMessage<InputError>(HasSubstr("positive")));
   EXPECT_THAT(
       [] {
-        MakeLoss({"huber", NAN, 1.0});
+        MakeLoss({LossType::kHuber, NAN, 1.0});
       },
       testing::ThrowsMessage<InputError>(HasSubstr("positive")));
   EXPECT_THAT(
       [] {
-        MakeLoss({"tolerant", 1.0, 0.0});
+        MakeLoss({LossType::kTolerant, 1.0, 0.0});
       },
       testing::ThrowsMessage<InputError>(
           HasSubstr("second scale must be a positive")));
   // Least squares has no scale to check.
-  EXPECT_NE(MakeLoss({"trivial", 0.0, 0.0}), nullptr);
+  EXPECT_NE(MakeLoss({LossType::kTrivial, 0.0, 0.0}), nullptr);
 }
 
 TEST(PointUncertainty, AxesAndSigmasOfADiagonalCovariance) {

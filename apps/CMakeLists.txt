@@ -21,3 +21,6 @@ foreach(app pivot_app compare_app)
   target_link_libraries(${app} PRIVATE ciscal_pivot_cli ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# Exports (issue 12): pivot_app's --output writers.
+target_sources(pivot_app PRIVATE pivot_export.cc)

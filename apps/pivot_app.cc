@@ -4,13 +4,22 @@
 #include <gflags/gflags.h>
 
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "apps/app_main.h"
+#include "apps/pivot_export.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
 #include "core/error.h"
 
-DECLARE_string(poses);  // apps/pivot_input.cc
+// apps/pivot_input.cc: the recordings read (never overwritten by --output).
+DECLARE_string(poses);
+DECLARE_string(empivot);
+DECLARE_string(optpivot);
+DECLARE_string(calbody);
+DECLARE_string(calreadings);
 
 DEFINE_string(method, "ceres",
               "horn: the closed form (per-frame registration by "
@@ -63,11 +72,23 @@ int Run(const std::vector<std::string>& args) {
   }
   const PivotRun run{&MethodFromFlags(), CalibrationOptionsFromFlags()};
   run.options.Validate();
+  std::vector<std::string> inputs;
+  for (const std::string* flag : {&FLAGS_poses, &FLAGS_empivot, &FLAGS_optpivot,
+                                  &FLAGS_calbody, &FLAGS_calreadings}) {
+    if (!flag->empty()) inputs.push_back(*flag);
+  }
+  const std::optional<OutputRequest> output = OutputRequestFromFlags(inputs);
   const PivotInput input = PivotInputFromFlags(run.options.registration);
   const PivotEstimate estimate =
       EstimatePivotFromInput(input, *run.method, run.options);
-  std::cout << (FLAGS_format == "json" ? PivotReportJson(input, run, estimate)
+  const std::string json = PivotReportJson(input, run, estimate);
+  std::cout << (FLAGS_format == "json" ? json
                                        : PivotReportText(input, run, estimate));
+  if (output) {
+    // On stderr, so that stdout stays the report (e.g. one JSON object).
+    std::cerr << WriteOutput(*output, estimate.pivot.tip, estimate.pivot.rms_mm,
+                             input.source, json, inputs);
+  }
   return 0;
 }
 
@@ -84,6 +105,8 @@ int main(int argc, char** argv) {
       "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
       "         [--transform=NAME]\n"
       "       [--method=horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
-      "       [--loss_scale=MM] [--format=text|json]",
+      "       [--loss_scale=MM] [--format=text|json] [--tool=NAME]\n"
+      "       [--output=FILE [--output_format=plus-xml|itk-tfm|matrix|json]\n"
+      "        [--from_frame=StylusTip --to_frame=Stylus]]",
       ciscal::Run);
 }

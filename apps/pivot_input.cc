@@ -10,6 +10,7 @@
 #include "core/pose_io.h"
 #include "pa1/pa1_pipeline.h"
 #include "solvers/pose_quality.h"
+#include "solvers/tool_frame.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
 DEFINE_string(optpivot, "",
@@ -28,6 +29,10 @@ DEFINE_string(poses, "",
 DEFINE_string(pose_format, "auto",
               "Format of --poses: auto, matrices, plus "
               "or csv.");
+DEFINE_string(tool, "",
+              "NDI ToolTracker CSV: the tool to calibrate, a part of its "
+              "name, port or serial number (needed when the file holds "
+              "several).");
 DEFINE_string(transform, "",
               "PLUS sequences: the transform to read, e.g. StylusToReference "
               "(empty: the only one in the file).");
@@ -95,6 +100,7 @@ PivotInput PoseInputFromFlags() {
   PoseReadOptions options;
   options.format = ParsePoseFormat(FLAGS_pose_format);
   options.transform_name = FLAGS_transform;
+  options.tool = FLAGS_tool;
   const PoseRecording recording = ReadPoseRecording(FLAGS_poses, options);
   PivotInput input;
   input.label = "tool";
@@ -102,11 +108,16 @@ PivotInput PoseInputFromFlags() {
       FLAGS_poses + " (" + PoseFormatName(recording.format) +
       (recording.transform_name.empty() ? ""
                                         : ", " + recording.transform_name) +
+      (recording.tool_name.empty() ? "" : ", tool " + recording.tool_name) +
       ")";
   input.poses = recording.poses;
+  input.frames = recording.markers;
   input.frame_numbers = recording.frame_indices;
+  input.frame_ids = recording.frame_ids;
   const std::string skipped = DescribeSkipped(recording);
   if (!skipped.empty()) input.notes.push_back(skipped);
+  input.notes.insert(input.notes.end(), recording.notes.begin(),
+                     recording.notes.end());
   // Refuse a static or barely rotated recording before solving.
   PoseQualityOptions quality;
   quality.pivot = CalibrationOptionsFromFlags().pivot;
@@ -181,10 +192,23 @@ std::vector<PivotInput> PivotInputsFromFileRoot(
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
                                      const PivotMethodInfo& method,
                                      const PivotCalibrationOptions& options) {
+  const bool use_markers =
+      input.poses.empty() ||
+      (method.needs == PivotInputKind::kMarkers && !input.frames.empty());
   PivotEstimate estimate =
-      input.poses.empty()
-          ? EstimatePivot(method, input.frames, options)
-          : EstimatePivotFromPoses(method, input.poses, options);
+      use_markers ? EstimatePivot(method, input.frames, options)
+                  : EstimatePivotFromPoses(method, input.poses, options);
+  if (use_markers && !input.poses.empty()) {
+    // The model's own frame to the tool frame the tracker's poses use.
+    const Rigid3 to_tool = ModelToToolFrame(
+        estimate.geometry, MarkersInToolFrame(input.poses, input.frames));
+    estimate.pivot.tip = to_tool * estimate.pivot.tip;
+    if (estimate.tip.valid) {
+      const Eigen::Matrix3d r = to_tool.linear();
+      estimate.tip =
+          MakePointUncertainty(r * estimate.tip.covariance * r.transpose());
+    }
+  }
   // Report rejected frames by the source's numbering.
   if (!input.frame_numbers.empty()) {
     for (int& frame : estimate.rejected_frames) {

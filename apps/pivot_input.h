@@ -15,12 +15,16 @@ namespace ciscal {
 // frame, or the tool's poses (a tracker's pose recording), in the
 // coordinates the post is reported in.
 struct PivotInput {
-  std::string label;               // e.g. "EM probe"
-  std::string source;              // the file(s) it came from
-  std::vector<PointCloud> frames;  // marker frames; empty for poses
-  std::vector<Rigid3> poses;       // pose recording; empty for markers
-  // The source's frame number of each pose (pose recordings skip frames).
+  std::string label;   // e.g. "EM probe"
+  std::string source;  // the file(s) it came from
+  // Marker frames; for a pose recording, its markers when the tracker
+  // exported them (NDI ToolTracker), else empty.
+  std::vector<PointCloud> frames;
+  std::vector<Rigid3> poses;  // pose recording; empty for markers
+  // The source's frame number of each pose (pose recordings skip frames),
+  // ascending, and the user's id of it (core/pose_io.h, frame_ids).
   std::vector<int> frame_numbers;
+  std::vector<std::string> frame_ids;
   std::vector<std::string> notes;  // skipped frames, distortion fit, ...
   std::optional<Vec3> true_post;   // from an auxiliary file, when known
 };
@@ -40,7 +44,8 @@ std::vector<PivotInput> PivotInputsFromFileRoot(
     const std::string& root, RegistrationMethod registration);
 
 // Runs `method` on the input's markers or poses, rejected frames numbered
-// as in the source.
+// as in the source. The marker model on a pose recording with markers
+// reports the tip in the tool frame of the tracker's poses.
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
                                      const PivotMethodInfo& method,
                                      const PivotCalibrationOptions& options);

@@ -1,5 +1,6 @@
 #include "apps/pivot_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -60,12 +61,27 @@ std::string JsonString(const std::string& text) {
   return out + "\"";
 }
 
-std::string RejectedList(const std::vector<int>& frames) {
+// The rejected frames as the user knows them: the source's frame ids when
+// the input has them (a pose recording), else their numbers.
+std::vector<std::string> RejectedIds(const PivotInput& input,
+                                     const PivotEstimate& estimate) {
+  std::vector<std::string> ids;
+  for (int frame : estimate.rejected_frames) {
+    const auto at = std::lower_bound(input.frame_numbers.begin(),
+                                     input.frame_numbers.end(), frame);
+    const size_t k = at - input.frame_numbers.begin();
+    ids.push_back(at != input.frame_numbers.end() && *at == frame &&
+                          k < input.frame_ids.size()
+                      ? input.frame_ids[k]
+                      : std::to_string(frame));
+  }
+  return ids;
+}
+
+std::string RejectedList(const std::vector<std::string>& frames) {
   if (frames.empty()) return "none";
   std::string out;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    out += (i ? " " : "") + std::to_string(frames[i]);
-  }
+  for (size_t i = 0; i < frames.size(); ++i) out += (i ? " " : "") + frames[i];
   return out;
 }
 
@@ -114,7 +130,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   const int num_frames = static_cast<int>(pivot.frame_residuals_mm.size());
   const int rejected = static_cast<int>(estimate.rejected_frames.size());
   out << "quality  " << num_frames - rejected << " frames used, " << rejected
-      << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
+      << " rejected (" << RejectedList(RejectedIds(input, estimate)) << ")"
       << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
                 pivot.rotation_spread_deg,
                 MeasureMotion(estimate).translation_spread_mm)
@@ -175,6 +191,11 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("translation_spread_mm",
         JsonNumber(MeasureMotion(estimate).translation_spread_mm));
   field("rejected_frames", JsonList(estimate.rejected_frames));
+  std::string ids = "[";
+  for (const std::string& id : RejectedIds(input, estimate)) {
+    ids += (ids.size() > 1 ? ", " : "") + JsonString(id);
+  }
+  field("rejected_frame_ids", ids + "]");
   std::string notes = "[";
   for (size_t i = 0; i < input.notes.size(); ++i) {
     notes += (i ? ", " : "") + JsonString(input.notes[i]);

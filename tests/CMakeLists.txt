@@ -111,3 +111,4 @@ endif()
 # bad-input catalogue.
 target_sources(ndi_tooltracker_csv_test PRIVATE ndi_fixture.cc)
 target_sources(bad_input_catalogue_test PRIVATE ndi_fixture.cc)
+target_sources(pivot_app_test PRIVATE ndi_fixture.cc)

@@ -9,8 +9,8 @@
 
 #include "core/error.h"
 #include "core/pose_io.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/robust_loss.h"
 #include "solvers/tool_frame.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
@@ -131,25 +131,26 @@ TEST(NdiToolTracker, SharedSampleGivesTheStylusAndItsTruth) {
   // 0.5 mm, the markers' noise, whichever is larger). The marker model's tip
   // is mapped into NDI's tool frame through the recorded markers.
   const PointCloud tool_markers = MarkersInToolFrame(rec.poses, rec.markers);
-  for (const char* loss : {"trivial", "cauchy"}) {
-    RefineOptions refine;
-    refine.loss.name = loss;
-    refine.loss.scale_mm = 1.0;
-    refine.compute_covariance = false;  // the joint model's is slow at 395
+  for (LossType loss : {LossType::kTrivial, LossType::kCauchy}) {
+    PivotCalibrationOptions options;
+    options.refine.loss.type = loss;
+    options.refine.loss.scale_mm = 1.0;
+    options.refine.compute_covariance = false;  // the joint model's is slow
     const PivotEstimate poses =
-        EstimatePivotFromPoses(rec.poses, PivotMethod::kPose, refine);
+        EstimatePivotFromPoses(FindPivotMethod("pose"), rec.poses, options);
     const PivotEstimate markers =
-        EstimatePivot(rec.markers, PivotMethod::kMarkers, refine);
+        EstimatePivot(FindPivotMethod("markers"), rec.markers, options);
     const Vec3 markers_tip =
         ModelToToolFrame(markers.geometry, tool_markers) * markers.pivot.tip;
     std::printf(
         "NDI sample, loss %s: pose model post error %.3f mm, tip error %.3f "
         "mm, %zu rejected; marker model post error %.3f mm, tip error %.3f "
         "mm, %zu rejected\n",
-        loss, (poses.pivot.post - post).norm(), (poses.pivot.tip - tip).norm(),
-        poses.rejected_frames.size(), (markers.pivot.post - post).norm(),
-        (markers_tip - tip).norm(), markers.rejected_frames.size());
-    if (std::string(loss) == "cauchy") {
+        LossTypeToString(loss), (poses.pivot.post - post).norm(),
+        (poses.pivot.tip - tip).norm(), poses.rejected_frames.size(),
+        (markers.pivot.post - post).norm(), (markers_tip - tip).norm(),
+        markers.rejected_frames.size());
+    if (loss == LossType::kCauchy) {
       EXPECT_LT((poses.pivot.post - post).norm(), 0.5);
       EXPECT_LT((poses.pivot.tip - tip).norm(), 0.5);
       EXPECT_LT((markers.pivot.post - post).norm(), 0.5);

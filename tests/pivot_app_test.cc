@@ -5,8 +5,11 @@
 
 #include <cstdio>
 #include <regex>
+#include <sstream>
 
 #include "core/pa1_io.h"
+#include "core/synthetic.h"
+#include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -236,6 +239,134 @@ TEST_F(PivotAppTest, EveryRegistryMethodRunsByItsId) {
   EXPECT_THAT(run.out, HasSubstr("pose huber"));
   EXPECT_THAT(run.out, testing::Not(HasSubstr("sphere")));
   EXPECT_THAT(run.out, testing::Not(HasSubstr("markers huber")));
+}
+
+// ---- tracker exports (issue 12): --tool, the marker model on NDI data,
+// --output in every format.
+
+// An NDI ToolTracker file of a synthetic pivot recording (seed 31, 0.1 mm
+// marker noise): tool 2 pivots, tool 1 (a reference) stands still; tool 2
+// is lost in frames 3 and 7.
+class PivotAppExportsTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    Rng rng(31);
+    PivotScenario scenario;
+    scenario.num_frames = 20;
+    scenario.noise_sigma_mm = 0.1;
+    truth_ = GeneratePivotRecording(scenario, &rng);
+    const int width = 120;
+    std::string text = NdiHeaderRow(2, width);
+    for (int k = 0; k < scenario.num_frames; ++k) {
+      std::string row = "2," + NdiToolFields(kNdiTool1, 100 + k, true, 0);
+      if (k == 3 || k == 7) {
+        row += "," + NdiToolFields(kNdiTool2, 100 + k, false);
+      } else {
+        const Rigid3& pose = truth_.poses[k];
+        Eigen::Quaterniond q(pose.linear());
+        char buffer[256];
+        std::snprintf(buffer, sizeof(buffer),
+                      ",%s,%d,1,OK,%.7f,%.7f,%.7f,%.7f,%.3f,%.3f,%.3f,0.1,%d",
+                      kNdiTool2, 100 + k, q.w(), q.x(), q.y(), q.z(),
+                      pose.translation().x(), pose.translation().y(),
+                      pose.translation().z(), truth_.frames[k].size());
+        row += buffer;
+        for (int j = 0; j < truth_.frames[k].size(); ++j) {
+          const Vec3 p = truth_.frames[k].point(j);
+          std::snprintf(buffer, sizeof(buffer), ",OK,%.3f,%.3f,%.3f", p.x(),
+                        p.y(), p.z());
+          row += buffer;
+        }
+      }
+      text += NdiPadded(row, width);
+    }
+    path_ = dir_.Write("tool tracker.csv", text);
+  }
+  CommandResult Pivot(const std::string& args) const {
+    return RunCommand(std::string(CISCAL_PIVOT_APP) + " --poses='" + path_ +
+                      "' " + args);
+  }
+  TempDir dir_;
+  PivotRecording truth_;
+  std::string path_;
+};
+
+TEST_F(PivotAppExportsTest, ChoosesTheToolAndCountsTheLostRows) {
+  CommandResult run = Pivot("");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("the file holds 2 tools"));
+  run = Pivot("--tool=34800042 --format=json");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_LT((JsonVec3(run.out, "post") - truth_.post).norm(), 0.5);
+  EXPECT_LT((JsonVec3(run.out, "tip") - truth_.tip).norm(), 0.5);
+  EXPECT_THAT(run.out, HasSubstr("2 of 20 frames skipped: 2 State Too Few "
+                                 "Markers"));
+  run = Pivot("--tool='Port 3'");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("no tool matches \"Port"));
+}
+
+TEST_F(PivotAppExportsTest,
+       MarkerModelOnToolTrackerMarkersGivesTheToolFrameTip) {
+  const CommandResult run =
+      Pivot("--tool='Port 2' --model=markers --format=json");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("\"model\": \"markers\""));
+  EXPECT_LT((JsonVec3(run.out, "post") - truth_.post).norm(), 0.5);
+  // The tip in the tool frame of the tracker's poses, not the model's own.
+  EXPECT_LT((JsonVec3(run.out, "tip") - truth_.tip).norm(), 0.5);
+}
+
+// Each --output format read back (as the calibration_writers_test readers
+// do, here only the numbers that carry the tip).
+TEST_F(PivotAppExportsTest, OutputInEveryFormatHoldsTheTip) {
+  const CommandResult json = Pivot("--tool='Port 2' --format=json");
+  ASSERT_EQ(json.exit_code, 0) << json.output();
+  const Vec3 tip = JsonVec3(json.out, "tip");
+  for (const std::string name : {"tip.xml", "tip.tfm", "tip.txt", "tip.json"}) {
+    SCOPED_TRACE(name);
+    const std::string out = dir_.path() + "/" + name;
+    const CommandResult run =
+        Pivot("--tool='Port 2' --output='" + out + "' --from_frame=NeedleTip");
+    ASSERT_EQ(run.exit_code, 0) << run.output();
+    EXPECT_THAT(run.err, HasSubstr("calibration written to " + out));
+    const std::string text = ReadFileToString(out);
+    if (name == "tip.json") {
+      EXPECT_LT((JsonVec3(text, "tip") - tip).norm(), 1e-6);
+    } else if (name == "tip.xml") {
+      EXPECT_THAT(text,
+                  HasSubstr("<Transform From=\"NeedleTip\" To=\"Stylus\""));
+    } else if (name == "tip.tfm") {
+      EXPECT_THAT(text, HasSubstr("Transform: AffineTransform_double_3_3"));
+    } else {
+      std::istringstream rows(text);
+      double m[16];
+      for (double& v : m) rows >> v;
+      EXPECT_LT((Vec3(m[3], m[7], m[11]) - tip).norm(), 1e-6);
+    }
+  }
+}
+
+TEST_F(PivotAppExportsTest,
+       OutputNeverOverwritesAnInputAndBadFormatsFailEarly) {
+  const std::string before = ReadFileToString(path_);
+  CommandResult run =
+      Pivot("--tool='Port 2' --output='" + path_ + "' --output_format=matrix");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("is an input of this run"));
+  EXPECT_EQ(ReadFileToString(path_), before);
+  run = Pivot("--tool='Port 2' --output='" + dir_.path() + "/tip.h5'");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("cannot tell the output format"));
+  run = Pivot("--tool='Port 2' --output='" + dir_.path() +
+              "/tip.txt' --output_format=slicer");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("unknown output format \"slicer\""));
+  EXPECT_FALSE(PathExists(dir_.path() + "/tip.txt"));
+  run = Pivot("--tool='Port 2' --output='" + dir_.path() +
+              "/tip.xml' --to_frame='stylus tool'");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("expected a PLUS coordinate frame name"));
 }
 
 }  // namespace

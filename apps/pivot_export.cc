@@ -1,0 +1,88 @@
+#include "apps/pivot_export.h"
+
+#include <gflags/gflags.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/text_reader.h"
+
+DEFINE_string(output, "",
+              "Write the calibration to FILE: a PLUS <Transform> element "
+              "(.xml), an ITK/3D Slicer transform (.tfm), a 4x4 matrix (.txt, "
+              ".4x4) or the JSON report (.json); see --output_format.");
+DEFINE_string(output_format, "",
+              "Format of --output: plus-xml, itk-tfm, matrix or json "
+              "(default: from the extension).");
+DEFINE_string(from_frame, "StylusTip",
+              "PLUS frame names of the tip transform in --output: From.");
+DEFINE_string(to_frame, "Stylus", "... and To (the tracked tool's frame).");
+
+namespace ciscal {
+namespace {
+
+// Whether `path` would land inside the folder `folder`.
+bool IsInside(const std::string& path, const std::string& folder) {
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error)) return false;
+  const auto parent = std::filesystem::weakly_canonical(
+      std::filesystem::absolute(path).parent_path(), error);
+  return !error && std::filesystem::equivalent(parent, folder, error);
+}
+
+}  // namespace
+
+std::optional<OutputRequest> OutputRequestFromFlags(
+    const std::vector<std::string>& inputs) {
+  if (FLAGS_output.empty()) {
+    if (!FLAGS_output_format.empty()) {
+      throw InputError("--output_format needs --output=FILE");
+    }
+    return std::nullopt;
+  }
+  OutputRequest request;
+  request.path = FLAGS_output;
+  request.format = FLAGS_output_format.empty()
+                       ? CalibrationFormatFromPath(FLAGS_output)
+                       : ParseCalibrationFormat(FLAGS_output_format);
+  request.from_frame = FLAGS_from_frame;
+  request.to_frame = FLAGS_to_frame;
+  for (const std::string& input : inputs) {
+    if (IsInside(request.path, input)) {
+      throw InputError(request.path + ": inside the folder of matrices " +
+                       QuoteForMessage(input, 200) +
+                       " that this run reads; choose another output");
+    }
+  }
+  // Refuses an input now, before anything is computed; bad frame names too.
+  if (request.format != CalibrationFormat::kJson) {
+    TipCalibration probe;
+    probe.from_frame = request.from_frame;
+    probe.to_frame = request.to_frame;
+    FormatCalibration(request.format, probe);
+  }
+  RefuseToOverwriteInput(request.path, inputs);
+  return request;
+}
+
+std::string WriteOutput(const OutputRequest& request, const Vec3& tip_mm,
+                        double rms_mm, const std::string& source,
+                        const std::string& json_report,
+                        const std::vector<std::string>& inputs) {
+  std::string content = json_report;
+  if (request.format != CalibrationFormat::kJson) {
+    TipCalibration calibration;
+    calibration.tip_mm = tip_mm;
+    calibration.error_mm = rms_mm;
+    calibration.from_frame = request.from_frame;
+    calibration.to_frame = request.to_frame;
+    calibration.date = CurrentPlusDate();
+    calibration.source = source;
+    content = FormatCalibration(request.format, calibration);
+  }
+  WriteCalibrationOutput(request.path, content, inputs);
+  return "calibration written to " + request.path + " (" +
+         CalibrationFormatName(request.format) + ")\n";
+}
+
+}  // namespace ciscal

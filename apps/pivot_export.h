@@ -1,0 +1,37 @@
+#ifndef CISCAL_APPS_PIVOT_EXPORT_H_
+#define CISCAL_APPS_PIVOT_EXPORT_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/calibration_writers.h"
+
+namespace ciscal {
+
+// pivot_app's --output: the calibration written as the software that uses
+// it loads it (core/calibration_writers.h), or the JSON report.
+struct OutputRequest {
+  std::string path;
+  CalibrationFormat format = CalibrationFormat::kJson;
+  std::string from_frame, to_frame;  // PLUS frame names of the tip transform
+};
+
+// --output, --output_format (else from the extension), --from_frame,
+// --to_frame, checked before anything is computed: an unknown format, a
+// bad frame name, or an output that is one of `inputs` (or inside the
+// folder of matrices read) throws InputError. nullopt without --output.
+std::optional<OutputRequest> OutputRequestFromFlags(
+    const std::vector<std::string>& inputs);
+
+// Writes the file whole (or nothing): the tip in the tool frame with the
+// fit's RMS residual, or `json_report` for kJson. `source` goes into the
+// file's comment. Returns the line to print about it.
+std::string WriteOutput(const OutputRequest& request, const Vec3& tip_mm,
+                        double rms_mm, const std::string& source,
+                        const std::string& json_report,
+                        const std::vector<std::string>& inputs);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_APPS_PIVOT_EXPORT_H_

@@ -10,6 +10,7 @@
 
 #include "apps/app_main.h"
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/pa1_io.h"
 #include "pa1/pa1_pipeline.h"
 

@@ -16,7 +16,7 @@
 #include "bench/distortion_sweep.h"
 #include "bench/registration_sweep.h"
 #include "core/error.h"
-#include "core/pa1_io.h"
+#include "core/file_util.h"
 
 DEFINE_string(sigmas, "0,0.1,0.25,0.5,1",
               "Isotropic marker noise sigmas (mm per axis), comma-separated.");

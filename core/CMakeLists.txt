@@ -1,4 +1,5 @@
 add_library(ciscal_core
+  file_util.cc
   pa1_io.cc
   pose_io.cc
   point_cloud.cc

@@ -1,15 +1,12 @@
 #include "core/pa1_io.h"
 
 #include <glog/logging.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/text_reader.h"
 
 namespace ciscal {
@@ -69,11 +66,6 @@ std::optional<Vec3>* PostSlot(const std::string& label, Auxiliary* auxiliary) {
 }
 
 }  // namespace
-
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
 
 CalBody ReadCalBody(const std::string& path) {
   TextReader reader(path);
@@ -164,23 +156,6 @@ Auxiliary ReadAuxiliary(const std::string& path) {
         "y, z\", found none");
   }
   return auxiliary;
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  std::string temp = path + ".tmp.XXXXXX";
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) throw InputError(path + ": cannot create file");
-  // mkstemp creates the file 0600; give it the mode a plain create would.
-  const mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-  const bool written = write(fd, content.data(), content.size()) ==
-                       static_cast<ssize_t>(content.size());
-  const bool closed = close(fd) == 0;
-  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw InputError(path + ": cannot write file");
-  }
 }
 
 void WriteCalBody(const std::string& path, const CalBody& body) {

@@ -60,7 +60,8 @@ std::vector<OptFrame> ReadOptPivot(const std::string& path);
 Output1 ReadOutput1(const std::string& path);
 Auxiliary ReadAuxiliary(const std::string& path);
 
-// `name` is written into the header, as the course files do.
+// Each writes the file's base name into its header, as the course files do,
+// and writes the whole file or nothing (WriteFileAtomically).
 void WriteCalBody(const std::string& path, const CalBody& body);
 void WriteCalReadings(const std::string& path,
                       const std::vector<CalFrame>& frames);
@@ -69,13 +70,6 @@ void WriteOptPivot(const std::string& path,
                    const std::vector<OptFrame>& frames);
 void WriteOutput1(const std::string& path, const Output1& output);
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary);
-
-// Writes `content` to `path` through a temporary file in the same folder and
-// a rename, so that no partial file is ever left behind.
-void WriteFileAtomically(const std::string& path, const std::string& content);
-
-// The last path component ("dir/pa1-debug-a" -> "pa1-debug-a").
-std::string BaseName(const std::string& path);
 
 }  // namespace ciscal
 

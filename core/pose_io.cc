@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "core/pa1_io.h"
+#include "core/file_util.h"
 #include "core/text_reader.h"
 
 namespace ciscal {

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/synthetic.h"
 #include "tests/test_support.h"
 

@@ -51,6 +51,7 @@ if(CISCAL_BUILD_FUZZ)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(solvers)
 add_subdirectory(pa1)
 add_subdirectory(apps)
@@ -68,13 +69,13 @@ endif()
 
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
-install(TARGETS ciscal_core ciscal_solvers ciscal_pa1
+install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core solvers pa1
+install(DIRECTORY core sim solvers pa1
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT ciscalTargets NAMESPACE ciscal::

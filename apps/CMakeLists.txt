@@ -15,6 +15,8 @@ foreach(app pa1_app synth_app synth_poses_app)
                         ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+target_link_libraries(synth_app PRIVATE ciscal_sim)
+target_link_libraries(synth_poses_app PRIVATE ciscal_sim)
 
 foreach(app pivot_app compare_app)
   add_executable(${app} ${app}.cc)

@@ -8,7 +8,7 @@
 #include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 DEFINE_string(out_root, "", "File root to write, e.g. data/synth-a.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");

@@ -13,7 +13,7 @@
 #include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pose_io.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/registration.h"
 

@@ -6,7 +6,7 @@ add_library(ciscal_bench STATIC
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench
-  PUBLIC ciscal_pa1
+  PUBLIC ciscal_pa1 ciscal_sim
   PRIVATE ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
@@ -26,5 +26,5 @@ endif()
 
 # Seeded accuracy study of the pivot methods (issue 3); prints figures.
 add_executable(pivot_accuracy pivot_accuracy.cc)
-target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
+target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_sim gflags
                       ciscal_warnings)

@@ -96,13 +96,6 @@ uint64_t ParseUnsigned(const std::string& text, const std::string& where) {
 
 }  // namespace
 
-Rng TrialRng(uint64_t base_seed, int trial) {
-  std::seed_seq seq{static_cast<uint32_t>(base_seed),
-                    static_cast<uint32_t>(base_seed >> 32),
-                    static_cast<uint32_t>(trial)};
-  return Rng(seq);
-}
-
 void ParallelFor(int64_t count, int threads,
                  const std::function<void(int64_t)>& work,
                  const ProgressCallback& progress) {

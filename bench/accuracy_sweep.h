@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bench/bench_methods.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 namespace ciscal {
 
@@ -43,10 +43,6 @@ struct TrialRecord {
   double tip_error2 = 0.0;       // mm^2, see TipError
   double post_crlb_trace = 0.0;  // mm^2, trace of the post's bound
 };
-
-// The engine of trial `trial`: seeded from (base seed, trial index) only,
-// so a trial is the same whatever the shard or thread that runs it.
-Rng TrialRng(uint64_t base_seed, int trial);
 
 // Called now and then from the calling thread with trials done and total.
 using ProgressCallback = std::function<void(int64_t done, int64_t total)>;

@@ -7,8 +7,8 @@
 #include <ostream>
 
 #include "core/error.h"
-#include "core/synthetic_distortion.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_estimate.h"
 
 namespace ciscal {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bench/accuracy_sweep.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/distortion_fit.h"
 #include "solvers/registration.h"
 

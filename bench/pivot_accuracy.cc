@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_estimate.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");

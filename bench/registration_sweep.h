@@ -5,7 +5,7 @@
 #include <iosfwd>
 #include <vector>
 
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/registration.h"
 
 namespace ciscal {

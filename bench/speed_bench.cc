@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 #include <map>
 
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_joint.h"

@@ -3,8 +3,6 @@ add_library(ciscal_core
   pa1_io.cc
   pose_io.cc
   point_cloud.cc
-  synthetic.cc
-  synthetic_distortion.cc
   text_reader.cc
 )
 add_library(ciscal::core ALIAS ciscal_core)

@@ -15,7 +15,7 @@
 #include <optional>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "tests/input_catalogue.h"
 #include "tests/test_support.h"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/distortion_correction.h"
 
 namespace ciscal {

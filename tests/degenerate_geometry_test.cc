@@ -8,8 +8,8 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/probe_poses.h"
 #include "tests/test_support.h"
 

@@ -7,8 +7,8 @@
 
 #include <filesystem>
 
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

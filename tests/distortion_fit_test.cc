@@ -11,9 +11,8 @@
 #include <limits>
 
 #include "core/error.h"
-#include "core/synthetic.h"
-#include "core/synthetic_distortion.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/distortion_correction.h"
 
 namespace ciscal {

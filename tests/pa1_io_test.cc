@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

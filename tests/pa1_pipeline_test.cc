@@ -4,8 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
-#include "core/synthetic_distortion.h"
+#include "sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/probe_poses.h"
 
 namespace ciscal {

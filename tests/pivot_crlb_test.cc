@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/probe_poses.h"
 

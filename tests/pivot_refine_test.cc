@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_error_terms.h"
 #include "solvers/pivot_estimate.h"

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/probe_geometry_average.h"
 #include "solvers/probe_poses.h"

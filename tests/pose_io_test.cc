@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
 #include "tests/test_support.h"
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "core/pose_io.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_pose_refine.h"

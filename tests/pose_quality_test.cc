@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 namespace ciscal {
 namespace {

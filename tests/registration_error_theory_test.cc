@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 
 namespace ciscal {

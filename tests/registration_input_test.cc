@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 namespace ciscal {
 namespace {

@@ -9,7 +9,7 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/registration_error_term.h"
 #include "tests/jacobian_check.h"

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/svd_registration.h"
 

@@ -1,10 +1,10 @@
 // The synthetic polynomial EM distortion: its scaling and how it is applied.
 
-#include "core/synthetic_distortion.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "sim/synthetic.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 #include <gtest/gtest.h>
 
@@ -116,7 +116,7 @@ TEST(Synthetic, GlitchesMoveSingleMarkersByTheRequestedDistance) {
 
 TEST(Synthetic, FieldDistortionIsSmoothAndZeroAtItsCentre) {
   Rng rng(8);
-  const FieldDistortion field =
+  const PolynomialDistortion field =
       RandomFieldDistortion(0.01, 200.0, Vec3(10, 20, 30), &rng);
   EXPECT_EQ(field.Displacement(Vec3(10, 20, 30)), Vec3::Zero());
   // Nearby points move nearly alike (a bias, not noise); far ones more.
@@ -136,6 +136,29 @@ TEST(Synthetic, FieldDistortionIsSmoothAndZeroAtItsCentre) {
           .norm(),
       1e-12);
   EXPECT_GT(rec.distortion.Displacement(truth).norm(), 0.0);
+}
+
+TEST(Synthetic, FieldDistortionIsTheQuadraticFieldOfItsDefinition) {
+  // d(x) = strength * scale * Q [u_x^2, u_y^2, u_z^2, u_x u_y, u_y u_z,
+  // u_z u_x, u_x, u_y, u_z], u = (x - centre) / scale, Q standard normal.
+  constexpr double kStrength = 0.02, kScale = 150.0;
+  const Vec3 centre(10, -20, 30);
+  Rng rng(81), same(81);
+  const PolynomialDistortion field =
+      RandomFieldDistortion(kStrength, kScale, centre, &rng);
+  Eigen::Matrix<double, 3, 9> q;
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < q.size(); ++i) q.data()[i] = normal(same);
+  for (const Vec3& x : {Vec3(100, 50, -60), Vec3(-300, 0, 10), centre}) {
+    const Vec3 u = (x - centre) / kScale;
+    Eigen::Matrix<double, 9, 1> basis;
+    basis << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(),
+        u.y() * u.z(), u.z() * u.x(), u.x(), u.y(), u.z();
+    const Vec3 expected = kStrength * kScale * (q * basis);
+    EXPECT_LT((field.Displacement(x) - expected).norm(),
+              1e-12 * (1.0 + expected.norm()));
+  }
+  EXPECT_EQ(rng(), same());  // both drew the same 27 numbers
 }
 
 TEST(Synthetic, RegistrationProblemIsConsistent) {

@@ -1,7 +1,7 @@
 #include <cstdio>
 
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
 
 int main() {

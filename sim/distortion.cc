@@ -1,4 +1,4 @@
-#include "core/synthetic_distortion.h"
+#include "sim/distortion.h"
 
 #include <glog/logging.h>
 
@@ -61,15 +61,21 @@ PolynomialDistortion RandomPolynomialDistortion(const Vec3& center,
   return distortion;
 }
 
-void DistortEmMeasurements(const PolynomialDistortion& distortion,
-                           double em_noise_mm, Rng* rng, Pa1Dataset* data) {
-  for (CalFrame& frame : data->calreadings) {
-    frame.object_em =
-        AddNoise(distortion.Apply(frame.object_em), em_noise_mm, rng);
+PolynomialDistortion RandomFieldDistortion(double strength, double scale_mm,
+                                           const Vec3& centre, Rng* rng) {
+  CHECK_GT(scale_mm, 0.0);
+  PolynomialDistortion field;
+  field.center = centre;
+  field.half_size_mm = scale_mm;
+  field.exponents = {{2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {1, 1, 0}, {0, 1, 1},
+                     {1, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  field.coefficients.resize(3, field.exponents.size());
+  std::normal_distribution<double> normal;
+  for (int i = 0; i < field.coefficients.size(); ++i) {
+    field.coefficients.data()[i] = normal(*rng);
   }
-  for (PointCloud& frame : data->empivot.frames) {
-    frame = AddNoise(distortion.Apply(frame), em_noise_mm, rng);
-  }
+  field.coefficients *= strength * scale_mm;
+  return field;
 }
 
 }  // namespace ciscal

@@ -1,19 +1,17 @@
-#ifndef CISCAL_CORE_SYNTHETIC_H_
-#define CISCAL_CORE_SYNTHETIC_H_
+#ifndef CISCAL_SIM_SYNTHETIC_H_
+#define CISCAL_SIM_SYNTHETIC_H_
 
-#include <cstdint>
-#include <random>
 #include <vector>
 
 #include "core/pa1_io.h"
 #include "core/point_cloud.h"
+#include "sim/distortion.h"
+#include "sim/random.h"
 
 namespace ciscal {
 
-// Seeded generators of synthetic tracking data with known truth. Every
-// generator takes the random engine explicitly, so callers fix and print the
-// seed.
-using Rng = std::mt19937_64;
+// Seeded generators of synthetic tracking data with known truth (engine and
+// seeding: sim/random.h; field distortion: sim/distortion.h).
 
 // A uniformly distributed random rotation.
 Eigen::Matrix3d RandomRotation(Rng* rng);
@@ -24,27 +22,6 @@ Rigid3 RandomRigid(double translation_range_mm, Rng* rng);
 PointCloud RandomPoints(int num_points, double half_size_mm, Rng* rng);
 // Adds isotropic Gaussian noise of standard deviation `sigma_mm`.
 PointCloud AddNoise(const PointCloud& cloud, double sigma_mm, Rng* rng);
-
-// A smooth, seeded distortion of the EM tracking volume: measured = x + d(x),
-//   d(x) = strength * scale_mm * Q [u_x^2, u_y^2, u_z^2, u_x u_y, u_y u_z,
-//                                   u_z u_x, u_x, u_y, u_z]^T,
-//   u = (x - centre) / scale_mm,
-// with Q a 3x9 matrix of standard normal coefficients. A quadratic field
-// like the error maps of EM trackers: zero at the centre, growing smoothly
-// outwards, the same for every frame (a bias, not noise).
-struct FieldDistortion {
-  double strength = 0.0;  // like the course's "distortion 0.01"
-  double scale_mm = 200.0;
-  Vec3 centre = Vec3::Zero();
-  Eigen::Matrix<double, 3, 9> coefficients =
-      Eigen::Matrix<double, 3, 9>::Zero();
-
-  Vec3 Displacement(const Vec3& x) const;
-};
-
-// Draws the coefficients of a distortion of the given strength and scale.
-FieldDistortion RandomFieldDistortion(double strength, double scale_mm,
-                                      const Vec3& centre, Rng* rng);
 
 // Measurement errors of the markers beyond isotropic Gaussian noise. All
 // default to off; a generator draws nothing from the engine for a model that
@@ -59,8 +36,8 @@ struct MarkerNoiseModel {
   double glitch_fraction = 0.0;
   double glitch_min_mm = 2.0;
   double glitch_max_mm = 10.0;
-  // Field distortion strength (0: none) and length scale; its centre is the
-  // scenario's post.
+  // Field distortion strength (0: none) and length scale
+  // (RandomFieldDistortion); its centre is the scenario's post.
   double distortion = 0.0;
   double distortion_scale_mm = 200.0;
 };
@@ -74,7 +51,7 @@ Vec3 CombinedSigma(double sigma_mm, const MarkerNoiseModel& model);
 // when it is given.
 PointCloud MeasureMarkers(const PointCloud& truth, double sigma_mm,
                           const MarkerNoiseModel& model,
-                          const FieldDistortion* distortion, Rng* rng,
+                          const PolynomialDistortion* distortion, Rng* rng,
                           int* num_glitches = nullptr);
 
 // A pivoting tool: markers on a rigid body, tip at a fixed offset, pivoted
@@ -103,9 +80,9 @@ struct PivotRecording {
   Vec3 post = Vec3::Zero();         // true post, tracker coordinates
   std::vector<int> outlier_frames;  // indices of slipped frames, ascending
   // Number of glitched marker measurements, and the distortion applied
-  // (strength 0 when none).
+  // (empty when none).
   int num_glitches = 0;
-  FieldDistortion distortion;
+  PolynomialDistortion distortion;
 };
 
 PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng);
@@ -153,6 +130,12 @@ struct Pa1Dataset {
 
 Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng);
 
+// Distorts every EM measurement of `data` (the calreadings' C and the EM
+// pivot frames), then adds isotropic EM noise of em_noise_mm; the truth
+// (C_expected, posts) stays as it was. Generate `data` without EM noise.
+void DistortEmMeasurements(const PolynomialDistortion& distortion,
+                           double em_noise_mm, Rng* rng, Pa1Dataset* data);
+
 }  // namespace ciscal
 
-#endif  // CISCAL_CORE_SYNTHETIC_H_
+#endif  // CISCAL_SIM_SYNTHETIC_H_

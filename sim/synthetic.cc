@@ -1,4 +1,4 @@
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 
 #include <glog/logging.h>
 
@@ -86,29 +86,6 @@ PointCloud AddNoise(const PointCloud& cloud, double sigma_mm, Rng* rng) {
   return PointCloud(std::move(points));
 }
 
-Vec3 FieldDistortion::Displacement(const Vec3& x) const {
-  if (strength == 0.0) return Vec3::Zero();
-  const Vec3 u = (x - centre) / scale_mm;
-  Eigen::Matrix<double, 9, 1> basis;
-  basis << u.x() * u.x(), u.y() * u.y(), u.z() * u.z(), u.x() * u.y(),
-      u.y() * u.z(), u.z() * u.x(), u.x(), u.y(), u.z();
-  return strength * scale_mm * (coefficients * basis);
-}
-
-FieldDistortion RandomFieldDistortion(double strength, double scale_mm,
-                                      const Vec3& centre, Rng* rng) {
-  CHECK_GT(scale_mm, 0.0);
-  FieldDistortion field;
-  field.strength = strength;
-  field.scale_mm = scale_mm;
-  field.centre = centre;
-  std::normal_distribution<double> normal;
-  for (int i = 0; i < field.coefficients.size(); ++i) {
-    field.coefficients.data()[i] = normal(*rng);
-  }
-  return field;
-}
-
 Vec3 CombinedSigma(double sigma_mm, const MarkerNoiseModel& model) {
   return (Vec3::Constant(sigma_mm * sigma_mm) + model.axis_sigma_mm.cwiseAbs2())
       .cwiseSqrt();
@@ -116,14 +93,11 @@ Vec3 CombinedSigma(double sigma_mm, const MarkerNoiseModel& model) {
 
 PointCloud MeasureMarkers(const PointCloud& truth, double sigma_mm,
                           const MarkerNoiseModel& model,
-                          const FieldDistortion* distortion, Rng* rng,
+                          const PolynomialDistortion* distortion, Rng* rng,
                           int* num_glitches) {
-  Eigen::Matrix3Xd points = truth.points();
-  if (distortion != nullptr && distortion->strength != 0.0) {
-    for (int i = 0; i < points.cols(); ++i) {
-      points.col(i) += distortion->Displacement(points.col(i));
-    }
-  }
+  Eigen::Matrix3Xd points = distortion != nullptr && !distortion->empty()
+                                ? distortion->Apply(truth).points()
+                                : truth.points();
   if (model.axis_sigma_mm.isZero()) {
     // The isotropic path draws exactly as AddNoise always has.
     points = AddNoise(PointCloud(std::move(points)), sigma_mm, rng).points();
@@ -196,7 +170,7 @@ RegistrationProblem GenerateRegistrationProblem(
   problem.truth = RandomRigid(scenario.translation_range_mm, rng);
   problem.target = problem.model.Centroid() +
                    scenario.target_distance_mm * RandomUnitVector(rng);
-  FieldDistortion distortion;
+  PolynomialDistortion distortion;
   if (scenario.noise.distortion != 0.0) {
     distortion = RandomFieldDistortion(
         scenario.noise.distortion, scenario.noise.distortion_scale_mm,
@@ -277,6 +251,17 @@ Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng) {
   data.auxiliary.em_post_actual = data.truth.em_post;
   data.auxiliary.opt_post_actual = data.truth.opt_post;
   return data;
+}
+
+void DistortEmMeasurements(const PolynomialDistortion& distortion,
+                           double em_noise_mm, Rng* rng, Pa1Dataset* data) {
+  for (CalFrame& frame : data->calreadings) {
+    frame.object_em =
+        AddNoise(distortion.Apply(frame.object_em), em_noise_mm, rng);
+  }
+  for (PointCloud& frame : data->empivot.frames) {
+    frame = AddNoise(distortion.Apply(frame), em_noise_mm, rng);
+  }
 }
 
 }  // namespace ciscal

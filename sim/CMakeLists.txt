@@ -1,0 +1,11 @@
+# Seeded synthetic tracking data with known truth, for tests and benches.
+add_library(ciscal_sim
+  distortion.cc
+  random.cc
+  synthetic.cc
+)
+add_library(ciscal::sim ALIAS ciscal_sim)
+set_target_properties(ciscal_sim PROPERTIES EXPORT_NAME sim)
+target_link_libraries(ciscal_sim
+  PUBLIC ciscal_core
+  PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)

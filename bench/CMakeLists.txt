@@ -3,6 +3,7 @@ add_library(ciscal_bench STATIC
   accuracy_sweep.cc
   bench_methods.cc
   distortion_sweep.cc
+  parallel_for.cc
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "apps/app_main.h"
@@ -17,6 +18,7 @@
 #include "bench/registration_sweep.h"
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/text_reader.h"
 
 DEFINE_string(sigmas, "0,0.1,0.25,0.5,1",
               "Isotropic marker noise sigmas (mm per axis), comma-separated.");
@@ -58,28 +60,29 @@ namespace {
 
 std::vector<double> ParseList(const std::string& flag,
                               const std::string& text) {
+  if (text.empty()) throw InputError("--" + flag + " is empty");
   std::vector<double> values;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');) {
-    char* end = nullptr;
-    const double value = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(value) || value < 0) {
+  for (const std::string& item : SplitAndTrim(text, ',')) {
+    double value = 0.0;
+    if (!ParseFiniteDouble(item, &value) || value < 0) {
       throw InputError("--" + flag + ": '" + item +
                        "' is not a non-negative number");
     }
     values.push_back(value);
   }
-  if (values.empty()) throw InputError("--" + flag + " is empty");
   return values;
 }
 
 void ParseShard(const std::string& text, int* shard, int* num_shards) {
-  char slash = 0;
-  std::stringstream stream(text);
-  if (!(stream >> *shard >> slash >> *num_shards) || slash != '/' ||
-      !stream.eof() || *num_shards < 1 || *shard < 0 || *shard >= *num_shards) {
+  const std::vector<std::string> parts = SplitAndTrim(text, '/');
+  uint64_t i = 0, n = 0;
+  if (parts.size() != 2 || !ParseUnsignedInteger(parts[0], &i) ||
+      !ParseUnsignedInteger(parts[1], &n) || n < 1 || i >= n ||
+      n > static_cast<uint64_t>(std::numeric_limits<int>::max())) {
     throw InputError("--shard must be i/N with 0 <= i < N, got '" + text + "'");
   }
+  *shard = static_cast<int>(i);
+  *num_shards = static_cast<int>(n);
 }
 
 template <typename Write>

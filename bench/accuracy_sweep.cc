@@ -3,22 +3,15 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
+#include <limits>
 #include <map>
-#include <mutex>
 #include <ostream>
-#include <sstream>
-#include <thread>
 #include <tuple>
 
 #include "core/error.h"
+#include "core/text_reader.h"
 #include "solvers/pivot_crlb.h"
 
 namespace ciscal {
@@ -27,7 +20,6 @@ namespace {
 constexpr char kTrialsHeader[] =
     "method,sigma_mm,outlier_fraction,base_seed,trial,failed,post_error2_mm2,"
     "tip_error2_mm2,post_crlb_trace_mm2";
-constexpr auto kProgressInterval = std::chrono::seconds(2);
 
 // The trace of the post's bound for one recording, from its inlier frames.
 double CrlbTrace(const PivotRecording& recording, const Vec3& sigma) {
@@ -75,55 +67,7 @@ std::vector<TrialRecord> RunTrial(const SweepConfig& config, double sigma,
   return records;
 }
 
-double ParseDouble(const std::string& text, const std::string& where) {
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(value)) {
-    throw InputError(where + ": not a number: '" + text + "'");
-  }
-  return value;
-}
-
-uint64_t ParseUnsigned(const std::string& text, const std::string& where) {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long value = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || text[0] == '-' || *end != '\0' || errno == ERANGE) {
-    throw InputError(where + ": not a whole number: '" + text + "'");
-  }
-  return value;
-}
-
 }  // namespace
-
-void ParallelFor(int64_t count, int threads,
-                 const std::function<void(int64_t)>& work,
-                 const ProgressCallback& progress) {
-  CHECK_GE(threads, 1);
-  std::atomic<int64_t> next{0};
-  std::atomic<int64_t> done{0};
-  std::mutex mutex;
-  std::condition_variable finished;
-  int running = threads;
-  const auto worker = [&] {
-    for (int64_t i; (i = next.fetch_add(1)) < count;) {
-      work(i);
-      ++done;
-    }
-    std::lock_guard<std::mutex> lock(mutex);
-    if (--running == 0) finished.notify_all();
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!finished.wait_for(lock, kProgressInterval,
-                              [&] { return running == 0; })) {
-      if (progress) progress(done.load(), count);
-    }
-  }
-  for (std::thread& thread : pool) thread.join();
-}
 
 std::vector<TrialRecord> RunSweep(const SweepConfig& config,
                                   const ProgressCallback& progress) {
@@ -230,39 +174,48 @@ void WriteTrialsCsv(const std::vector<TrialRecord>& records,
 }
 
 std::vector<TrialRecord> ReadTrialsCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open " + path);
+  TextReader reader(path);
   std::string line;
-  if (!std::getline(in, line) || line != kTrialsHeader) {
-    throw InputError(path + ":1: expected the header '" +
-                     std::string(kTrialsHeader) + "'");
+  if (!reader.NextLine(&line) || line != kTrialsHeader) {
+    reader.Fail("expected the header '" + std::string(kTrialsHeader) + "'");
   }
-  std::vector<TrialRecord> records;
-  for (int number = 2; std::getline(in, line); ++number) {
-    const std::string where = path + ":" + std::to_string(number);
-    std::vector<std::string> fields;
-    std::stringstream stream(line);
-    for (std::string field; std::getline(stream, field, ',');) {
-      fields.push_back(field);
+  const auto number = [&](const std::string& field) {
+    double value = 0.0;
+    if (!ParseFiniteDouble(field, &value)) {
+      reader.Fail("not a number: " + QuoteForMessage(field));
     }
+    return value;
+  };
+  const auto whole = [&](const std::string& field) {
+    uint64_t value = 0;
+    if (!ParseUnsignedInteger(field, &value)) {
+      reader.Fail("not a whole number: " + QuoteForMessage(field));
+    }
+    return value;
+  };
+  std::vector<TrialRecord> records;
+  while (reader.NextLine(&line)) {
+    const std::vector<std::string> fields = SplitAndTrim(line, ',');
     if (fields.size() != 9) {
-      throw InputError(where + ": expected 9 fields, found " +
-                       std::to_string(fields.size()));
+      reader.Fail("expected 9 fields, found " + std::to_string(fields.size()));
     }
     TrialRecord r;
     r.method = fields[0];
-    r.sigma_mm = ParseDouble(fields[1], where);
-    r.outlier_fraction = ParseDouble(fields[2], where);
-    r.base_seed = ParseUnsigned(fields[3], where);
-    r.trial = static_cast<int>(ParseUnsigned(fields[4], where));
+    r.sigma_mm = number(fields[1]);
+    r.outlier_fraction = number(fields[2]);
+    r.base_seed = whole(fields[3]);
+    const uint64_t trial = whole(fields[4]);
+    if (trial > static_cast<uint64_t>(std::numeric_limits<int>::max())) {
+      reader.Fail("trial index too large: " + QuoteForMessage(fields[4]));
+    }
+    r.trial = static_cast<int>(trial);
     if (fields[5] != "0" && fields[5] != "1") {
-      throw InputError(where + ": failed must be 0 or 1, got '" + fields[5] +
-                       "'");
+      reader.Fail("failed must be 0 or 1, got " + QuoteForMessage(fields[5]));
     }
     r.failed = fields[5] == "1";
-    r.post_error2 = ParseDouble(fields[6], where);
-    r.tip_error2 = ParseDouble(fields[7], where);
-    r.post_crlb_trace = ParseDouble(fields[8], where);
+    r.post_error2 = number(fields[6]);
+    r.tip_error2 = number(fields[7]);
+    r.post_crlb_trace = number(fields[8]);
     records.push_back(r);
   }
   return records;

@@ -2,12 +2,12 @@
 #define CISCAL_BENCH_ACCURACY_SWEEP_H_
 
 #include <cstdint>
-#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "bench/bench_methods.h"
+#include "bench/parallel_for.h"
 #include "sim/synthetic.h"
 
 namespace ciscal {
@@ -43,16 +43,6 @@ struct TrialRecord {
   double tip_error2 = 0.0;       // mm^2, see TipError
   double post_crlb_trace = 0.0;  // mm^2, trace of the post's bound
 };
-
-// Called now and then from the calling thread with trials done and total.
-using ProgressCallback = std::function<void(int64_t done, int64_t total)>;
-
-// Calls work(i) for every i in [0, count) on `threads` threads, each index
-// once, and `progress` now and then from the calling thread. Callers write
-// results into slot i, so the outcome does not depend on the thread count.
-void ParallelFor(int64_t count, int threads,
-                 const std::function<void(int64_t)>& work,
-                 const ProgressCallback& progress = {});
 
 // Runs this shard's trials on `threads` threads. Records come back ordered
 // by cell (sigma, fraction), trial and method, whatever the thread count.

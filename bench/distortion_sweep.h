@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/accuracy_sweep.h"
+#include "bench/parallel_for.h"
 #include "sim/synthetic.h"
 #include "solvers/distortion_fit.h"
 #include "solvers/registration.h"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <ostream>
 
-#include "bench/accuracy_sweep.h"
+#include "sim/random.h"
 #include "solvers/registration_error_theory.h"
 
 namespace ciscal {

@@ -112,6 +112,18 @@ bool ParseFiniteDouble(const std::string& token, double* value) {
   return true;
 }
 
+bool ParseUnsignedInteger(const std::string& token, uint64_t* value) {
+  if (token.empty() ||
+      token.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  errno = 0;
+  const unsigned long long parsed = std::strtoull(token.c_str(), nullptr, 10);
+  if (errno == ERANGE) return false;
+  *value = parsed;
+  return true;
+}
+
 std::string ReadFileBytes(const std::string& path, const std::string& expected,
                           long long max_bytes, bool keep_first) {
   struct stat info;

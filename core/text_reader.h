@@ -2,6 +2,7 @@
 #define CISCAL_CORE_TEXT_READER_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,10 @@ class TextReader {
 // Parses a decimal number that must be finite; returns false otherwise.
 // Values too small for a double read as their rounded value (0).
 bool ParseFiniteDouble(const std::string& token, double* value);
+
+// Parses a whole number of decimal digits only (no sign, no white space)
+// that fits 64 bits; returns false otherwise.
+bool ParseUnsignedInteger(const std::string& token, uint64_t* value);
 
 // Splits `text` on `separator` and trims white space (and CR) from each part.
 std::vector<std::string> SplitAndTrim(const std::string& text, char separator);

@@ -3,6 +3,7 @@
 
 #include "bench/accuracy_sweep.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -156,8 +157,15 @@ TEST(AccuracySweep, TrialsCsvReaderRefusesBadFiles) {
   EXPECT_THROW(
       ReadTrialsCsv(dir.Write("c.csv", csv.str() + "m,x,0,1,0,0,1,1,1\n")),
       InputError);
+  // The message names the file and line, like every reader's.
+  EXPECT_THAT(
+      [&] {
+        ReadTrialsCsv(dir.Write("d.csv", csv.str() + "m,0,0,x,0,0,1,1,1\n"));
+      },
+      testing::ThrowsMessage<InputError>(
+          testing::HasSubstr("d.csv:2: not a whole number: \"x\"")));
   EXPECT_THROW(
-      ReadTrialsCsv(dir.Write("d.csv", csv.str() + "m,0,0,x,0,0,1,1,1\n")),
+      ReadTrialsCsv(dir.Write("n.csv", csv.str() + "m,0,0,1,0,0,nan,1,1\n")),
       InputError);
   EXPECT_THROW(
       ReadTrialsCsv(dir.Write("e.csv", csv.str() + "m,0,0,1,0,2,1,1,1\n")),

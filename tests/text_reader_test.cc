@@ -111,6 +111,18 @@ TEST(TextReader, UnderflowReadsAsZeroOverflowIsRefused) {
   EXPECT_FALSE(ParseFiniteDouble("", &value));
 }
 
+TEST(TextReader, ParsesUnsignedIntegersStrictly) {
+  uint64_t value = 0;
+  EXPECT_TRUE(ParseUnsignedInteger("18446744073709551615", &value));
+  EXPECT_EQ(value, 18446744073709551615u);
+  EXPECT_TRUE(ParseUnsignedInteger("007", &value));
+  EXPECT_EQ(value, 7u);
+  for (const char* bad : {"", "-1", "+1", " 1", "1 ", "1.0", "1e3", "0x10",
+                          "18446744073709551616"}) {
+    EXPECT_FALSE(ParseUnsignedInteger(bad, &value)) << bad;
+  }
+}
+
 TEST(TextReader, QuotesMessagesOnOnePrintableLine) {
   EXPECT_EQ(QuoteForMessage("  a\tb\x01\xff  "), "\"a\\x09b\\x01\\xFF\"");
   EXPECT_EQ(QuoteForMessage(std::string(100, 'z'), 5), "\"zzzzz...\"");

@@ -1,34 +1,23 @@
 #include "apps/pivot_report.h"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 
+#include "core/string_util.h"
 #include "solvers/pose_quality.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
 namespace {
 
-std::string Printf(const char* format, ...)
-    __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof(buffer), format, args);
-  va_end(args);
-  return buffer;
-}
-
 std::string Triple(const Vec3& v) {
-  return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
+  return StringPrintf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
 }
 
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) return "null";
-  return Printf("%.10g", value);
+  return StringPrintf("%.10g", value);
 }
 
 std::string JsonArray(const Vec3& v) {
@@ -52,7 +41,7 @@ std::string JsonString(const std::string& text) {
       out += '\\';
       out += c;
     } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += Printf("\\u%04x", c);
+      out += StringPrintf("\\u%04x", c);
     } else {
       out += c;
     }
@@ -95,9 +84,9 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   if (estimate.post.valid) {
     out << "  sigma  " << Triple(estimate.post.sigma_mm)
         << "  mm; 95% ellipsoid semi-axes "
-        << Printf("%.4f %.4f %.4f mm", estimate.post.semi_axes_95_mm.x(),
-                  estimate.post.semi_axes_95_mm.y(),
-                  estimate.post.semi_axes_95_mm.z())
+        << StringPrintf("%.4f %.4f %.4f mm", estimate.post.semi_axes_95_mm.x(),
+                        estimate.post.semi_axes_95_mm.y(),
+                        estimate.post.semi_axes_95_mm.z())
         << "\n";
   }
   out << "tip      " << Triple(pivot.tip)
@@ -109,28 +98,30 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   }
   if (input.true_post) {
     out << "true post" << Triple(*input.true_post) << "  error "
-        << Printf("%.4f mm", (pivot.post - *input.true_post).norm()) << "\n";
+        << StringPrintf("%.4f mm", (pivot.post - *input.true_post).norm())
+        << "\n";
   }
   const int num_frames = static_cast<int>(pivot.frame_residuals_mm.size());
   const int rejected = static_cast<int>(estimate.rejected_frames.size());
   out << "quality  " << num_frames - rejected << " frames used, " << rejected
       << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
-      << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
-                pivot.rotation_spread_deg,
-                MeasureMotion(estimate).translation_spread_mm)
-      << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
-                pivot.max_mm)
-      << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
-      << Printf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
-                estimate.noise_estimated ? "estimated" : "given")
+      << StringPrintf("; rotation spread %.1f deg, translation spread %.1f mm",
+                      pivot.rotation_spread_deg,
+                      MeasureMotion(estimate).translation_spread_mm)
+      << StringPrintf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
+                      pivot.max_mm)
+      << StringPrintf("; post 95%% radius %.4f mm", PostRadius95(estimate))
+      << StringPrintf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
+                      estimate.noise_estimated ? "estimated" : "given")
       << "\n";
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
   if (run.method->takes_loss) {
-    out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
-                  estimate.solver.iterations, estimate.solver.initial_cost,
-                  estimate.solver.final_cost,
-                  estimate.solver.usable ? "usable" : "NOT usable");
+    out << StringPrintf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
+                        estimate.solver.iterations,
+                        estimate.solver.initial_cost,
+                        estimate.solver.final_cost,
+                        estimate.solver.usable ? "usable" : "NOT usable");
   }
   return out.str();
 }

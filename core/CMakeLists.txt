@@ -1,8 +1,9 @@
 add_library(ciscal_core
   file_util.cc
   pa1_io.cc
-  pose_io.cc
   point_cloud.cc
+  pose_io.cc
+  string_util.cc
   text_reader.cc
 )
 add_library(ciscal::core ALIAS ciscal_core)
@@ -11,5 +12,5 @@ target_include_directories(ciscal_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ciscal>)
 target_link_libraries(ciscal_core
-  PUBLIC Eigen3::Eigen glog::glog
-  PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+  PUBLIC Eigen3::Eigen
+  PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)

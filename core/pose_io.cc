@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/string_util.h"
 #include "core/text_reader.h"
 
 namespace ciscal {
@@ -30,20 +31,6 @@ std::string Lower(std::string text) {
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string Join(const std::vector<std::string>& parts) {
-  std::string joined;
-  for (const std::string& part : parts) {
-    joined += (joined.empty() ? "" : ", ") + part;
-  }
-  return joined;
-}
-
-std::string FormatNumber(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
 }
 
 // Parses the white-space separated numbers of `text` into *values; returns
@@ -82,18 +69,18 @@ std::string ToRigid(const Eigen::Matrix4d& m, Rigid3* pose) {
   if (orthonormal_error > kRigidTolerance) {
     return "not a rigid transform: the rotation part is not orthonormal "
            "(|R^T R - I| reaches " +
-           FormatNumber("%.3g", orthonormal_error) + ", tolerance " +
-           FormatNumber("%g", kRigidTolerance) + "; scaled or sheared?)";
+           StringPrintf("%.3g", orthonormal_error) + ", tolerance " +
+           StringPrintf("%g", kRigidTolerance) + "; scaled or sheared?)";
   }
   if (r.determinant() < 0.0) {
     return "not a rigid transform: the rotation part has determinant " +
-           FormatNumber("%.3g", r.determinant()) +
+           StringPrintf("%.3g", r.determinant()) +
            " (a reflection), expected +1";
   }
   const Vec3 t = m.topRightCorner<3, 1>();
   if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
     return "expected a translation within +-1e9 mm, found " +
-           FormatNumber("%.3g", t.cwiseAbs().maxCoeff());
+           StringPrintf("%.3g", t.cwiseAbs().maxCoeff());
   }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
       r, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -331,13 +318,13 @@ CsvRow ParseCsvRow(const std::vector<std::string>& fields,
     reader.Fail(
         "not a rigid rotation: the quaternion (Q0, Qx, Qy, Qz) has "
         "norm " +
-        FormatNumber("%.6g", q.norm()) + ", expected 1 (within " +
-        FormatNumber("%g", kRigidTolerance) + ")");
+        StringPrintf("%.6g", q.norm()) + ", expected 1 (within " +
+        StringPrintf("%g", kRigidTolerance) + ")");
   }
   const Vec3 t(v[0], v[1], v[2]);
   if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
     reader.Fail("expected a translation within +-1e9 mm, found " +
-                FormatNumber("%.3g", t.cwiseAbs().maxCoeff()));
+                StringPrintf("%.3g", t.cwiseAbs().maxCoeff()));
   }
   row.pose = MakeRigid(q.normalized().toRotationMatrix(), t);
   if (columns.error >= 0) {
@@ -691,7 +678,7 @@ void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
                   kCsvTranslationDecimals, pose.translation().z());
     out += buffer;
     if (has_error) {
-      out += FormatNumber(",%.4f", recording.tracking_error_mm[pose_index]);
+      out += StringPrintf(",%.4f", recording.tracking_error_mm[pose_index]);
     }
     out += "\n";
   }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/string_util.h"
 
 namespace ciscal {
 namespace {
@@ -19,12 +20,6 @@ namespace {
 // pivots tilted and spun in two directions gave at least 0.27 (from +-0.5 to
 // +-30 degrees, up to 0.5 mm of noise).
 constexpr double kMinAxisRatio = 0.05;
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
 
 }  // namespace
 
@@ -55,8 +50,8 @@ double CheckPivotPoses(const std::vector<Rigid3>& poses,
   if (spread < options.min_rotation_deg) {
     throw InputError(
         "too little rotation for pivot calibration: the probe turned through " +
-        Format("%.2f", spread) + " degrees at most, at least " +
-        Format("%.1f", options.min_rotation_deg) +
+        StringPrintf("%.2f", spread) + " degrees at most, at least " +
+        StringPrintf("%.1f", options.min_rotation_deg) +
         " are needed (pivot the tool further about its tip)");
   }
   Eigen::MatrixXd differences(3 * poses.size(), 3);
@@ -70,7 +65,8 @@ double CheckPivotPoses(const std::vector<Rigid3>& poses,
         "pivot calibration is degenerate: the rotations (nearly) share one "
         "axis, so the tip's position along it cannot be found (smallest/"
         "largest singular value of R_k - R_1 " +
-        Format("%.1e", ratio) + ", at least " + Format("%.2f", kMinAxisRatio) +
+        StringPrintf("%.1e", ratio) + ", at least " +
+        StringPrintf("%.2f", kMinAxisRatio) +
         " is needed); pivot the tool in two directions");
   }
   return spread;

@@ -3,6 +3,7 @@
 #include <iterator>
 
 #include "core/error.h"
+#include "core/string_util.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_joint.h"
@@ -105,13 +106,13 @@ const std::vector<PivotMethodInfo>& PivotMethods() {
 }
 
 const PivotMethodInfo& FindPivotMethod(const std::string& id) {
-  std::string valid;
+  std::vector<std::string> valid;
   for (const PivotMethodInfo& method : kPivotMethods) {
     if (id == method.id) return method;
-    valid += (valid.empty() ? "" : ", ") + std::string(method.id);
+    valid.push_back(method.id);
   }
   throw InputError("unknown pivot method '" + id +
-                   "'; valid methods: " + valid);
+                   "'; valid methods: " + Join(valid));
 }
 
 std::string PivotMethodLabel(const PivotMethodInfo& method,
@@ -146,16 +147,14 @@ PivotEstimate EstimatePivotFromPoses(const PivotMethodInfo& method,
                                      const PivotCalibrationOptions& options) {
   options.Validate();
   if (method.needs == PivotInputKind::kMarkers) {
-    std::string allowed;
+    std::vector<std::string> allowed;
     for (const PivotMethodInfo& other : kPivotMethods) {
-      if (other.needs == PivotInputKind::kPoses) {
-        allowed += (allowed.empty() ? "" : ", ") + std::string(other.id);
-      }
+      if (other.needs == PivotInputKind::kPoses) allowed.push_back(other.id);
     }
     throw InputError(std::string("the method '") + method.id +
                      "' needs the raw marker positions; a pose recording "
                      "allows " +
-                     allowed);
+                     Join(allowed));
   }
   PivotData data;
   data.probe.poses = poses;

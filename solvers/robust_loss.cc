@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/string_util.h"
 
 namespace ciscal {
 namespace {
@@ -60,11 +61,9 @@ bool StringToLossType(const std::string& name, LossType* type) {
 LossType ParseLossType(const std::string& name) {
   LossType type = LossType::kTrivial;
   if (StringToLossType(name, &type)) return type;
-  std::string valid;
-  for (const LossEntry& entry : kLosses) {
-    valid += (valid.empty() ? "" : ", ") + std::string(entry.name);
-  }
-  throw InputError("unknown loss '" + name + "'; valid losses: " + valid);
+  std::vector<std::string> valid;
+  for (const LossEntry& entry : kLosses) valid.push_back(entry.name);
+  throw InputError("unknown loss '" + name + "'; valid losses: " + Join(valid));
 }
 
 void LossOptions::Validate() const {

@@ -1,6 +1,7 @@
 #include "tests/input_catalogue.h"
 
 #include "core/pa1_io.h"
+#include "core/string_util.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -20,10 +21,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-std::string Join(const std::vector<std::string>& lines) {
-  std::string text;
-  for (const std::string& line : lines) text += line + "\n";
-  return text;
+// Each line with its line end.
+std::string JoinLines(const std::vector<std::string>& lines) {
+  return lines.empty() ? "" : Join(lines, "\n") + "\n";
 }
 
 // The number of lines, counting a last line without a line end.
@@ -43,7 +43,7 @@ std::string EditLine(const std::string& good, int number,
                      const std::function<std::string(std::string)>& edit) {
   std::vector<std::string> lines = Lines(good);
   lines[number - 1] = edit(lines[number - 1]);
-  return Join(lines);
+  return JoinLines(lines);
 }
 
 // The first point's z coordinate replaced by `token`.
@@ -124,7 +124,7 @@ const std::vector<BadInput>& BadInputs() {
          const size_t middle = std::max<size_t>(1, lines.size() / 2);
          const std::vector<std::string> kept(lines.begin(),
                                              lines.begin() + middle);
-         return Join(kept) +
+         return JoinLines(kept) +
                 lines[middle].substr(0, lines[middle].find(',') + 1);
        },
        AtEnd("(truncated, or a wrong count in the header)"),
@@ -133,7 +133,7 @@ const std::vector<BadInput>& BadInputs() {
        [](const std::string& good) -> Text {
          std::vector<std::string> lines = Lines(good);
          lines.pop_back();
-         return Join(lines);
+         return JoinLines(lines);
        },
        AtEnd("but the file has only"), nullptr},
       {"too_many_lines",
@@ -267,7 +267,7 @@ const std::vector<GoodVariant>& GoodVariants() {
          for (size_t i = 1; i < lines.size(); ++i) {
            lines[i] = ReplaceAll(lines[i], ",", " ");
          }
-         return Join(lines);
+         return JoinLines(lines);
        }},
       {"blank_lines",
        [](const std::string& good) {

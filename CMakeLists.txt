@@ -8,8 +8,18 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(CISCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(CISCAL_BUILD_BENCH "Build the speed benchmarks (Google Benchmark)" ON)
+# Tests, apps and benchmarks by default only when ciscal is the top-level
+# project, not when another project adds it with add_subdirectory.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(ciscal_top_level ON)
+else()
+  set(ciscal_top_level OFF)
+endif()
+option(CISCAL_BUILD_TESTS "Build the GoogleTest suite" ${ciscal_top_level})
+option(CISCAL_BUILD_APPS "Build the command-line programs" ${ciscal_top_level})
+option(CISCAL_BUILD_BENCH
+       "Build the speed benchmarks (Google Benchmark; skipped if missing)"
+       ${ciscal_top_level})
 option(CISCAL_SANITIZE
        "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer"
        OFF)
@@ -54,10 +64,14 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(solvers)
 add_subdirectory(pa1)
-add_subdirectory(apps)
-# The accuracy harness always (tests use it); speed_bench with
-# CISCAL_BUILD_BENCH.
-add_subdirectory(bench)
+# The tests run the apps and the accuracy harness, so they bring them in;
+# speed_bench only with CISCAL_BUILD_BENCH.
+if(CISCAL_BUILD_APPS OR CISCAL_BUILD_TESTS OR CISCAL_BUILD_BENCH)
+  add_subdirectory(apps)
+endif()
+if(CISCAL_BUILD_BENCH OR CISCAL_BUILD_TESTS)
+  add_subdirectory(bench)
+endif()
 if(CISCAL_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()

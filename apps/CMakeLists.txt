@@ -1,7 +1,7 @@
 add_library(ciscal_app_main STATIC app_main.cc)
 target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
-  PRIVATE ciscal_warnings)
+  PRIVATE glog::glog ciscal_warnings)
 
 # Flags and reports shared by the pivot calibration apps.
 add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)

@@ -8,16 +8,21 @@ add_library(ciscal_bench STATIC
 )
 target_link_libraries(ciscal_bench
   PUBLIC ciscal_pa1 ciscal_sim
-  PRIVATE ciscal_warnings)
+  PRIVATE glog::glog ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
 
 add_executable(accuracy accuracy.cc)
 target_link_libraries(accuracy PRIVATE ciscal_bench ciscal_app_main
                       ciscal_warnings)
-# Speed benchmarks with Google Benchmark.
+# Speed benchmarks with Google Benchmark, skipped when it is not installed.
 if(CISCAL_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
+  find_package(benchmark QUIET)
+endif()
+if(CISCAL_BUILD_BENCH AND NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: speed_bench is not built "
+          "(install libbenchmark-dev to build it)")
+elseif(CISCAL_BUILD_BENCH)
   add_executable(speed_bench speed_bench.cc)
   target_link_libraries(speed_bench PRIVATE ciscal_bench ciscal_app_main
                         benchmark::benchmark ciscal_warnings)

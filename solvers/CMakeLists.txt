@@ -28,4 +28,4 @@ add_library(ciscal::solvers ALIAS ciscal_solvers)
 set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)
 target_link_libraries(ciscal_solvers
   PUBLIC ciscal_core Ceres::ceres
-  PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+  PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)

@@ -5,10 +5,28 @@ set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
 add_library(ciscal_test_support STATIC test_support.cc)
 target_link_libraries(ciscal_test_support
-  PUBLIC ciscal_pa1 ciscal_sim GTest::gtest GTest::gmock
+  PUBLIC ciscal_pa1 ciscal_sim glog::glog GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
+
+# structure-a (issue 10): ctest labels, so that `ctest -L unit` runs the fast
+# tests alone; a test executable not listed here is a unit test.
+set(ciscal_statistical_tests pivot_refine_test distortion_fit_test
+    accuracy_sweep_test distortion_sweep_test)
+set(ciscal_course_tests pa1_course_data_test pivot_course_data_test
+    distortion_course_data_test)
+set(ciscal_app_tests pa1_app_test pivot_app_test bad_input_catalogue_test
+    degenerate_geometry_test determinism_test accuracy_app_test)
+function(ciscal_test_label test out)
+  set(label unit)
+  foreach(kind statistical course app)
+    if(test IN_LIST ciscal_${kind}_tests)
+      set(label ${kind})
+    endif()
+  endforeach()
+  set(${out} ${label} PARENT_SCOPE)
+endfunction()
 
 foreach(test
     point_cloud_test
@@ -42,7 +60,8 @@ foreach(test
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)
-  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+  ciscal_test_label(${test} label)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
 endforeach()
 
 target_sources(bad_input_catalogue_test PRIVATE input_catalogue.cc)
@@ -75,6 +94,7 @@ if(NOT CISCAL_SANITIZE)
       -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/find_package
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package_consumer
       -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.cmake)
+  set_tests_properties(find_package_consumer PROPERTIES LABELS install)
 endif()
 
 # Tests of the accuracy harness (bench/); left out of the lean sanitizer
@@ -84,7 +104,9 @@ if(CISCAL_BUILD_BENCH)
     add_executable(${test} ${test}.cc)
     target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_bench
                           GTest::gtest_main ciscal_warnings)
-    gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+    ciscal_test_label(${test} label)
+    gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS ${label})
   endforeach()
   target_compile_definitions(accuracy_app_test PRIVATE
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
@@ -98,3 +120,11 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
   add_dependencies(accuracy_app_test pivot_accuracy)
 endif()
+
+# structure-a (issue 10): the string helpers of core/string_util.h.
+foreach(test string_util_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
+                        ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()

@@ -4,7 +4,8 @@
 // The tables behind the bad-input catalogue (bad_input_catalogue_test.cc):
 // the readers, the apps that read their files, and the bad and the
 // acceptable variants of a good file. To cover a new reader, add a row to
-// Readers(); a new app, a row to Apps(). Every case then runs against it.
+// CatalogueReaders(); a new app, a row to CatalogueApps(). Every case then
+// runs against it.
 
 #include <functional>
 #include <optional>

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 
 #include "core/pa1_io.h"
@@ -26,6 +27,9 @@ struct CourseSet {
   // the largest coordinate difference there (0.020 mm) is held to 0.025.
   double c_expected_tolerance;
 };
+
+// Names the set in test output instead of the struct's bytes.
+void PrintTo(const CourseSet& set, std::ostream* os) { *os << set.name; }
 
 class CourseDataTest : public testing::TestWithParam<CourseSet> {
  protected:

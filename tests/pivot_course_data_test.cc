@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include "core/pa1_io.h"
@@ -27,6 +28,9 @@ struct CourseSet {
   // post by 0.78 and 2.1 mm when this was written.
   double max_shift_mm;
 };
+
+// Names the set in test output instead of the struct's bytes.
+void PrintTo(const CourseSet& set, std::ostream* os) { *os << set.name; }
 
 class PivotCourseDataTest : public testing::TestWithParam<CourseSet> {};
 

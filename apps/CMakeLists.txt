@@ -1,7 +1,7 @@
 add_library(ciscal_app_main STATIC app_main.cc)
 target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
-  PRIVATE ciscal_warnings)
+  PRIVATE glog::glog ciscal_warnings)
 
 # Flags and reports shared by the pivot calibration apps.
 add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)
@@ -15,6 +15,8 @@ foreach(app pa1_app synth_app synth_poses_app)
                         ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+target_link_libraries(synth_app PRIVATE ciscal_sim)
+target_link_libraries(synth_poses_app PRIVATE ciscal_sim)
 
 foreach(app pivot_app compare_app)
   add_executable(${app} ${app}.cc)

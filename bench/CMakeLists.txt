@@ -3,20 +3,26 @@ add_library(ciscal_bench STATIC
   accuracy_sweep.cc
   bench_methods.cc
   distortion_sweep.cc
+  parallel_for.cc
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench
-  PUBLIC ciscal_pa1
-  PRIVATE ciscal_warnings)
+  PUBLIC ciscal_pa1 ciscal_sim
+  PRIVATE glog::glog ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
 
 add_executable(accuracy accuracy.cc)
 target_link_libraries(accuracy PRIVATE ciscal_bench ciscal_app_main
                       ciscal_warnings)
-# Speed benchmarks with Google Benchmark.
+# Speed benchmarks with Google Benchmark, skipped when it is not installed.
 if(CISCAL_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
+  find_package(benchmark QUIET)
+endif()
+if(CISCAL_BUILD_BENCH AND NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: speed_bench is not built "
+          "(install libbenchmark-dev to build it)")
+elseif(CISCAL_BUILD_BENCH)
   add_executable(speed_bench speed_bench.cc)
   target_link_libraries(speed_bench PRIVATE ciscal_bench ciscal_app_main
                         benchmark::benchmark ciscal_warnings)
@@ -26,5 +32,5 @@ endif()
 
 # Seeded accuracy study of the pivot methods (issue 3); prints figures.
 add_executable(pivot_accuracy pivot_accuracy.cc)
-target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_app_main
+target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_sim ciscal_app_main
                       ciscal_warnings)

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "bench/accuracy_sweep.h"
-#include "core/synthetic.h"
+#include "bench/parallel_for.h"
+#include "sim/synthetic.h"
 #include "solvers/distortion_fit.h"
 #include "solvers/registration.h"
 

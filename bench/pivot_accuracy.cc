@@ -14,7 +14,7 @@
 
 #include "apps/app_main.h"
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "solvers/pivot_methods.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");

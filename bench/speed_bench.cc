@@ -9,8 +9,8 @@
 #include <map>
 
 #include "apps/app_main.h"
-#include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_joint.h"

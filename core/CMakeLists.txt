@@ -1,14 +1,14 @@
 add_library(ciscal_core
   calibration_writers.cc
+  file_util.cc
+  ndi_tooltracker_csv.cc
   pa1_io.cc
+  point_cloud.cc
   pose_io.cc
   pose_io_internal.cc
-  point_cloud.cc
-  synthetic.cc
-  synthetic_distortion.cc
+  string_util.cc
   text_reader.cc
   transform_repository.cc
-  ndi_tooltracker_csv.cc
 )
 add_library(ciscal::core ALIAS ciscal_core)
 set_target_properties(ciscal_core PROPERTIES EXPORT_NAME core)
@@ -16,5 +16,5 @@ target_include_directories(ciscal_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ciscal>)
 target_link_libraries(ciscal_core
-  PUBLIC Eigen3::Eigen glog::glog
-  PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+  PUBLIC Eigen3::Eigen
+  PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)

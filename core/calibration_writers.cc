@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/pa1_io.h"
 #include "core/pose_io_internal.h"
 #include "core/text_reader.h"

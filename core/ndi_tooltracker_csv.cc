@@ -5,12 +5,12 @@
 
 #include "core/error.h"
 #include "core/pose_io_internal.h"
+#include "core/string_util.h"
 
 namespace ciscal {
 namespace {
 
 using pose_io_internal::AddPose;
-using pose_io_internal::Join;
 using pose_io_internal::Lower;
 using pose_io_internal::PoseFromQuaternion;
 using pose_io_internal::SplitCsv;

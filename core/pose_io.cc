@@ -13,9 +13,11 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/file_util.h"
 #include "core/ndi_tooltracker_csv.h"
 #include "core/pa1_io.h"
 #include "core/pose_io_internal.h"
+#include "core/string_util.h"
 #include "core/text_reader.h"
 #include "core/transform_repository.h"
 
@@ -24,9 +26,7 @@ namespace {
 
 using pose_io_internal::AddPose;
 using pose_io_internal::EndsWith;
-using pose_io_internal::FormatNumber;
 using pose_io_internal::IsIdentityPlaceholder;
-using pose_io_internal::Join;
 using pose_io_internal::Lower;
 using pose_io_internal::PoseFromQuaternion;
 using pose_io_internal::SplitCsv;
@@ -724,7 +724,7 @@ void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
                   kCsvTranslationDecimals, pose.translation().z());
     out += buffer;
     if (has_error) {
-      out += FormatNumber(",%.4f", recording.tracking_error_mm[pose_index]);
+      out += StringPrintf(",%.4f", recording.tracking_error_mm[pose_index]);
     }
     out += "\n";
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/string_util.h"
 #include "core/text_reader.h"
 
 namespace ciscal {
@@ -32,21 +33,6 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string Join(const std::vector<std::string>& parts,
-                 const std::string& separator) {
-  std::string joined;
-  for (const std::string& part : parts) {
-    joined += (joined.empty() ? "" : separator) + part;
-  }
-  return joined;
-}
-
-std::string FormatNumber(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
-
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> fields = SplitAndTrim(line, ',');
   for (std::string& field : fields) field = Unquote(field);
@@ -68,18 +54,18 @@ std::string ToRigid(const Eigen::Matrix4d& m, Rigid3* pose) {
   if (orthonormal_error > kRigidTolerance) {
     return "not a rigid transform: the rotation part is not orthonormal "
            "(|R^T R - I| reaches " +
-           FormatNumber("%.3g", orthonormal_error) + ", tolerance " +
-           FormatNumber("%g", kRigidTolerance) + "; scaled or sheared?)";
+           StringPrintf("%.3g", orthonormal_error) + ", tolerance " +
+           StringPrintf("%g", kRigidTolerance) + "; scaled or sheared?)";
   }
   if (r.determinant() < 0.0) {
     return "not a rigid transform: the rotation part has determinant " +
-           FormatNumber("%.3g", r.determinant()) +
+           StringPrintf("%.3g", r.determinant()) +
            " (a reflection), expected +1";
   }
   const Vec3 t = m.topRightCorner<3, 1>();
   if (t.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
     return "expected a translation within +-1e9 mm, found " +
-           FormatNumber("%.3g", t.cwiseAbs().maxCoeff());
+           StringPrintf("%.3g", t.cwiseAbs().maxCoeff());
   }
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
       r, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -92,12 +78,12 @@ std::string PoseFromQuaternion(double q0, double qx, double qy, double qz,
   const Eigen::Quaterniond q(q0, qx, qy, qz);
   if (std::fabs(q.norm() - 1.0) > kRigidTolerance) {
     return "not a rigid rotation: the quaternion (Q0, Qx, Qy, Qz) has norm " +
-           FormatNumber("%.6g", q.norm()) + ", expected 1 (within " +
-           FormatNumber("%g", kRigidTolerance) + ")";
+           StringPrintf("%.6g", q.norm()) + ", expected 1 (within " +
+           StringPrintf("%g", kRigidTolerance) + ")";
   }
   if (translation.cwiseAbs().maxCoeff() > TextReader::kMaxAbsCoordinate) {
     return "expected a translation within +-1e9 mm, found " +
-           FormatNumber("%.3g", translation.cwiseAbs().maxCoeff());
+           StringPrintf("%.3g", translation.cwiseAbs().maxCoeff());
   }
   *pose = MakeRigid(q.normalized().toRotationMatrix(), translation);
   return "";

@@ -15,10 +15,6 @@ namespace pose_io_internal {
 
 std::string Lower(std::string text);
 bool EndsWith(const std::string& text, const std::string& suffix);
-// "a, b, c"
-std::string Join(const std::vector<std::string>& parts,
-                 const std::string& separator = ", ");
-std::string FormatNumber(const char* format, double value);
 
 // CSV fields of one line, trimmed, surrounding double quotes removed.
 std::vector<std::string> SplitCsv(const std::string& line);

@@ -16,7 +16,7 @@
 
 #include "core/error.h"
 #include "core/pose_io.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "tests/input_catalogue.h"
 #include "tests/test_support.h"
 

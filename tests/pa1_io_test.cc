@@ -5,7 +5,8 @@
 #include <sys/stat.h>
 
 #include "core/error.h"
-#include "core/synthetic.h"
+#include "core/file_util.h"
+#include "sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

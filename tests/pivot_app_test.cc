@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "core/pa1_io.h"
-#include "core/synthetic.h"
+#include "sim/synthetic.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 

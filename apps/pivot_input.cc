@@ -111,7 +111,7 @@ PivotInput PoseInputFromFlags() {
   PoseQualityOptions quality;
   quality.pivot = CalibrationOptionsFromFlags().pivot;
   quality.min_translation_mm = FLAGS_min_translation_mm;
-  CheckPoseQuality(input.poses, quality);
+  CheckPoseQuality(MeasurePoseQuality(input.poses), quality);
   return input;
 }
 

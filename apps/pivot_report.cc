@@ -69,15 +69,6 @@ std::string RejectedList(const std::vector<int>& frames) {
   return out;
 }
 
-// How far the tool turned and moved, measured on the poses the estimate used.
-PoseQuality MeasureMotion(const PivotEstimate& estimate) {
-  PoseQualityOptions measure_only;
-  measure_only.pivot.min_frames = 0;
-  measure_only.pivot.min_rotation_deg = 0.0;
-  measure_only.min_translation_mm = 0.0;
-  return CheckPoseQuality(estimate.poses, measure_only);
-}
-
 }  // namespace
 
 double PostRadius95(const PivotEstimate& estimate) {
@@ -117,7 +108,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
       << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
                 pivot.rotation_spread_deg,
-                MeasureMotion(estimate).translation_spread_mm)
+                MeasurePoseQuality(estimate.poses).translation_spread_mm)
       << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
                 pivot.max_mm)
       << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
@@ -173,7 +164,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("noise_estimated", estimate.noise_estimated ? "true" : "false");
   field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
   field("translation_spread_mm",
-        JsonNumber(MeasureMotion(estimate).translation_spread_mm));
+        JsonNumber(MeasurePoseQuality(estimate.poses).translation_spread_mm));
   field("rejected_frames", JsonList(estimate.rejected_frames));
   std::string notes = "[";
   for (size_t i = 0; i < input.notes.size(); ++i) {

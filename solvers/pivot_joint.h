@@ -4,7 +4,6 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_types.h"
 #include "solvers/probe_poses.h"
 #include "solvers/refine_options.h"

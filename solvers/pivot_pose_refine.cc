@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "solvers/ceres_solve.h"
+#include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_error_terms.h"
 
 namespace ciscal {

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 
 #include "core/error.h"
+#include "solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {

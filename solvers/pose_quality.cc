@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {
@@ -24,28 +25,32 @@ double TranslationSpreadMm(const std::vector<Rigid3>& poses) {
 
 }  // namespace
 
-PoseQuality CheckPoseQuality(const std::vector<Rigid3>& poses,
-                             const PoseQualityOptions& options) {
+PoseQuality MeasurePoseQuality(const std::vector<Rigid3>& poses) {
+  PoseQuality quality;
+  quality.num_frames = static_cast<int>(poses.size());
+  quality.rotation_spread_deg = RotationSpreadDeg(poses);
+  quality.translation_spread_mm = TranslationSpreadMm(poses);
+  return quality;
+}
+
+void CheckPoseQuality(const PoseQuality& quality,
+                      const PoseQualityOptions& options) {
   options.pivot.Validate();
   if (!(options.min_translation_mm >= 0.0)) {
     throw InputError("the minimum translation must be >= 0 mm, got " +
                      std::to_string(options.min_translation_mm));
   }
-  PoseQuality quality;
-  quality.num_frames = static_cast<int>(poses.size());
   if (quality.num_frames < options.pivot.min_frames) {
     throw InputError("pivot calibration needs at least " +
                      std::to_string(options.pivot.min_frames) +
                      " frames, the recording has " +
                      std::to_string(quality.num_frames));
   }
-  quality.rotation_spread_deg = RotationSpreadDeg(poses);
-  quality.translation_spread_mm = TranslationSpreadMm(poses);
   const bool turned =
       quality.rotation_spread_deg >= options.pivot.min_rotation_deg;
   const bool moved =
       quality.translation_spread_mm >= options.min_translation_mm;
-  if (turned && moved) return quality;
+  if (turned && moved) return;
   char message[512];
   std::snprintf(
       message, sizeof(message),

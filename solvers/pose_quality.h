@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "solvers/pivot_algebraic.h"
+#include "solvers/pivot_types.h"
 
 namespace ciscal {
 
@@ -18,7 +18,7 @@ struct PoseQualityOptions {
   double min_translation_mm = 2.0;
 };
 
-// What CheckPoseQuality measured, for the report.
+// How far a pose recording turned and moved.
 struct PoseQuality {
   int num_frames = 0;
   double rotation_spread_deg = 0.0;  // RotationSpreadDeg
@@ -26,12 +26,15 @@ struct PoseQuality {
   double translation_spread_mm = 0.0;
 };
 
-// Measures a pose recording before pivot calibration and throws InputError,
-// saying what was measured and what is needed, when it has too few frames,
-// too little rotation or too little motion. Options set to zero disable a
-// check, so the measurement alone is available.
-PoseQuality CheckPoseQuality(const std::vector<Rigid3>& poses,
-                             const PoseQualityOptions& options = {});
+// Measures a pose recording (for the check below and for reports).
+PoseQuality MeasurePoseQuality(const std::vector<Rigid3>& poses);
+
+// Throws InputError, saying what was measured and what is needed, when a
+// recording has too few frames, too little rotation or too little motion
+// for pivot calibration (or the thresholds are invalid). A threshold of
+// zero disables its check.
+void CheckPoseQuality(const PoseQuality& measured,
+                      const PoseQualityOptions& thresholds = {});
 
 }  // namespace ciscal
 

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
+#include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_error_terms.h"
 #include "solvers/pivot_joint.h"

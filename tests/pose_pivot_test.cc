@@ -61,7 +61,8 @@ TEST(PosePivot, RobustPoseModelRecoversThePostDespite30PercentSlippedFrames) {
     PivotRecording truth;
     const PoseRecording rec = SlippedRecording(seed, dir, &truth);
     ASSERT_EQ(rec.poses.size(), 38u);
-    const PoseQuality quality = CheckPoseQuality(rec.poses);
+    const PoseQuality quality = MeasurePoseQuality(rec.poses);
+    CheckPoseQuality(quality);
     ASSERT_EQ(quality.num_frames, 38);
 
     const PivotResult closed_form = SolvePivotAlgebraic(rec.poses);

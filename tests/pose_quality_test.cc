@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
+#include "solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {
@@ -27,7 +28,7 @@ PivotRecording Pivot(double angle_deg, uint64_t seed) {
 
 TEST(PoseQuality, MeasuresRotationAndTranslationSpread) {
   const PivotRecording rec = Pivot(30.0, 1);
-  const PoseQuality quality = CheckPoseQuality(rec.poses);
+  const PoseQuality quality = MeasurePoseQuality(rec.poses);
   EXPECT_EQ(quality.num_frames, 20);
   EXPECT_DOUBLE_EQ(quality.rotation_spread_deg, RotationSpreadDeg(rec.poses));
   // Every pose puts the tip on the post, F_k tip = R_k tip + x_k = post, so
@@ -47,9 +48,7 @@ TEST(PoseQuality, TranslationSpreadIsTheLargestDistanceBetweenTwoPoses) {
   const std::vector<Rigid3> poses = {MakeRigid(r, Vec3(0, 0, 0)),
                                      MakeRigid(r, Vec3(3, 4, 0)),
                                      MakeRigid(r, Vec3(1, 1, 1))};
-  PoseQualityOptions options;
-  options.pivot.min_rotation_deg = 0.0;
-  EXPECT_DOUBLE_EQ(CheckPoseQuality(poses, options).translation_spread_mm, 5.0);
+  EXPECT_DOUBLE_EQ(MeasurePoseQuality(poses).translation_spread_mm, 5.0);
 }
 
 TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
@@ -59,7 +58,7 @@ TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
   char measured[64];
   std::snprintf(measured, sizeof(measured), "turned through %.2f degrees",
                 spread);
-  EXPECT_THAT([&] { CheckPoseQuality(rec.poses); },
+  EXPECT_THAT([&] { CheckPoseQuality(MeasurePoseQuality(rec.poses)); },
               ThrowsMessage<InputError>(
                   AllOf(HasSubstr("too little rotation ("), HasSubstr(measured),
                         HasSubstr("at least 15.0 are needed"),
@@ -67,10 +66,11 @@ TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
   // Lowering the limit below the measured spread accepts the recording.
   PoseQualityOptions options;
   options.pivot.min_rotation_deg = spread - 0.01;
-  EXPECT_NEAR(CheckPoseQuality(rec.poses, options).rotation_spread_deg, spread,
-              1e-12);
+  EXPECT_NEAR(MeasurePoseQuality(rec.poses).rotation_spread_deg, spread, 1e-12);
+  EXPECT_NO_THROW(CheckPoseQuality(MeasurePoseQuality(rec.poses), options));
   options.pivot.min_rotation_deg = spread + 0.01;
-  EXPECT_THROW(CheckPoseQuality(rec.poses, options), InputError);
+  EXPECT_THROW(CheckPoseQuality(MeasurePoseQuality(rec.poses), options),
+               InputError);
 }
 
 TEST(PoseQuality, RefusesPosesThatBarelyMoved) {
@@ -80,7 +80,7 @@ TEST(PoseQuality, RefusesPosesThatBarelyMoved) {
   for (const Rigid3& pose : rec.poses) {
     poses.push_back(MakeRigid(pose.linear(), Vec3(5, 5, 5)));
   }
-  EXPECT_THAT([&] { CheckPoseQuality(poses); },
+  EXPECT_THAT([&] { CheckPoseQuality(MeasurePoseQuality(poses)); },
               ThrowsMessage<InputError>(AllOf(
                   HasSubstr("the poses barely moved"),
                   HasSubstr("origin moved 0.00 mm at most, at least 2.0 are "
@@ -88,23 +88,35 @@ TEST(PoseQuality, RefusesPosesThatBarelyMoved) {
                   HasSubstr("wrong transform"))));
   PoseQualityOptions options;
   options.min_translation_mm = 0.0;
-  EXPECT_EQ(CheckPoseQuality(poses, options).num_frames, 20);
+  EXPECT_NO_THROW(CheckPoseQuality(MeasurePoseQuality(poses), options));
 }
 
 TEST(PoseQuality, StaticRecordingFailsBothChecks) {
   Rng rng(4);
   const Rigid3 still = RandomRigid(100.0, &rng);
   const std::vector<Rigid3> poses(10, still);
-  EXPECT_THAT([&] { CheckPoseQuality(poses); },
+  EXPECT_THAT([&] { CheckPoseQuality(MeasurePoseQuality(poses)); },
               ThrowsMessage<InputError>(
                   HasSubstr("too little rotation and motion (the tool turned "
                             "through 0.00 degrees")));
 }
 
+TEST(PoseQuality, RefusesInvalidThresholds) {
+  const PoseQuality quality = MeasurePoseQuality(Pivot(30.0, 6).poses);
+  PoseQualityOptions options;
+  options.pivot.min_rotation_deg = -5.0;
+  EXPECT_THAT([&] { CheckPoseQuality(quality, options); },
+              ThrowsMessage<InputError>(HasSubstr("between 0 and 180")));
+  options = {};
+  options.min_translation_mm = -1.0;
+  EXPECT_THAT([&] { CheckPoseQuality(quality, options); },
+              ThrowsMessage<InputError>(HasSubstr("minimum translation")));
+}
+
 TEST(PoseQuality, RefusesTooFewFrames) {
   const PivotRecording rec = Pivot(30.0, 5);
   const std::vector<Rigid3> two(rec.poses.begin(), rec.poses.begin() + 2);
-  EXPECT_THAT([&] { CheckPoseQuality(two); },
+  EXPECT_THAT([&] { CheckPoseQuality(MeasurePoseQuality(two)); },
               ThrowsMessage<InputError>(
                   HasSubstr("needs at least 3 frames, the recording has 2")));
 }

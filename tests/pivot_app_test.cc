@@ -7,6 +7,7 @@
 #include <regex>
 
 #include "core/pa1_io.h"
+#include "solvers/pivot_methods.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

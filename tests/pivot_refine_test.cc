@@ -8,6 +8,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "core/error.h"
 #include "core/synthetic.h"
@@ -312,6 +314,13 @@ TEST(PivotMethodRegistry, FindsMethodsByIdAndChecksTheOptionsFirst) {
               testing::ThrowsMessage<InputError>(
                   HasSubstr("valid methods: algebraic, averaged, sphere, "
                             "pose, markers")));
+  // Ids are unique, and every method says what it needs.
+  std::set<std::string> ids;
+  for (const PivotMethodInfo& method : PivotMethods()) {
+    EXPECT_TRUE(ids.insert(method.id).second) << method.id;
+    EXPECT_NE(method.run, nullptr) << method.id;
+    EXPECT_GT(std::string(method.description).size(), 10u) << method.id;
+  }
   PivotCalibrationOptions bad;
   bad.refine.loss = {LossType::kHuber, -1.0, 1.0};
   EXPECT_THAT([&] { EstimatePivot(FindPivotMethod("pose"), {}, bad); },

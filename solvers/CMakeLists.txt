@@ -9,6 +9,7 @@ add_library(ciscal_solvers
   pivot_crlb.cc
   pivot_joint.cc
   pivot_methods.cc
+  pivot_plus_rule.cc
   pivot_pose_refine.cc
   pivot_sphere.cc
   pivot_types.cc

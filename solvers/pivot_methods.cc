@@ -6,6 +6,7 @@
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_joint.h"
+#include "solvers/pivot_plus_rule.h"
 #include "solvers/pivot_pose_refine.h"
 #include "solvers/pivot_sphere.h"
 #include "solvers/probe_geometry_average.h"
@@ -69,6 +70,7 @@ constexpr PivotMethodInfo kPivotMethods[] = {
   {"sphere", "sphere", "sphere", "one sphere centre fitted to every marker's trajectory, least squares", Kind::kMarkers, false, "sphere", 0.0, RunSphere},
   {"pose", "ceres", "pose", "Ceres pose model sum_k rho(|F_k tip - post|^2), loss {loss}", Kind::kPoses, true, "ceres_pose", 3.0, RunPoseRefine},
   {"markers", "ceres", "markers", "Ceres joint marker model (maximum likelihood), loss {loss}", Kind::kMarkers, true, "ceres_joint", 1.5, RunJoint},
+  {"plus_rule", "plus_rule", "plus_rule", "PLUS's rule: algebraic least squares, equation rows 3 sigma from the mean residual dropped until none are", Kind::kPoses, false, "plus_rule", 0.0, PlusRulePivotMethod},
 };
 // clang-format on
 

@@ -98,3 +98,9 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
   add_dependencies(accuracy_app_test pivot_accuracy)
 endif()
+
+# structure-b (issue 10): the PLUS rule, a method added through the registry.
+add_executable(pivot_plus_rule_test pivot_plus_rule_test.cc)
+target_link_libraries(pivot_plus_rule_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(pivot_plus_rule_test DISCOVERY_TIMEOUT 60)

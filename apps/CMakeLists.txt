@@ -2,6 +2,11 @@ add_library(ciscal_app_main STATIC app_main.cc)
 target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
   PRIVATE ciscal_warnings)
+# --version prints the project's version; --help lists the flags defined in
+# the project's sources.
+target_compile_definitions(ciscal_app_main PRIVATE
+  CISCAL_VERSION="${PROJECT_VERSION}"
+  CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Flags and reports shared by the pivot calibration apps.
 add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)

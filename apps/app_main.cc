@@ -7,12 +7,42 @@
 
 #include "core/error.h"
 
+DECLARE_bool(help);
+DECLARE_bool(helpshort);
+
 namespace ciscal {
+namespace {
+
+// The program's own flags are defined in the project's source tree; glog's
+// and gflags' own in their libraries' sources.
+bool IsOwnFlag(const gflags::CommandLineFlagInfo& flag) {
+  return flag.filename.rfind(CISCAL_SOURCE_DIR "/", 0) == 0;
+}
+
+// --help: the usage and the program's own flags; --helpfull has the rest.
+void PrintShortHelp(const char* program) {
+  std::cout << program << ": " << gflags::ProgramUsage() << "\n\nFlags:\n";
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    if (IsOwnFlag(flag)) std::cout << gflags::DescribeOneFlag(flag);
+  }
+  std::cout << "\n--helpfull lists every flag (logging included), --version "
+               "prints the version.\n";
+}
+
+}  // namespace
 
 int AppMain(int argc, char** argv, const std::string& usage,
             const std::function<int(const std::vector<std::string>&)>& body) {
   gflags::SetUsageMessage(usage);
-  gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
+  gflags::SetVersionString(CISCAL_VERSION);
+  gflags::ParseCommandLineNonHelpFlags(&argc, &argv, /*remove_flags=*/true);
+  if (FLAGS_help || FLAGS_helpshort) {
+    PrintShortHelp(gflags::ProgramInvocationShortName());
+    return 0;
+  }
+  gflags::HandleCommandLineHelpFlags();  // --helpfull, --version, ...
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
   const std::vector<std::string> args(argv + 1, argv + argc);

@@ -104,3 +104,15 @@ add_executable(pivot_plus_rule_test pivot_plus_rule_test.cc)
 target_link_libraries(pivot_plus_rule_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 gtest_discover_tests(pivot_plus_rule_test DISCOVERY_TIMEOUT 60)
+
+# structure-b (issue 10): bench/results must match the code; a small
+# committed sweep is rerun and compared byte for byte.
+if(CISCAL_BUILD_BENCH)
+  add_test(NAME bench_results_reproduce
+    COMMAND ${CMAKE_COMMAND}
+      -DACCURACY=$<TARGET_FILE:accuracy>
+      -DEXPECTED=${PROJECT_SOURCE_DIR}/bench/results/accuracy_small.csv
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/accuracy_small.csv
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/rerun_sweep.cmake)
+  set_tests_properties(bench_results_reproduce PROPERTIES LABELS statistical)
+endif()

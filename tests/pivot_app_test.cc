@@ -217,19 +217,18 @@ TEST_F(PivotAppTest, SvdRegistrationIsLabelledSvdEverywhere) {
 // --help shows the program's usage and own flags, not glog's; --helpfull
 // everything; --version the project's version.
 TEST_F(PivotAppTest, HelpShowsTheAppsOwnFlagsOnly) {
-  for (const std::string app :
-       {std::string(CISCAL_PIVOT_APP), std::string(CISCAL_COMPARE_APP),
-        std::string(CISCAL_PA1_APP)}) {
+  for (const char* app :
+       {CISCAL_PIVOT_APP, CISCAL_COMPARE_APP, CISCAL_PA1_APP}) {
     SCOPED_TRACE(app);
-    CommandResult run = RunCommand(app + " --help");
+    CommandResult run = RunCommand(std::string(app) + " --help");
     EXPECT_EQ(run.exit_code, 0) << run.output();
     EXPECT_THAT(run.out, HasSubstr("Usage: "));
     EXPECT_THAT(run.out, HasSubstr("-registration ("));
     EXPECT_THAT(run.out, testing::Not(HasSubstr("logtostderr")));
     EXPECT_THAT(run.out, testing::Not(HasSubstr("-flagfile")));
-    run = RunCommand(app + " --helpfull");
+    run = RunCommand(std::string(app) + " --helpfull");
     EXPECT_THAT(run.out, HasSubstr("logtostderr"));
-    run = RunCommand(app + " --version");
+    run = RunCommand(std::string(app) + " --version");
     EXPECT_EQ(run.exit_code, 0);
     EXPECT_THAT(run.out,
                 testing::MatchesRegex(".* version [0-9]+\\.[0-9]+\\.[0-9]+\n"));

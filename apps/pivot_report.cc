@@ -109,8 +109,11 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
                 pivot.rotation_spread_deg,
                 MeasurePoseQuality(estimate.poses).translation_spread_mm)
-      << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
-                pivot.max_mm)
+      << Printf("; %s RMS %.4f mm, max %.4f mm",
+                estimate.residual == PivotResidual::kMarkerDistance
+                    ? "marker"
+                    : "tip-post",
+                pivot.rms_mm, pivot.max_mm)
       << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
       << Printf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
                 estimate.noise_estimated ? "estimated" : "given")
@@ -157,6 +160,12 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                                     ? JsonArray(estimate.post.semi_axes_95_mm)
                                     : "null");
   field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
+  // What rms_mm, max_mm and frame_residuals_mm measure: |F_k tip - post|,
+  // or the marker model's RMS marker distance per frame.
+  field("residual",
+        JsonString(estimate.residual == PivotResidual::kMarkerDistance
+                       ? "marker"
+                       : "tip_post"));
   field("rms_mm", JsonNumber(pivot.rms_mm));
   field("max_mm", JsonNumber(pivot.max_mm));
   field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));

@@ -205,8 +205,15 @@ TEST_F(PivotAppTest, SvdRegistrationIsLabelledSvdEverywhere) {
   ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(run.out, HasSubstr("\"method\": \"svd\""));
   EXPECT_THAT(run.out, HasSubstr("\"registration\": \"svd\""));
+  EXPECT_THAT(run.out, HasSubstr("\"residual\": \"tip_post\""));
   run = Pivot(Em() + " --method=horn");
   EXPECT_THAT(run.out, HasSubstr("method   horn: closed form (Horn per frame"));
+  EXPECT_THAT(run.out, HasSubstr("; tip-post RMS "));
+  // The marker model's residual is named as such.
+  run = Pivot(Em() + " --method=ceres --model=markers");
+  EXPECT_THAT(run.out, HasSubstr("; marker RMS "));
+  run = Pivot(Em() + " --method=ceres --model=markers --format=json");
+  EXPECT_THAT(run.out, HasSubstr("\"residual\": \"marker\""));
   run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " + Em() +
                    " --registration=svd --timing_runs=1 --losses=trivial");
   ASSERT_EQ(run.exit_code, 0) << run.output();

@@ -17,6 +17,7 @@ add_library(ciscal_solvers
   pose_quality.cc
   probe_geometry_average.cc
   probe_poses.cc
+  refine_epilogue.cc
   refine_options.cc
   registration.cc
   registration_error_theory.cc

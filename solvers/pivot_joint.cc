@@ -11,25 +11,13 @@
 #include "core/error.h"
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_error_terms.h"
+#include "solvers/refine_epilogue.h"
 
 namespace ciscal {
 namespace {
 
 // Fewer frames than this leave the pivot undetermined.
 constexpr int kMinKeptFrames = 3;
-
-using Quaternion = std::array<double, 4>;  // [w, x, y, z], Ceres' order
-
-Quaternion ToCeres(const Eigen::Matrix3d& rotation) {
-  const Eigen::Quaterniond q(rotation);
-  return {q.w(), q.x(), q.y(), q.z()};
-}
-
-Eigen::Matrix3d FromCeres(const Quaternion& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3])
-      .normalized()
-      .toRotationMatrix();
-}
 
 void CheckFrames(const std::vector<PointCloud>& frames,
                  const ProbePoses& initial_poses) {
@@ -71,9 +59,9 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
 
   // Gauge R_0 = I: rotate the initial probe frame by Q = R_0.
   const Eigen::Matrix3d q0 = initial_poses.poses[0].linear();
-  std::vector<Quaternion> rotations;
+  std::vector<CeresQuaternion> rotations;
   for (const Rigid3& pose : initial_poses.poses) {
-    rotations.push_back(ToCeres(pose.linear() * q0.transpose()));
+    rotations.push_back(ToCeresQuaternion(pose.linear() * q0.transpose()));
   }
   rotations[0] = {1.0, 0.0, 0.0, 0.0};
   std::vector<Vec3> relative(n);  // h_j = g_j - tip
@@ -109,11 +97,10 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   estimate.pivot.post = post;
   estimate.pivot.rotation_spread_deg = initial.rotation_spread_deg;
 
-  double inlier_squares = 0.0;
-  int inliers = 0;
   double all_squares = 0.0;
+  std::vector<double> squared_norms;
   for (int k = 0; k < num_frames; ++k) {
-    const Eigen::Matrix3d rotation = FromCeres(rotations[k]);
+    const Eigen::Matrix3d rotation = FromCeresQuaternion(rotations[k]);
     estimate.poses.push_back(MakeRigid(rotation, post - rotation * tip));
     const Eigen::Matrix3Xd error =
         frames[k].points() -
@@ -123,33 +110,27 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
     estimate.pivot.frame_residuals_mm.push_back(frame_rms);
     estimate.pivot.max_mm = std::max(estimate.pivot.max_mm, frame_rms);
     all_squares += s;
-    if (RobustWeight(loss_view, s) < kRejectedWeight) {
-      estimate.rejected_frames.push_back(k);
-      // A rejected frame says (almost) nothing about its own rotation; a
-      // redescending loss gives it a zero Jacobian, which would make J^T J
-      // singular. Its rotation is a nuisance: hold it for the covariance.
-      problem.SetParameterBlockConstant(rotations[k].data());
-    } else {
-      inlier_squares += s;
-      ++inliers;
-    }
+    squared_norms.push_back(s);
   }
   estimate.pivot.rms_mm = std::sqrt(all_squares / (n * num_frames));
-  CheckKept(options.loss, "frames", inliers, num_frames, kMinKeptFrames);
-  estimate.noise_estimated = options.noise_sigma_mm <= 0.0;
-  const int dof = 3 * n * inliers - 3 * inliers - 3 * n;
-  estimate.noise_sigma_mm = estimate.noise_estimated
-                                ? std::sqrt(inlier_squares / std::max(1, dof))
-                                : options.noise_sigma_mm;
+  const BlockRejection rejection = RejectBlocks(loss_view, squared_norms);
+  // A rejected frame says (almost) nothing about its own rotation; a
+  // redescending loss gives it a zero Jacobian, which would make J^T J
+  // singular. Its rotation is a nuisance: hold it for the covariance.
+  for (int k : rejection.rejected) {
+    problem.SetParameterBlockConstant(rotations[k].data());
+  }
+  const int kept = rejection.kept;
+  FinishRefinement(options, rejection, kMinKeptFrames,
+                   3 * n * kept - 3 * kept - 3 * n, &estimate);
 
   // tip = -mean_j h_j, so Cov(tip) = J Cov(h) J^T with J = -[I .. I] / n.
   std::vector<const double*> blocks;
   for (const Vec3& h : relative) blocks.push_back(h.data());
   blocks.push_back(post.data());
   Eigen::MatrixXd covariance;
-  if (options.compute_covariance &&
-      ParameterCovariance(blocks, &problem, &covariance)) {
-    covariance *= estimate.noise_sigma_mm * estimate.noise_sigma_mm;
+  if (ScaledCovariance(options, blocks, estimate.noise_sigma_mm, &problem,
+                       &covariance)) {
     Eigen::MatrixXd tip_jacobian = Eigen::MatrixXd::Zero(3, 3 * n + 3);
     for (int j = 0; j < n; ++j) {
       tip_jacobian.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;

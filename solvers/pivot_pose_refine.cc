@@ -8,6 +8,7 @@
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_error_terms.h"
+#include "solvers/refine_epilogue.h"
 
 namespace ciscal {
 namespace {
@@ -38,29 +39,17 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
   estimate.solver = SolveProblem(options, &problem);
   ComputePivotResiduals(poses, &estimate.pivot);
 
-  double inlier_squares = 0.0;
-  int inliers = 0;
-  for (size_t k = 0; k < poses.size(); ++k) {
-    const double s = std::pow(estimate.pivot.frame_residuals_mm[k], 2);
-    if (RobustWeight(loss_view, s) < kRejectedWeight) {
-      estimate.rejected_frames.push_back(static_cast<int>(k));
-    } else {
-      inlier_squares += s;
-      ++inliers;
-    }
+  std::vector<double> squared_norms;
+  for (double r : estimate.pivot.frame_residuals_mm) {
+    squared_norms.push_back(std::pow(r, 2));
   }
-  CheckKept(options.loss, "frames", inliers, static_cast<int>(poses.size()),
-            kMinKeptFrames);
-  estimate.noise_estimated = options.noise_sigma_mm <= 0.0;
-  estimate.noise_sigma_mm =
-      estimate.noise_estimated
-          ? std::sqrt(inlier_squares / std::max(1, 3 * inliers - 6))
-          : options.noise_sigma_mm;
+  const BlockRejection rejection = RejectBlocks(loss_view, squared_norms);
+  FinishRefinement(options, rejection, kMinKeptFrames, 3 * rejection.kept - 6,
+                   &estimate);
 
   Eigen::MatrixXd covariance;
-  if (options.compute_covariance &&
-      ParameterCovariance({tip.data(), post.data()}, &problem, &covariance)) {
-    covariance *= estimate.noise_sigma_mm * estimate.noise_sigma_mm;
+  if (ScaledCovariance(options, {tip.data(), post.data()},
+                       estimate.noise_sigma_mm, &problem, &covariance)) {
     estimate.tip = MakePointUncertainty(covariance.topLeftCorner<3, 3>());
     estimate.post = MakePointUncertainty(covariance.bottomRightCorner<3, 3>());
   }

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "solvers/ceres_solve.h"
+#include "solvers/refine_epilogue.h"
 #include "solvers/registration_error_term.h"
 #include "solvers/registration_input.h"
 
@@ -79,23 +80,20 @@ RegistrationRefinement RefineRegistration(const PointCloud& from,
   std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
   const ceres::LossFunction* loss_view = loss.get();
 
-  const Eigen::Quaterniond q0(initial.linear());
-  double rotation[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
+  CeresQuaternion rotation = ToCeresQuaternion(initial.linear());
   Vec3 translation = initial.translation();
   ceres::Problem problem;
   ceres::LossFunction* shared_loss = loss.release();  // owned by `problem`
   for (int i = 0; i < from.size(); ++i) {
     problem.AddResidualBlock(
         RegistrationErrorTerm::Create(from.point(i), to.point(i), roots[i]),
-        shared_loss, rotation, translation.data());
+        shared_loss, rotation.data(), translation.data());
   }
-  problem.SetManifold(rotation, new ceres::QuaternionManifold);
+  problem.SetManifold(rotation.data(), new ceres::QuaternionManifold);
 
   RegistrationRefinement result;
   result.solver = SolveProblem(options, &problem);
-  const Eigen::Quaterniond q(rotation[0], rotation[1], rotation[2],
-                             rotation[3]);
-  result.transform = MakeRigid(q.normalized().toRotationMatrix(), translation);
+  result.transform = MakeRigid(FromCeresQuaternion(rotation), translation);
   double sum_squares = 0.0;
   for (int i = 0; i < from.size(); ++i) {
     const Vec3 error = result.transform * from.point(i) - to.point(i);

@@ -10,7 +10,15 @@ target_link_libraries(ciscal_test_support
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
 
+# Exports (issue 12, issue 15 items 4, 6, 7): tracker export readers, PLUS
+# transform chains, calibration writers.
+set(ciscal_exports_tests
+    ndi_tooltracker_csv_test
+    transform_repository_test
+    calibration_writers_test)
+
 foreach(test
+    ${ciscal_exports_tests}
     point_cloud_test
     text_reader_test
     pa1_io_test
@@ -116,3 +124,9 @@ if(CISCAL_BUILD_BENCH)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/rerun_sweep.cmake)
   set_tests_properties(bench_results_reproduce PROPERTIES LABELS statistical)
 endif()
+
+# Exports: files in NDI ToolTracker's layout, for its reader's tests and the
+# bad-input catalogue.
+target_sources(ndi_tooltracker_csv_test PRIVATE ndi_fixture.cc)
+target_sources(bad_input_catalogue_test PRIVATE ndi_fixture.cc)
+target_sources(pivot_app_test PRIVATE ndi_fixture.cc)

@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
       "       | --optpivot=FILE --calbody=FILE\n"
       "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
       "         [--transform=NAME]\n"
-      "       [--method=horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
+      "       [--method=horn|ceres|ID] [--model=pose|markers] [--loss=NAME]\n"
       "       [--loss_scale=MM] [--format=text|json] [--tool=NAME]\n"
       "       [--output=FILE [--output_format=plus-xml|itk-tfm|matrix|json]\n"
       "        [--from_frame=StylusTip --to_frame=Stylus]]",

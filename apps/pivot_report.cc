@@ -74,15 +74,6 @@ std::string RejectedList(const std::vector<std::string>& frames) {
   return out;
 }
 
-// How far the tool turned and moved, measured on the poses the estimate used.
-PoseQuality MeasureMotion(const PivotEstimate& estimate) {
-  PoseQualityOptions measure_only;
-  measure_only.pivot.min_frames = 0;
-  measure_only.pivot.min_rotation_deg = 0.0;
-  measure_only.min_translation_mm = 0.0;
-  return CheckPoseQuality(estimate.poses, measure_only);
-}
-
 }  // namespace
 
 double PostRadius95(const PivotEstimate& estimate) {
@@ -122,13 +113,16 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   out << "quality  " << num_frames - rejected << " frames used, " << rejected
       << " rejected (" << RejectedList(RejectedIds(input, estimate)) << ")"
       << StringPrintf("; rotation spread %.1f deg, translation spread %.1f mm",
-                      pivot.rotation_spread_deg,
-                      MeasureMotion(estimate).translation_spread_mm)
-      << StringPrintf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
-                      pivot.max_mm)
+                pivot.rotation_spread_deg,
+                MeasurePoseQuality(estimate.poses).translation_spread_mm)
+      << StringPrintf("; %s RMS %.4f mm, max %.4f mm",
+                estimate.residual == PivotResidual::kMarkerDistance
+                    ? "marker"
+                    : "tip-post",
+                pivot.rms_mm, pivot.max_mm)
       << StringPrintf("; post 95%% radius %.4f mm", PostRadius95(estimate))
       << StringPrintf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
-                      estimate.noise_estimated ? "estimated" : "given")
+                estimate.noise_estimated ? "estimated" : "given")
       << "\n";
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
@@ -173,6 +167,12 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                                     ? JsonArray(estimate.post.semi_axes_95_mm)
                                     : "null");
   field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
+  // What rms_mm, max_mm and frame_residuals_mm measure: |F_k tip - post|,
+  // or the marker model's RMS marker distance per frame.
+  field("residual",
+        JsonString(estimate.residual == PivotResidual::kMarkerDistance
+                       ? "marker"
+                       : "tip_post"));
   field("rms_mm", JsonNumber(pivot.rms_mm));
   field("max_mm", JsonNumber(pivot.max_mm));
   field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));
@@ -180,7 +180,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("noise_estimated", estimate.noise_estimated ? "true" : "false");
   field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
   field("translation_spread_mm",
-        JsonNumber(MeasureMotion(estimate).translation_spread_mm));
+        JsonNumber(MeasurePoseQuality(estimate.poses).translation_spread_mm));
   field("rejected_frames", JsonList(estimate.rejected_frames));
   std::string ids = "[";
   for (const std::string& id : RejectedIds(input, estimate)) {

@@ -9,6 +9,7 @@ add_library(ciscal_solvers
   pivot_crlb.cc
   pivot_joint.cc
   pivot_methods.cc
+  pivot_plus_rule.cc
   pivot_pose_refine.cc
   pivot_sphere.cc
   pivot_types.cc
@@ -16,6 +17,7 @@ add_library(ciscal_solvers
   pose_quality.cc
   probe_geometry_average.cc
   probe_poses.cc
+  refine_epilogue.cc
   refine_options.cc
   registration.cc
   registration_error_theory.cc

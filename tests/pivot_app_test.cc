@@ -9,6 +9,7 @@
 
 #include "core/pa1_io.h"
 #include "sim/synthetic.h"
+#include "solvers/pivot_methods.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 
@@ -207,13 +208,42 @@ TEST_F(PivotAppTest, SvdRegistrationIsLabelledSvdEverywhere) {
   ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(run.out, HasSubstr("\"method\": \"svd\""));
   EXPECT_THAT(run.out, HasSubstr("\"registration\": \"svd\""));
+  EXPECT_THAT(run.out, HasSubstr("\"residual\": \"tip_post\""));
   run = Pivot(Em() + " --method=horn");
   EXPECT_THAT(run.out, HasSubstr("method   horn: closed form (Horn per frame"));
+  EXPECT_THAT(run.out, HasSubstr("; tip-post RMS "));
+  // The marker model's residual is named as such.
+  run = Pivot(Em() + " --method=ceres --model=markers");
+  EXPECT_THAT(run.out, HasSubstr("; marker RMS "));
+  run = Pivot(Em() + " --method=ceres --model=markers --format=json");
+  EXPECT_THAT(run.out, HasSubstr("\"residual\": \"marker\""));
   run = RunCommand(std::string(CISCAL_COMPARE_APP) + " " + Em() +
                    " --registration=svd --timing_runs=1 --losses=trivial");
   ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(run.out, HasSubstr("\nsvd (closed form) "));
   EXPECT_THAT(run.out, testing::Not(HasSubstr("horn")));
+}
+
+// --help shows the program's usage and own flags, not glog's; --helpfull
+// everything; --version the project's version.
+TEST_F(PivotAppTest, HelpShowsTheAppsOwnFlagsOnly) {
+  for (const char* app :
+       {CISCAL_PIVOT_APP, CISCAL_COMPARE_APP, CISCAL_PA1_APP}) {
+    SCOPED_TRACE(app);
+    CommandResult run = RunCommand(std::string(app) + " --help");
+    EXPECT_EQ(run.exit_code, 0) << run.output();
+    EXPECT_THAT(run.out, HasSubstr("Usage: "));
+    EXPECT_THAT(run.out, HasSubstr("-registration ("));
+    EXPECT_THAT(run.out, testing::Not(HasSubstr("logtostderr")));
+    EXPECT_THAT(run.out, testing::Not(HasSubstr("-flagfile")));
+    run = RunCommand(std::string(app) + " --helpfull");
+    EXPECT_THAT(run.out, HasSubstr("logtostderr"));
+    run = RunCommand(std::string(app) + " --version");
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_THAT(run.out,
+                testing::MatchesRegex(".* version [0-9]+\\.[0-9]+\\.[0-9]+\n"));
+  }
+  EXPECT_THAT(Pivot("--help").out, HasSubstr("-method ("));
 }
 
 // Every registry method runs from pivot_app by its id, and compare_app

@@ -28,3 +28,8 @@ endif()
 add_executable(pivot_accuracy pivot_accuracy.cc)
 target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
                       ciscal_warnings)
+
+# The honesty of the claimed uncertainty on a real recording (issue 11).
+add_executable(real_recording real_recording.cc)
+target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
+                      ciscal_warnings)

@@ -14,3 +14,9 @@ target_include_directories(ciscal_core PUBLIC
 target_link_libraries(ciscal_core
   PUBLIC Eigen3::Eigen glog::glog
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Realistic pivot recordings and tracker error fields (issue 11, item 8).
+target_sources(ciscal_core PRIVATE
+  smooth_error_field.cc
+  synthetic_realistic.cc
+)

@@ -28,3 +28,11 @@ set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)
 target_link_libraries(ciscal_solvers
   PUBLIC ciscal_core Ceres::ceres
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Uncertainty under time-correlated error and tracker error (issue 11,
+# items 4 and 5).
+target_sources(ciscal_solvers PRIVATE
+  pivot_correlated_covariance.cc
+  split_consistency.cc
+  tracker_error_model.cc
+)

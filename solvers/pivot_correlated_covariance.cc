@@ -1,0 +1,302 @@
+#include "solvers/pivot_correlated_covariance.h"
+
+#include <glog/logging.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace ciscal {
+namespace {
+
+// The regularized incomplete beta function I_x(a, b) by its continued
+// fraction (modified Lentz), as in Numerical Recipes' betai.
+double IncompleteBetaFraction(double a, double b, double x) {
+  constexpr double kTiny = 1e-300;
+  double c = 1.0;
+  double d = 1.0 - (a + b) * x / (a + 1.0);
+  d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+  double h = d;
+  for (int m = 1; m <= 300; ++m) {
+    for (int odd = 0; odd < 2; ++odd) {
+      const double numerator =
+          odd == 0
+              ? m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m))
+              : -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
+      d = 1.0 + numerator * d;
+      d = 1.0 / (std::abs(d) < kTiny ? kTiny : d);
+      c = 1.0 + numerator / c;
+      if (std::abs(c) < kTiny) c = kTiny;
+      h *= d * c;
+      if (odd == 1 && std::abs(d * c - 1.0) < 1e-14) return h;
+    }
+  }
+  return h;
+}
+
+double RegularizedIncompleteBeta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double front =
+      std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+               a * std::log(x) + b * std::log1p(-x));
+  if (x < (a + 1.0) / (a + b + 2.0)) {
+    return front * IncompleteBetaFraction(a, b, x) / a;
+  }
+  return 1.0 - front * IncompleteBetaFraction(b, a, 1.0 - x) / b;
+}
+
+// P(F <= f) for the F distribution with (d1, d2) degrees of freedom.
+double FisherCdf(double f, double d1, double d2) {
+  return RegularizedIncompleteBeta(d1 / 2.0, d2 / 2.0, d1 * f / (d1 * f + d2));
+}
+
+// Andrews' AR(1) plug-in bandwidth M over the rows `components` of the
+// series; *rho gets the components' pooled lag-1 autocorrelation.
+double AndrewsBandwidth(const Eigen::MatrixXd& series,
+                        const std::vector<int>& components,
+                        double max_autocorrelation, double* rho_pooled) {
+  const int num_frames = static_cast<int>(series.cols());
+  double numerator = 0.0, denominator = 0.0;
+  double lagged = 0.0, squares = 0.0;
+  for (int a : components) {
+    const Eigen::RowVectorXd x = series.row(a);
+    const double cross = x.tail(num_frames - 1).dot(x.head(num_frames - 1));
+    const double previous = x.head(num_frames - 1).squaredNorm();
+    lagged += cross;
+    squares += previous;
+    if (previous <= 0.0) continue;
+    const double rho =
+        std::clamp(cross / previous, -max_autocorrelation, max_autocorrelation);
+    const double innovation =
+        (x.tail(num_frames - 1) - rho * x.head(num_frames - 1)).squaredNorm() /
+        (num_frames - 1);
+    const double v2 = innovation * innovation;
+    numerator += 4.0 * rho * rho * v2 /
+                 (std::pow(1.0 - rho, 6) * std::pow(1.0 + rho, 2));
+    denominator += v2 / std::pow(1.0 - rho, 4);
+  }
+  *rho_pooled = squares > 0.0 ? lagged / squares : 0.0;
+  if (denominator <= 0.0) return 1.0;
+  return 1.1447 * std::cbrt(numerator / denominator * num_frames);
+}
+
+}  // namespace
+
+double Hotelling3Quantile95(double nu) {
+  if (!(nu < 1e7)) return kChiSquare3Dof95;
+  CHECK_GT(nu, 2.0)
+      << "Hotelling quantile needs more than 2 degrees of freedom";
+  const double d2 = nu - 2.0;
+  // Bisection on log f: the CDF is monotone.
+  double lo = std::log(1e-3), hi = std::log(1e6);
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (FisherCdf(std::exp(mid), 3.0, d2) < 0.95 ? lo : hi) = mid;
+  }
+  return 3.0 * nu / d2 * std::exp(0.5 * (lo + hi));
+}
+
+PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
+                                        double quantile) {
+  PointUncertainty result = MakePointUncertainty(covariance);
+  result.semi_axes_95_mm *= std::sqrt(quantile / kChiSquare3Dof95);
+  return result;
+}
+
+LongRunCovariance EstimateLongRunCovariance(
+    const Eigen::MatrixXd& influence, double leverage,
+    const std::vector<int>& components,
+    const CorrelatedCovarianceOptions& options) {
+  const int p = static_cast<int>(influence.rows());
+  const int num_frames = static_cast<int>(influence.cols());
+  CHECK_GE(num_frames, 2) << "a long-run covariance needs two frames or more";
+  std::vector<int> rows = components;
+  if (rows.empty()) {
+    for (int a = 0; a < p; ++a) rows.push_back(a);
+  }
+  LongRunCovariance result;
+  double rho = 0.0;
+  const double m_auto =
+      AndrewsBandwidth(influence, rows, options.max_autocorrelation, &rho);
+  result.lag1_autocorrelation = rho;
+  const double m =
+      options.bandwidth >= 0
+          ? options.bandwidth + 1.0
+          : std::clamp(m_auto, 1.0, std::max(1.0, 0.5 * num_frames));
+  result.bandwidth =
+      std::min(num_frames - 1, static_cast<int>(std::ceil(m)) - 1);
+
+  const Eigen::MatrixXd gamma0 = influence * influence.transpose();
+  Eigen::MatrixXd sum = gamma0;
+  for (int l = 1; l <= result.bandwidth; ++l) {
+    const double weight = 1.0 - l / m;
+    if (weight <= 0.0) break;
+    const Eigen::MatrixXd gamma =
+        influence.rightCols(num_frames - l) *
+        influence.leftCols(num_frames - l).transpose();
+    sum += weight * (gamma + gamma.transpose());
+  }
+  const double b = std::min(1.0, m * leverage);
+  const double lag0_b = std::min(1.0, leverage);
+  result.covariance = sum / (1.0 - b + b * b / 3.0);
+  result.covariance_iid = gamma0 / (1.0 - lag0_b + lag0_b * lag0_b / 3.0);
+  result.degrees_of_freedom =
+      std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / m));
+  return result;
+}
+
+namespace {
+
+// The common tail of both models: the influence of every frame on
+// (tip, post) through `to_pivot` (6 x p), the long-run covariance, and the
+// summaries.
+CorrelatedPivotUncertainty Summarise(
+    const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
+    double leverage, const CorrelatedCovarianceOptions& options) {
+  const Eigen::MatrixXd pivot_influence = to_pivot * influence;
+  const LongRunCovariance lrc =
+      EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
+  CorrelatedPivotUncertainty result;
+  result.covariance = lrc.covariance;
+  result.bandwidth_frames = lrc.bandwidth;
+  result.lag1_autocorrelation = lrc.lag1_autocorrelation;
+  result.degrees_of_freedom = lrc.degrees_of_freedom;
+  result.quantile_95 = Hotelling3Quantile95(lrc.degrees_of_freedom);
+  const int num_frames = static_cast<int>(influence.cols());
+  const double trace = lrc.covariance.bottomRightCorner<3, 3>().trace();
+  const double trace_iid = lrc.covariance_iid.bottomRightCorner<3, 3>().trace();
+  result.effective_frames =
+      trace > 0.0 ? std::clamp(num_frames * trace_iid / trace, 1.0,
+                               static_cast<double>(num_frames))
+                  : num_frames;
+  result.tip = MakePointUncertaintyAt(lrc.covariance.topLeftCorner<3, 3>(),
+                                      result.quantile_95);
+  result.post = MakePointUncertaintyAt(lrc.covariance.bottomRightCorner<3, 3>(),
+                                       result.quantile_95);
+  return result;
+}
+
+// sum_k tr((H^-1 H_k)^2) / p from the per-frame information matrices.
+double MeanLeverage(const std::vector<Eigen::MatrixXd>& frame_information,
+                    const Eigen::MatrixXd& h_inverse) {
+  double sum = 0.0;
+  for (const Eigen::MatrixXd& hk : frame_information) {
+    const Eigen::MatrixXd a = h_inverse * hk;
+    sum += (a * a).trace();
+  }
+  return sum / h_inverse.rows();
+}
+
+// rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
+std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
+                                          double s) {
+  if (loss == nullptr) return {1.0, 0.0};
+  double rho[3];
+  loss->Evaluate(s, rho);
+  return {rho[1], rho[2]};
+}
+
+// The information H = sum_k H_k, or, when the exact Hessian of a
+// redescending loss is not positive definite (many frames on its
+// descending side), the IRLS one with rho'' left out.
+Eigen::MatrixXd Information(const std::vector<Eigen::MatrixXd>& exact,
+                            std::vector<Eigen::MatrixXd>* irls) {
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(exact[0].rows(), exact[0].cols());
+  for (const Eigen::MatrixXd& hk : exact) h += hk;
+  if (Eigen::LLT<Eigen::MatrixXd>(h).info() == Eigen::Success) return h;
+  h.setZero();
+  for (const Eigen::MatrixXd& hk : *irls) h += hk;
+  return h;
+}
+
+Eigen::Matrix3d Skew(const Vec3& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+}  // namespace
+
+CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
+  const int num_frames = static_cast<int>(poses.size());
+  CHECK_GE(num_frames, 3);
+  const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
+  const Vec3& tip = estimate.pivot.tip;
+  const Vec3& post = estimate.pivot.post;
+  Eigen::MatrixXd scores(6, num_frames);
+  std::vector<Eigen::MatrixXd> exact, irls;
+  exact.reserve(num_frames);
+  irls.reserve(num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    const Eigen::Matrix3d rotation = poses[k].linear();
+    const Vec3 e = rotation * tip + poses[k].translation() - post;
+    const auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    Eigen::Matrix<double, 3, 6> j;
+    j << rotation, -Eigen::Matrix3d::Identity();
+    const Eigen::Matrix<double, 6, 1> g = j.transpose() * e;
+    irls.push_back(d1 * j.transpose() * j);
+    exact.push_back(irls.back() + 2.0 * d2 * g * g.transpose());
+    scores.col(k) = d1 * g;
+  }
+  const Eigen::MatrixXd h_inverse = Information(exact, &irls).inverse();
+  return Summarise(h_inverse * scores, Eigen::MatrixXd::Identity(6, 6),
+                   MeanLeverage(exact, h_inverse), options);
+}
+
+CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
+    const std::vector<PointCloud>& frames, const PivotEstimate& estimate,
+    const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
+  const int num_frames = static_cast<int>(frames.size());
+  CHECK_GE(num_frames, 3);
+  CHECK_EQ(estimate.poses.size(), frames.size());
+  const int n = estimate.geometry.size();
+  const int p = 3 * n + 3;
+  const std::unique_ptr<ceres::LossFunction> rho =
+      MakeLoss(ScaledLossOptions(loss, std::sqrt(n)));
+  const Vec3& tip = estimate.pivot.tip;
+  const Vec3& post = estimate.pivot.post;
+  Eigen::MatrixXd scores(p, num_frames);
+  std::vector<Eigen::MatrixXd> exact, irls;
+  exact.reserve(num_frames);
+  irls.reserve(num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    const Eigen::Matrix3d rotation = estimate.poses[k].linear();
+    // Residuals and Jacobians in theta (jt) and in a left rotation
+    // increment of R_k (jr), stacked over the markers.
+    Eigen::VectorXd e(3 * n);
+    Eigen::MatrixXd jt = Eigen::MatrixXd::Zero(3 * n, p);
+    Eigen::MatrixXd jr(3 * n, 3);
+    for (int j = 0; j < n; ++j) {
+      const Vec3 rh = rotation * (estimate.geometry.point(j) - tip);
+      e.segment<3>(3 * j) = frames[k].point(j) - rh - post;
+      jt.block<3, 3>(3 * j, 3 * j) = -rotation;
+      jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
+      jr.block<3, 3>(3 * j, 0) = Skew(rh);
+    }
+    const auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    Eigen::MatrixXd hk = jt.transpose() * jt;
+    if (k > 0) {  // frame 0's rotation is the gauge, not a parameter
+      const Eigen::MatrixXd cross = jr.transpose() * jt;
+      hk -= cross.transpose() * (jr.transpose() * jr).ldlt().solve(cross);
+    }
+    // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
+    const Eigen::VectorXd g = jt.transpose() * e;
+    irls.push_back(d1 * hk);
+    exact.push_back(irls.back() + 2.0 * d2 * g * g.transpose());
+    scores.col(k) = d1 * g;
+  }
+  const Eigen::MatrixXd h_inverse = Information(exact, &irls).inverse();
+  Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Zero(6, p);
+  for (int j = 0; j < n; ++j) {
+    to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
+  }
+  to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
+  return Summarise(h_inverse * scores, to_pivot, MeanLeverage(exact, h_inverse),
+                   options);
+}
+
+}  // namespace ciscal

@@ -1,0 +1,120 @@
+#ifndef CISCAL_SOLVERS_PIVOT_CORRELATED_COVARIANCE_H_
+#define CISCAL_SOLVERS_PIVOT_CORRELATED_COVARIANCE_H_
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/pivot_estimate.h"
+#include "solvers/point_uncertainty.h"
+#include "solvers/robust_loss.h"
+
+namespace ciscal {
+
+// The covariance of a pivot estimate when the per-frame errors are
+// correlated in time (a tracker's drift, a hand's slow tremor, a slowly
+// slipping tip), as in real recordings: there the closed-form residuals of
+// neighbouring frames are almost equal (lag-1 autocorrelation 0.98 on the
+// scikit-surgery recording) and 1151 frames hold about 50 independent ones,
+// so sigma^2 (J^T J)^-1, which assumes independent frames, is far too small.
+//
+// Every pivot estimator here solves estimating equations
+//   sum_k s_k(theta) = 0,   s_k = w_k J_k^T e_k,
+// with e_k frame k's residuals, J_k their Jacobian in theta and w_k the
+// robust loss's weight rho'(|e_k|^2) (IRLS form, weights held fixed). With
+// H = sum_k w_k J_k^T J_k (for the marker model the Schur complement that
+// profiles out frame k's rotation) the estimate moves by
+//   theta_hat - theta ~ sum_k psi_k,   psi_k = H^-1 s_k
+// (psi_k: frame k's influence), so Cov(theta_hat) = sum_{k,m} E[psi_k psi_m^T]
+// (the sandwich H^-1 S H^-1). It is estimated by the Bartlett-kernel
+// long-run covariance of Newey and West (1987),
+//   C = c sum_{|l| <= L} (1 - |l| / (L + 1)) sum_k psi_k psi_{k+l}^T,
+// the bandwidth M = L + 1 from Andrews' (1991) AR(1) plug-in
+//   M = 1.1447 (alpha K)^(1/3),
+//   alpha = sum_a 4 rho_a^2 v_a^2 / ((1 - rho_a)^6 (1 + rho_a)^2)
+//           / sum_a v_a^2 / (1 - rho_a)^4
+// over the components a of psi (rho_a their lag-1 autocorrelation, v_a the
+// AR(1) innovation variance), and c the small-sample correction: the psi_k
+// sum to zero at the estimate, so the plain estimator's expectation is
+// (1 - b + b^2 / 3) times the truth (Kiefer and Vogelsang 2005, Bartlett
+// kernel, b = M lev with lev the mean leverage sum_k tr((H^-1 H_k)^2) / p,
+// 1 / K for equal frames); c divides it out.
+//
+// A robust loss does not shrink this covariance by down-weighting frames:
+// weights enter H and s_k alike, so a uniform weight cancels, and a frame
+// kept with weight w still counts with its whole scatter w e_k.
+//
+// The 95% region uses the estimate's own randomness: with nu = min(K - 2,
+// 1.5 K / M) effective degrees of freedom (the Bartlett estimator's variance
+// is 4/3 b of its square), the Hotelling quantile 3 nu / (nu - 2) F(3, nu -
+// 2) replaces chi^2_3(0.95) = 7.815.
+struct CorrelatedCovarianceOptions {
+  // Bartlett lags L; negative chooses M = L + 1 from the data (Andrews).
+  int bandwidth = -1;
+  // Lag-1 autocorrelations are clamped to this before the plug-in, and M
+  // to half the frames.
+  double max_autocorrelation = 0.99;
+};
+
+// The long-run covariance of a series of influence vectors.
+struct LongRunCovariance {
+  Eigen::MatrixXd covariance;      // correlation-aware, corrected
+  Eigen::MatrixXd covariance_iid;  // lag 0 only, leverage-corrected
+  int bandwidth = 0;               // L, lags used
+  double lag1_autocorrelation =
+      0.0;                          // of the influence, pooled over components
+  double degrees_of_freedom = 0.0;  // nu
+};
+
+// `influence` is p x K (column k = psi_k, frames in time order); `leverage`
+// the mean leverage lev above (1 / K when every frame weighs the same).
+// `components` selects the rows the bandwidth is chosen from (all when
+// empty). CHECKs K >= 2.
+LongRunCovariance EstimateLongRunCovariance(
+    const Eigen::MatrixXd& influence, double leverage,
+    const std::vector<int>& components = {},
+    const CorrelatedCovarianceOptions& options = {});
+
+// Hotelling's 95% quantile for a 3D region whose covariance has nu degrees
+// of freedom: 3 nu / (nu - 2) F_{3, nu - 2}(0.95); 7.815 as nu -> infinity.
+double Hotelling3Quantile95(double nu);
+
+// A 3D point's uncertainty with its 95% ellipsoid taken at `quantile`
+// instead of chi^2_3(0.95).
+PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
+                                        double quantile);
+
+// The correlation-aware uncertainty of a pivot estimate.
+struct CorrelatedPivotUncertainty {
+  PointUncertainty tip;   // probe frame, semi-axes at quantile_95
+  PointUncertainty post;  // tracker frame
+  Eigen::Matrix<double, 6, 6> covariance;  // of [tip; post]
+  int bandwidth_frames = 0;                // L
+  double lag1_autocorrelation = 0.0;
+  // K tr(C_post, lag 0) / tr(C_post): how many independent frames the
+  // recording is worth, in [1, K].
+  double effective_frames = 0.0;
+  double degrees_of_freedom = 0.0;
+  double quantile_95 = kChiSquare3Dof95;
+};
+
+// The algebraic and pose models: theta = (tip, post), e_k = R_k tip + p_k -
+// post, J_k = [R_k  -I]; `loss` is the one the estimate was fitted with
+// (trivial for the closed form). Uses estimate.pivot.tip and post.
+CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const CorrelatedCovarianceOptions& options = {});
+
+// The joint marker model (RefinePivotJoint's estimate: its geometry, poses,
+// tip and post): theta = (h_1..h_n, post), h_j = g_j - tip, e_kj = G_kj -
+// R_k h_j - post, the per-frame loss on sum_j |e_kj|^2 at scale c sqrt(n);
+// each frame's rotation is profiled out of H (frame 0's is the gauge), and
+// its score needs no correction for it since it is stationary in the
+// rotation at the solution. tip = -mean_j h_j.
+CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
+    const std::vector<PointCloud>& frames, const PivotEstimate& estimate,
+    const LossOptions& loss, const CorrelatedCovarianceOptions& options = {});
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_PIVOT_CORRELATED_COVARIANCE_H_

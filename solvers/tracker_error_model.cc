@@ -1,0 +1,131 @@
+#include "solvers/tracker_error_model.h"
+
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+
+namespace ciscal {
+namespace {
+
+struct NamedTracker {
+  const char* name;
+  double accuracy_mm;
+};
+
+constexpr NamedTracker kTrackers[] = {
+    {"none", 0.0},
+    {"polaris_vicra", 0.25},
+    {"polaris_spectra", 0.25},
+    {"polaris_vega", 0.12},
+};
+
+Eigen::Matrix3d Skew(const Vec3& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+}  // namespace
+
+const std::vector<std::string>& TrackerNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> result;
+    for (const NamedTracker& t : kTrackers) result.push_back(t.name);
+    return result;
+  }();
+  return names;
+}
+
+double TrackerAccuracyMm(const std::string& tracker) {
+  for (const NamedTracker& t : kTrackers) {
+    if (tracker == t.name) return t.accuracy_mm;
+  }
+  std::string valid;
+  for (const std::string& name : TrackerNames()) {
+    valid += (valid.empty() ? "" : ", ") + name;
+  }
+  throw InputError("unknown tracker '" + tracker +
+                   "'; valid trackers: " + valid);
+}
+
+void ValidateTrackerErrorModel(const TrackerErrorModel& model) {
+  if (!(model.accuracy_mm >= 0.0) || !std::isfinite(model.accuracy_mm)) {
+    throw InputError("tracker accuracy must be a finite number >= 0 mm");
+  }
+  if (!(model.correlation_length_mm > 0.0) ||
+      !std::isfinite(model.correlation_length_mm)) {
+    throw InputError("tracker error correlation length must be > 0 mm");
+  }
+  if (model.num_modes < 1) {
+    throw InputError("tracker error model needs at least 1 mode");
+  }
+}
+
+Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const TrackerErrorModel& model) {
+  ValidateTrackerErrorModel(model);
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  if (model.accuracy_mm == 0.0) return Mat6::Zero();
+  const int num_frames = static_cast<int>(poses.size());
+  const int modes = model.num_modes;
+  const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
+  const Vec3& tip = estimate.pivot.tip;
+
+  // Per frame, how the estimating equations' sum moves with the pose's
+  // translation (g = w A^T) and rotation (q = w A^T [R t]x) increments,
+  // stored as columns of 18 numbers (6 x 3, column-major).
+  Eigen::MatrixXd g(18, num_frames), q(18, num_frames);
+  Mat6 h = Mat6::Zero();
+  for (int k = 0; k < num_frames; ++k) {
+    const Eigen::Matrix3d rotation = poses[k].linear();
+    const Vec3 arm = rotation * tip;
+    const Vec3 e = arm + poses[k].translation() - estimate.pivot.post;
+    const double w = RobustWeight(rho.get(), e.squaredNorm());
+    Eigen::Matrix<double, 3, 6> a;
+    a << rotation, -Eigen::Matrix3d::Identity();
+    h += w * a.transpose() * a;
+    const Eigen::Matrix<double, 6, 3> gk = w * a.transpose();
+    const Eigen::Matrix<double, 6, 3> qk = gk * Skew(arm);
+    g.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(gk.data());
+    q.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(qk.data());
+  }
+
+  // Mode m: e(x) = s (a_m cos(f_m . x) + b_m sin(f_m . x)), s =
+  // sigma / sqrt(M), sigma = accuracy / sqrt(3) per component; then
+  // curl e / 2 = s / 2 f_m x (b_m cos - a_m sin).
+  std::mt19937_64 rng(model.seed);
+  std::normal_distribution<double> normal(0.0,
+                                          1.0 / model.correlation_length_mm);
+  Eigen::Matrix3Xd frequencies(3, modes);
+  for (int m = 0; m < modes; ++m) {
+    for (int i = 0; i < 3; ++i) frequencies(i, m) = normal(rng);
+  }
+  Eigen::Matrix3Xd origins(3, num_frames);
+  for (int k = 0; k < num_frames; ++k) origins.col(k) = poses[k].translation();
+  const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // K x M
+  const Eigen::MatrixXd cosines = phase.array().cos().matrix();
+  const Eigen::MatrixXd sines = phase.array().sin().matrix();
+  const Eigen::MatrixXd g_cos = g * cosines, g_sin = g * sines;  // 18 x M
+  const Eigen::MatrixXd q_cos = q * cosines, q_sin = q * sines;
+
+  // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient.
+  Mat6 spread = Mat6::Zero();
+  for (int m = 0; m < modes; ++m) {
+    using Map63 = Eigen::Map<const Eigen::Matrix<double, 6, 3>>;
+    const Eigen::Matrix3d f = Skew(frequencies.col(m));
+    const Eigen::Matrix<double, 6, 3> cos_coefficient =
+        Map63(g_cos.col(m).data()) + 0.5 * Map63(q_sin.col(m).data()) * f;
+    const Eigen::Matrix<double, 6, 3> sin_coefficient =
+        Map63(g_sin.col(m).data()) - 0.5 * Map63(q_cos.col(m).data()) * f;
+    spread += cos_coefficient * cos_coefficient.transpose() +
+              sin_coefficient * sin_coefficient.transpose();
+  }
+  const double s2 =
+      model.accuracy_mm * model.accuracy_mm / 3.0 / static_cast<double>(modes);
+  const Mat6 h_inverse = h.inverse();
+  return s2 * h_inverse * spread * h_inverse;
+}
+
+}  // namespace ciscal

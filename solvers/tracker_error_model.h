@@ -1,0 +1,69 @@
+#ifndef CISCAL_SOLVERS_TRACKER_ERROR_MODEL_H_
+#define CISCAL_SOLVERS_TRACKER_ERROR_MODEL_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/pivot_estimate.h"
+#include "solvers/robust_loss.h"
+
+namespace ciscal {
+
+// The part of a tip's and post's error that one recording cannot average
+// out: the tracker's own spatially varying error. A tracker measures a
+// marker at x as x + e(x), e a smooth field fixed for a session (its
+// calibration residual, warm-up, the room); frames average the noise, not
+// e. Recordings of one tool on different occasions therefore differ by more
+// than any within-recording covariance allows.
+//
+// Model: e is a zero-mean Gaussian field with independent components,
+// squared-exponential covariance
+//   Cov(e_i(x), e_j(y)) = (accuracy^2 / 3) exp(-|x - y|^2 / (2 l^2)) d_ij,
+// so accuracy_mm is the 3D RMS of a marker's error over the volume (what
+// NDI states), and l its correlation length. A smooth field displaces a
+// tool's markers almost rigidly: its pose at origin c moves by
+// dp = e(c) and turns by dw = curl e(c) / 2 (the rotation of a displacement
+// field), so its tip R t + p moves by dp + dw x R t: a 400 mm tip turns
+// the field's gradient into millimetres. The pivot estimate responds
+// linearly, d[tip; post] = -H^-1 sum_k w_k [R_k  -I]^T (dp_k + dw_k x R_k
+// tip), with H and w_k the pose model's (see
+// pivot_correlated_covariance.h). The field is represented by
+// num_modes random Fourier modes (frequencies ~ N(0, I / l^2), fixed by
+// `seed`), each with a cosine and a sine coefficient vector ~ N(0, I), and
+// the covariance of [tip; post] is propagated through them exactly: cheap
+// (two K x 6 x modes products) and deterministic.
+struct TrackerErrorModel {
+  double accuracy_mm = 0.0;  // 3D RMS over the volume; 0: no tracker error
+  double correlation_length_mm = 200.0;
+  int num_modes = 128;
+  uint64_t seed = 1;
+};
+
+// Named trackers and their stated 3D RMS volumetric accuracy (mm) for a
+// single marker:
+//   none             0
+//   polaris_vicra    0.25  (NDI's Vicra user guide: <= 0.25 mm 3D RMS)
+//   polaris_spectra  0.25  (NDI's figure for the pyramid volume)
+//   polaris_vega     0.12  (NDI's figure; quoted from the issue, not
+//                           checked against an NDI document here)
+// Throws InputError listing the names on an unknown one.
+double TrackerAccuracyMm(const std::string& tracker);
+const std::vector<std::string>& TrackerNames();
+
+// Throws InputError on a negative or non-finite accuracy, a non-positive
+// correlation length or fewer than 1 mode.
+void ValidateTrackerErrorModel(const TrackerErrorModel& model);
+
+// The covariance of [tip; post] (6 x 6, mm^2) that the model's field adds to
+// a pose-model estimate (algebraic, pose or marker model: the marker model
+// responds to a smooth field as its poses do) fitted with `loss`. Zero when
+// accuracy_mm is 0.
+Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const TrackerErrorModel& model);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_TRACKER_ERROR_MODEL_H_

@@ -52,34 +52,78 @@ double FisherCdf(double f, double d1, double d2) {
   return RegularizedIncompleteBeta(d1 / 2.0, d2 / 2.0, d1 * f / (d1 * f + d2));
 }
 
-// Andrews' AR(1) plug-in bandwidth M over the rows `components` of the
-// series; *rho gets the components' pooled lag-1 autocorrelation.
-double AndrewsBandwidth(const Eigen::MatrixXd& series,
-                        const std::vector<int>& components,
-                        double max_autocorrelation, double* rho_pooled) {
+// The pooled autocorrelation of the rows `components` at lags 1, 2, ...
+// up to and including the first one below 2 / sqrt(K) (the noise level of
+// a sample autocorrelation); element 0 is lag 1.
+std::vector<double> PooledAutocorrelation(const Eigen::MatrixXd& series,
+                                          const std::vector<int>& components) {
   const int num_frames = static_cast<int>(series.cols());
-  double numerator = 0.0, denominator = 0.0;
-  double lagged = 0.0, squares = 0.0;
-  for (int a : components) {
-    const Eigen::RowVectorXd x = series.row(a);
-    const double cross = x.tail(num_frames - 1).dot(x.head(num_frames - 1));
-    const double previous = x.head(num_frames - 1).squaredNorm();
-    lagged += cross;
-    squares += previous;
-    if (previous <= 0.0) continue;
-    const double rho =
-        std::clamp(cross / previous, -max_autocorrelation, max_autocorrelation);
-    const double innovation =
-        (x.tail(num_frames - 1) - rho * x.head(num_frames - 1)).squaredNorm() /
-        (num_frames - 1);
-    const double v2 = innovation * innovation;
-    numerator += 4.0 * rho * rho * v2 /
-                 (std::pow(1.0 - rho, 6) * std::pow(1.0 + rho, 2));
-    denominator += v2 / std::pow(1.0 - rho, 4);
+  double lag0 = 0.0;
+  for (int a : components) lag0 += series.row(a).squaredNorm();
+  std::vector<double> acf;
+  if (lag0 <= 0.0) return acf;
+  const double threshold = 2.0 / std::sqrt(static_cast<double>(num_frames));
+  for (int l = 1; l < num_frames; ++l) {
+    double sum = 0.0;
+    for (int a : components) {
+      sum += series.row(a)
+                 .tail(num_frames - l)
+                 .dot(series.row(a).head(num_frames - l));
+    }
+    acf.push_back(sum / lag0);
+    if (acf.back() < threshold) break;
   }
-  *rho_pooled = squares > 0.0 ? lagged / squares : 0.0;
-  if (denominator <= 0.0) return 1.0;
-  return 1.1447 * std::cbrt(numerator / denominator * num_frames);
+  return acf;
+}
+
+// The autocorrelation as c phi^l (l >= 1): an AR(1) error (c = 1) plus
+// independent noise (c < 1), fitted to log acf over the lags above noise.
+struct Decay {
+  double c = 0.0;
+  double phi = 0.0;
+};
+
+Decay FitDecay(const std::vector<double>& acf, double max_autocorrelation) {
+  const int usable = static_cast<int>(acf.size()) - 1;  // last is below noise
+  Decay decay;
+  if (usable < 1 || acf[0] <= 0.0) return decay;
+  if (usable == 1) {
+    decay.phi = std::min(acf[0], max_autocorrelation);
+    decay.c = 1.0;
+    return decay;
+  }
+  double sl = 0.0, sy = 0.0, sll = 0.0, sly = 0.0;
+  for (int l = 1; l <= usable; ++l) {
+    const double y = std::log(acf[l - 1]);
+    sl += l;
+    sy += y;
+    sll += l * l;
+    sly += l * y;
+  }
+  const double slope = (usable * sly - sl * sy) / (usable * sll - sl * sl);
+  decay.phi = std::clamp(std::exp(slope), 0.0, max_autocorrelation);
+  decay.c = std::clamp(std::exp((sy - slope * sl) / usable), 0.0,
+                       1.0 / std::max(decay.phi, 1e-12));
+  decay.c = std::min(decay.c, 1.0);
+  return decay;
+}
+
+// sum_l |l| gamma_l / sum_l gamma_l under the decay model: the time scale
+// over which the long-run variance builds up (1 / (1 - rho) for AR(1)).
+double BuildUpTime(const Decay& d) {
+  const double tail = 2.0 * d.c * d.phi / (1.0 - d.phi);
+  return 2.0 * d.c * d.phi / ((1.0 - d.phi) * (1.0 - d.phi)) / (1.0 + tail);
+}
+
+// The share of the long-run variance the Bartlett kernel with bandwidth m
+// recovers under the decay model.
+double BartlettRecovery(const Decay& d, double m) {
+  double kept = 1.0, power = 1.0;
+  for (int l = 1; l < m; ++l) {
+    power *= d.phi;
+    kept += 2.0 * d.c * (1.0 - l / m) * power;
+  }
+  return kept / (1.0 + 2.0 * d.c * d.phi / (1.0 - d.phi));
 }
 
 }  // namespace
@@ -117,16 +161,22 @@ LongRunCovariance EstimateLongRunCovariance(
     for (int a = 0; a < p; ++a) rows.push_back(a);
   }
   LongRunCovariance result;
-  double rho = 0.0;
-  const double m_auto =
-      AndrewsBandwidth(influence, rows, options.max_autocorrelation, &rho);
-  result.lag1_autocorrelation = rho;
+  const std::vector<double> acf = PooledAutocorrelation(influence, rows);
+  result.lag1_autocorrelation = acf.empty() ? 0.0 : acf[0];
+  const Decay decay = FitDecay(acf, options.max_autocorrelation);
+  const double build_up = BuildUpTime(decay);
   const double m =
       options.bandwidth >= 0
           ? options.bandwidth + 1.0
-          : std::clamp(m_auto, 1.0, std::max(1.0, 0.5 * num_frames));
+          : std::clamp(
+                options.bandwidth_factor * 1.1447 *
+                    std::cbrt(build_up * build_up * num_frames),
+                1.0,
+                std::max(1.0, options.max_bandwidth_fraction * num_frames));
   result.bandwidth =
       std::min(num_frames - 1, static_cast<int>(std::ceil(m)) - 1);
+  const double recovery = std::max(1.0 / options.max_truncation_correction,
+                                   BartlettRecovery(decay, m));
 
   const Eigen::MatrixXd gamma0 = influence * influence.transpose();
   Eigen::MatrixXd sum = gamma0;
@@ -140,7 +190,7 @@ LongRunCovariance EstimateLongRunCovariance(
   }
   const double b = std::min(1.0, m * leverage);
   const double lag0_b = std::min(1.0, leverage);
-  result.covariance = sum / (1.0 - b + b * b / 3.0);
+  result.covariance = sum / ((1.0 - b + b * b / 3.0) * recovery);
   result.covariance_iid = gamma0 / (1.0 - lag0_b + lag0_b * lag0_b / 3.0);
   result.degrees_of_freedom =
       std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / m));
@@ -154,7 +204,8 @@ namespace {
 // summaries.
 CorrelatedPivotUncertainty Summarise(
     const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
-    double leverage, const CorrelatedCovarianceOptions& options) {
+    double leverage, const PivotEstimate& estimate,
+    const CorrelatedCovarianceOptions& options) {
   const Eigen::MatrixXd pivot_influence = to_pivot * influence;
   const LongRunCovariance lrc =
       EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
@@ -171,22 +222,37 @@ CorrelatedPivotUncertainty Summarise(
       trace > 0.0 ? std::clamp(num_frames * trace_iid / trace, 1.0,
                                static_cast<double>(num_frames))
                   : num_frames;
-  result.tip = MakePointUncertaintyAt(lrc.covariance.topLeftCorner<3, 3>(),
+  // Floor: never claim more than the independent-noise model, whose
+  // pooled sigma has many more degrees of freedom (a short clean recording;
+  // 12 frames give the sandwich about 5).
+  if (estimate.post.valid && estimate.tip.valid &&
+      trace < estimate.post.covariance.trace()) {
+    result.covariance.setZero();
+    result.covariance.topLeftCorner<3, 3>() = estimate.tip.covariance;
+    result.covariance.bottomRightCorner<3, 3>() = estimate.post.covariance;
+    result.quantile_95 = kChiSquare3Dof95;
+    result.model_floor = true;
+  }
+  result.tip = MakePointUncertaintyAt(result.covariance.topLeftCorner<3, 3>(),
                                       result.quantile_95);
-  result.post = MakePointUncertaintyAt(lrc.covariance.bottomRightCorner<3, 3>(),
-                                       result.quantile_95);
+  result.post = MakePointUncertaintyAt(
+      result.covariance.bottomRightCorner<3, 3>(), result.quantile_95);
   return result;
 }
 
-// sum_k tr((H^-1 H_k)^2) / p from the per-frame information matrices.
-double MeanLeverage(const std::vector<Eigen::MatrixXd>& frame_information,
-                    const Eigen::MatrixXd& h_inverse) {
-  double sum = 0.0;
+// The share by which the lag-0 sandwich of (tip, post) falls short under
+// independent, equal-variance errors: its expectation is
+// H^-1 (H - sum_k H_k H^-1 H_k) H^-1 against the truth H^-1, compared in
+// trace through `to_pivot` (1 / K when every frame weighs the same).
+double PivotLeverage(const std::vector<Eigen::MatrixXd>& frame_information,
+                     const Eigen::MatrixXd& h_inverse,
+                     const Eigen::MatrixXd& to_pivot) {
+  const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
+  double shortfall = 0.0;
   for (const Eigen::MatrixXd& hk : frame_information) {
-    const Eigen::MatrixXd a = h_inverse * hk;
-    sum += (a * a).trace();
+    shortfall += (t * hk * h_inverse * hk * t.transpose()).trace();
   }
-  return sum / h_inverse.rows();
+  return shortfall / (t * to_pivot.transpose()).trace();
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
@@ -243,8 +309,10 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     scores.col(k) = d1 * g;
   }
   const Eigen::MatrixXd h_inverse = Information(exact, &irls).inverse();
-  return Summarise(h_inverse * scores, Eigen::MatrixXd::Identity(6, 6),
-                   MeanLeverage(exact, h_inverse), options);
+  const Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Identity(6, 6);
+  return Summarise(h_inverse * scores, to_pivot,
+                   PivotLeverage(exact, h_inverse, to_pivot), estimate,
+                   options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -295,7 +363,8 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Summarise(h_inverse * scores, to_pivot, MeanLeverage(exact, h_inverse),
+  return Summarise(h_inverse * scores, to_pivot,
+                   PivotLeverage(exact, h_inverse, to_pivot), estimate,
                    options);
 }
 

@@ -37,8 +37,10 @@ namespace ciscal {
 // AR(1) innovation variance), and c the small-sample correction: the psi_k
 // sum to zero at the estimate, so the plain estimator's expectation is
 // (1 - b + b^2 / 3) times the truth (Kiefer and Vogelsang 2005, Bartlett
-// kernel, b = M lev with lev the mean leverage sum_k tr((H^-1 H_k)^2) / p,
-// 1 / K for equal frames); c divides it out.
+// kernel, b = M lev with lev the share by which the lag-0 sandwich falls
+// short under independent errors, tr T H^-1 (sum_k H_k H^-1 H_k) H^-1 T^T /
+// tr T H^-1 T^T for T the map to (tip, post), 1 / K for equal frames);
+// c divides it out.
 //
 // A robust loss does not shrink this covariance by down-weighting frames:
 // weights enter H and s_k alike, so a uniform weight cancels, and a frame
@@ -48,12 +50,25 @@ namespace ciscal {
 // 1.5 K / M) effective degrees of freedom (the Bartlett estimator's variance
 // is 4/3 b of its square), the Hotelling quantile 3 nu / (nu - 2) F(3, nu -
 // 2) replaces chi^2_3(0.95) = 7.815.
+//
+// The result never claims more precision than the estimate's own
+// independent-noise covariance (PivotEstimate::tip, post, when valid): on a
+// short clean recording that one, from a sigma pooled over every residual,
+// is the better estimate (12 frames leave the sandwich about 5 degrees of
+// freedom); a robust fit's one shrinks with the frames it down-weights, so
+// there the sandwich wins.
 struct CorrelatedCovarianceOptions {
   // Bartlett lags L; negative chooses M = L + 1 from the data (Andrews).
   int bandwidth = -1;
-  // Lag-1 autocorrelations are clamped to this before the plug-in, and M
-  // to half the frames.
+  // Multiplies Andrews' MSE-optimal bandwidth: coverage needs less bias
+  // than MSE does.
+  double bandwidth_factor = 2.0;
+  // The fitted decay rate phi is clamped to this.
   double max_autocorrelation = 0.99;
+  // M is at most this share of the frames,
+  double max_bandwidth_fraction = 0.5;
+  // and the truncation correction 1 / recovery at most this.
+  double max_truncation_correction = 3.0;
 };
 
 // The long-run covariance of a series of influence vectors.
@@ -96,6 +111,9 @@ struct CorrelatedPivotUncertainty {
   double effective_frames = 0.0;
   double degrees_of_freedom = 0.0;
   double quantile_95 = kChiSquare3Dof95;
+  // The estimate's own independent-noise covariance claimed less
+  // precision than the sandwich and was kept (with chi^2_3(0.95)).
+  bool model_floor = false;
 };
 
 // The algebraic and pose models: theta = (tip, post), e_k = R_k tip + p_k -

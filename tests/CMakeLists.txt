@@ -90,3 +90,15 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
 endif()
+
+# Uncertainty under time-correlated and tracker error (issue 11, items 4,
+# 5, 8), and the honesty goal on the shared real recording.
+foreach(test pivot_correlated_covariance_test real_recording_test
+    synthetic_realistic_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
+                        ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()
+target_compile_definitions(real_recording_test PRIVATE
+  CISCAL_REAL_RECORDING_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151")

@@ -128,4 +128,23 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   return s2 * h_inverse * spread * h_inverse;
 }
 
+CorrelatedPivotUncertainty AddTrackerError(
+    const CorrelatedPivotUncertainty& within,
+    const Eigen::Matrix<double, 6, 6>& tracker) {
+  CorrelatedPivotUncertainty total = within;
+  total.covariance = within.covariance + tracker;
+  const double within_trace = within.covariance.bottomRightCorner<3, 3>().trace();
+  const double total_trace = total.covariance.bottomRightCorner<3, 3>().trace();
+  if (!within.model_floor && within_trace > 0.0) {
+    const double ratio = total_trace / within_trace;
+    total.degrees_of_freedom = within.degrees_of_freedom * ratio * ratio;
+    total.quantile_95 = Hotelling3Quantile95(total.degrees_of_freedom);
+  }
+  total.tip = MakePointUncertaintyAt(total.covariance.topLeftCorner<3, 3>(),
+                                     total.quantile_95);
+  total.post = MakePointUncertaintyAt(
+      total.covariance.bottomRightCorner<3, 3>(), total.quantile_95);
+  return total;
+}
+
 }  // namespace ciscal

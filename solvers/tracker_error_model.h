@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_estimate.h"
 #include "solvers/robust_loss.h"
 
@@ -63,6 +64,15 @@ void ValidateTrackerErrorModel(const TrackerErrorModel& model);
 Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const TrackerErrorModel& model);
+
+// The total uncertainty: the within-recording (correlation-aware) one plus
+// the tracker's, C = C_within + C_tracker. The tracker part is a model, not
+// an estimate, so the 95% quantile's degrees of freedom grow by
+// Satterthwaite's rule, nu (tr C / tr C_within)^2 (over the post block);
+// the bandwidth, autocorrelation and effective frames are the within part's.
+CorrelatedPivotUncertainty AddTrackerError(
+    const CorrelatedPivotUncertainty& within,
+    const Eigen::Matrix<double, 6, 6>& tracker);
 
 }  // namespace ciscal
 

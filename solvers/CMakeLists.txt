@@ -22,6 +22,12 @@ add_library(ciscal_solvers
   registration_refine.cc
   robust_loss.cc
   svd_registration.cc
+  # Robust pivot calibration (issue 11, branch robust)
+  loss_scale.cc
+  pivot_consensus.cc
+  pivot_normal_equations.cc
+  pivot_robust.cc
+  pivot_sksurgery_ransac.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)
 set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)

@@ -47,6 +47,14 @@ endforeach()
 
 target_sources(bad_input_catalogue_test PRIVATE input_catalogue.cc)
 
+# Robust pivot calibration (issue 11, branch robust).
+foreach(test loss_scale_test pivot_robust_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
+                        ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()
+
 # Tests that run the apps as a user does.
 foreach(test
     pa1_app_test

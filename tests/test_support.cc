@@ -58,4 +58,11 @@ std::string CourseDataDir() {
   return PathExists(dir) ? dir : "";
 }
 
+std::string RealPivotRecordingDir() {
+  const std::string course = CourseDataDir();
+  if (course.empty()) return "";
+  const std::string dir = course + "/../real/sksurgery-pivot-1151";
+  return PathExists(dir) ? dir : "";
+}
+
 }  // namespace ciscal

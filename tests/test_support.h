@@ -37,6 +37,10 @@ bool PathExists(const std::string& path);
 // beside the project. Empty when it does not exist.
 std::string CourseDataDir();
 
+// The real NDI pivot recording (1151 4x4 files) beside the course data:
+// CourseDataDir()/../real/sksurgery-pivot-1151. Empty when it does not exist.
+std::string RealPivotRecordingDir();
+
 }  // namespace ciscal
 
 #endif  // CISCAL_TESTS_TEST_SUPPORT_H_

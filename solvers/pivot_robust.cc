@@ -1,0 +1,286 @@
+#include "solvers/pivot_robust.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "solvers/pivot_joint.h"
+#include "solvers/pivot_normal_equations.h"
+#include "solvers/pivot_pose_refine.h"
+#include "solvers/probe_poses.h"
+
+namespace ciscal {
+namespace {
+
+constexpr int kMaxIrlsIterations = 200;
+
+std::string Format(const char* format, double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), format, value);
+  return buffer;
+}
+
+// sqrt(sum_j |G_kj - (R_k (g_j - tip) + post)|^2) per frame: the marker
+// model's residual norm of frame k as its loss sees it.
+std::vector<double> MarkerResidualNorms(const std::vector<PointCloud>& frames,
+                                        const ProbePoses& probe,
+                                        const Vec3& tip, const Vec3& post) {
+  std::vector<double> norms(frames.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const Eigen::Matrix3d& rotation = probe.poses[k].linear();
+    const Eigen::Matrix3Xd model =
+        (rotation * (probe.geometry.points().colwise() - tip)).colwise() + post;
+    norms[k] = (frames[k].points() - model).norm();
+  }
+  return norms;
+}
+
+// The M-estimate of the pose model by iteratively reweighted least squares
+// from `start`: weights rho'(s_k) / rho'(0) at the current residuals, then
+// the weighted least-squares pivot, until the solution stops moving.
+PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
+                            const PivotResult& start,
+                            const LossOptions& loss_options) {
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
+  PivotResult result = start;
+  for (int i = 0; i < kMaxIrlsIterations; ++i) {
+    PivotNormalEquations equations;
+    for (const Rigid3& pose : poses) {
+      const double s = (pose * result.tip - result.post).squaredNorm();
+      equations.Add(pose, RobustWeight(loss.get(), s));
+    }
+    Vec3 tip, post;
+    if (!equations.Solve(&tip, &post)) break;
+    const double change =
+        (tip - result.tip).norm() + (post - result.post).norm();
+    result.tip = tip;
+    result.post = post;
+    if (change <= 1e-10 * (1.0 + result.post.norm())) break;
+  }
+  ComputePivotResiduals(poses, &result);
+  return result;
+}
+
+std::string AutoDescription(const NoiseScale& noise, double quantile,
+                            int refinements, bool settled) {
+  return "auto: " + Format("%g", 100 * quantile) + "% radius " +
+         Format("%.3f", noise.Radius(quantile)) +
+         " mm of the inlier noise (sigma " + Format("%.3f", noise.sigma_mm) +
+         " mm, dof " + Format("%.1f", noise.dof) + "), " +
+         (settled ? "settled" : "not settled") + " after " +
+         std::to_string(refinements) + " refinement" +
+         (refinements == 1 ? "" : "s");
+}
+
+// Weights, rejected fraction and the scale report's remaining fields;
+// `fit_noise` computes the noise of the final fit when the scale was not
+// chosen from the data.
+template <typename FitNoise>
+void FinishReport(const std::vector<double>& residual_norms, double norm_scale,
+                  const FitNoise& fit_noise, RobustPivotEstimate* robust) {
+  const std::unique_ptr<ceres::LossFunction> loss =
+      MakeLoss(ScaledLossOptions(robust->loss, norm_scale));
+  robust->frame_weights.clear();
+  for (double r : residual_norms) {
+    robust->frame_weights.push_back(RobustWeight(loss.get(), r * r));
+  }
+  const int total = static_cast<int>(residual_norms.size());
+  robust->scale.inlier_fraction =
+      static_cast<double>(total - robust->estimate.rejected_frames.size()) /
+      total;
+  if (robust->scale.source != LossScaleSource::kAuto) {
+    robust->scale.noise = fit_noise();
+  }
+  robust->seed = robust->consensus.seed;
+}
+
+// Stage 2 for either model: `refit` refits with a loss scale and returns the
+// noise of its residuals (as the loss sees them) given the previous
+// estimate; `to_scale` maps a 95% radius of those residuals to the scale.
+template <typename Refit, typename ToScale>
+void SettleScale(const RobustPivotOptions& options, NoiseScale noise,
+                 const Refit& refit, const ToScale& to_scale,
+                 RobustPivotEstimate* robust) {
+  LossScaleReport& report = robust->scale;
+  report.source = LossScaleSource::kAuto;
+  bool settled = false;
+  while (report.refinements < options.max_scale_refinements && !settled) {
+    const double scale = to_scale(noise.Radius(options.rejection_quantile));
+    noise = refit(scale, noise);
+    ++report.refinements;
+    settled = std::abs(to_scale(noise.Radius(options.rejection_quantile)) -
+                       scale) <= options.scale_tolerance * scale;
+  }
+  report.noise = noise;
+  report.scale_mm = to_scale(noise.Radius(options.rejection_quantile));
+  report.description = AutoDescription(noise, options.rejection_quantile,
+                                       report.refinements, settled);
+  robust->loss.scale_mm = report.scale_mm;
+}
+
+void DescribeFixedScale(RobustPivotEstimate* robust) {
+  LossScaleReport& report = robust->scale;
+  const bool least_squares = robust->loss.name == "trivial";
+  report.source =
+      least_squares ? LossScaleSource::kNone : LossScaleSource::kGiven;
+  report.scale_mm = least_squares ? 0.0 : robust->loss.scale_mm;
+  report.refinements = 1;
+  report.description = least_squares
+                           ? "none: least squares"
+                           : "given: " + Format("%g", report.scale_mm) + " mm";
+}
+
+bool UsesConsensus(const RobustPivotOptions& options) {
+  return RejectionPoint(options.loss.name) > 0.0;
+}
+
+RefineOptions RefineWith(const RobustPivotOptions& options,
+                         const LossOptions& loss, bool covariance) {
+  RefineOptions refine = options.refine;
+  refine.loss = loss;
+  refine.compute_covariance = covariance && options.refine.compute_covariance;
+  return refine;
+}
+
+}  // namespace
+
+void RobustPivotOptions::Validate() const {
+  if (auto_scale && UsesConsensus(*this)) {
+    MakeLoss(LossOptions{loss.name, 1.0, 1.0});  // the name only
+  } else if (auto_scale && loss.name == "tolerant") {
+    AutoLossScale(loss.name, 1.0);  // throws, saying why
+  } else {
+    MakeLoss(loss);
+  }
+  consensus.Validate();
+  if (refine.max_iterations < 1) {
+    throw InputError("robust pivot: max_iterations must be >= 1");
+  }
+  if (!(refine.noise_sigma_mm >= 0.0)) {
+    throw InputError("robust pivot: noise_sigma_mm must be >= 0 (0: estimate)");
+  }
+  if (max_scale_refinements < 1) {
+    throw InputError("robust pivot: max_scale_refinements must be >= 1");
+  }
+  if (!(rejection_quantile > 0.0 && rejection_quantile < 1.0)) {
+    throw InputError("robust pivot: rejection_quantile must lie in (0, 1)");
+  }
+  if (!(scale_tolerance > 0.0)) {
+    throw InputError("robust pivot: scale_tolerance must be > 0");
+  }
+}
+
+RobustPivotEstimate EstimatePivotRobustFromPoses(
+    const std::vector<Rigid3>& poses, const RobustPivotOptions& options,
+    const PivotOptions& pivot) {
+  options.Validate();
+  RobustPivotEstimate robust;
+  robust.model = PivotMethod::kPose;
+  robust.loss = options.loss;
+  PivotResult start;
+  if (UsesConsensus(options)) {
+    const double spread = CheckPivotPoses(poses, pivot);
+    robust.consensus = PivotConsensus(poses, options.consensus);
+    robust.consensus_used = true;
+    start = robust.consensus.pivot;
+    start.rotation_spread_deg = spread;
+    if (options.auto_scale) {
+      auto refit = [&](double scale, const NoiseScale& previous) {
+        LossOptions loss = options.loss;
+        loss.scale_mm = scale;
+        const double spread_deg = start.rotation_spread_deg;
+        start = ReweightedPivot(poses, start, loss);
+        start.rotation_spread_deg = spread_deg;
+        return EstimatePoseNoise(poses, start.tip, start.post, &previous);
+      };
+      auto to_scale = [&](double radius) {
+        return AutoLossScale(options.loss.name, radius);
+      };
+      SettleScale(options, robust.consensus.noise, refit, to_scale, &robust);
+    } else {
+      DescribeFixedScale(&robust);
+    }
+  } else {
+    start = SolvePivotAlgebraic(poses, pivot);
+    DescribeFixedScale(&robust);
+  }
+  robust.estimate =
+      RefinePivotPoses(poses, start, RefineWith(options, robust.loss, true));
+  robust.estimate.pivot.rotation_spread_deg = start.rotation_spread_deg;
+  robust.estimate.poses = poses;
+  const Vec3& tip = robust.estimate.pivot.tip;
+  const Vec3& post = robust.estimate.pivot.post;
+  FinishReport(
+      robust.estimate.pivot.frame_residuals_mm, 1.0,
+      [&] { return EstimatePoseNoise(poses, tip, post); }, &robust);
+  return robust;
+}
+
+RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
+                                        const RobustPivotOptions& options,
+                                        const PivotOptions& pivot,
+                                        RegistrationMethod registration) {
+  options.Validate();
+  ProbePoses probe = EstimateProbePoses(frames, registration);
+  const int n = probe.geometry.size();
+  if (n < 3) {
+    throw InputError("joint pivot calibration needs at least 3 markers, got " +
+                     std::to_string(n));
+  }
+  // A frame's summed squared marker residuals are sigma^2 chi^2 with 3n
+  // degrees of freedom less the 3 of its rotation (its translation is fixed
+  // by the pivot) and its share of the 3n + 3 shared parameters.
+  const double dof =
+      std::max(1.0, 3.0 * n - 3.0 - (3.0 * n + 3.0) / frames.size());
+  const double root_n = std::sqrt(static_cast<double>(n));
+  RobustPivotEstimate robust;
+  robust.model = PivotMethod::kMarkers;
+  robust.loss = options.loss;
+  PivotResult start;
+  if (UsesConsensus(options)) {
+    const double spread = CheckPivotPoses(probe.poses, pivot);
+    robust.consensus = PivotConsensus(probe.poses, options.consensus);
+    robust.consensus_used = true;
+    start = robust.consensus.pivot;
+    start.rotation_spread_deg = spread;
+    if (options.auto_scale) {
+      auto refit = [&](double scale, const NoiseScale& previous) {
+        LossOptions loss = options.loss;
+        loss.scale_mm = scale;
+        const PivotEstimate joint = RefinePivotJoint(
+            frames, probe, start, RefineWith(options, loss, false));
+        probe = ProbePoses{joint.geometry, joint.poses};
+        const double spread_deg = start.rotation_spread_deg;
+        start = joint.pivot;
+        start.rotation_spread_deg = spread_deg;
+        std::vector<double> norms = joint.pivot.frame_residuals_mm;
+        for (double& r : norms) r *= root_n;
+        return EstimateNoiseScale(norms, dof, previous.sigma_mm);
+      };
+      // The joint model's loss acts on a frame's RMS marker distance.
+      auto to_scale = [&](double radius) {
+        return AutoLossScale(options.loss.name, radius / root_n);
+      };
+      SettleScale(
+          options,
+          EstimateNoiseScale(
+              MarkerResidualNorms(frames, probe, start.tip, start.post), dof),
+          refit, to_scale, &robust);
+    } else {
+      DescribeFixedScale(&robust);
+    }
+  } else {
+    start = SolvePivotAlgebraic(probe.poses, pivot);
+    DescribeFixedScale(&robust);
+  }
+  robust.estimate = RefinePivotJoint(frames, probe, start,
+                                     RefineWith(options, robust.loss, true));
+  std::vector<double> norms = robust.estimate.pivot.frame_residuals_mm;
+  for (double& r : norms) r *= root_n;
+  FinishReport(
+      norms, root_n, [&] { return EstimateNoiseScale(norms, dof); }, &robust);
+  return robust;
+}
+
+}  // namespace ciscal

@@ -1,0 +1,102 @@
+#ifndef CISCAL_SOLVERS_PIVOT_ROBUST_H_
+#define CISCAL_SOLVERS_PIVOT_ROBUST_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/loss_scale.h"
+#include "solvers/pivot_algebraic.h"
+#include "solvers/pivot_consensus.h"
+#include "solvers/pivot_estimate.h"
+#include "solvers/refine_options.h"
+#include "solvers/registration.h"
+
+namespace ciscal {
+
+// The robust pivot calibration, in stages:
+//   1. consensus over frames (PivotConsensus: LO-MSAC on the per-frame poses,
+//      seeded) gives a start that slipped frames do not pull;
+//   2. the loss scale from the data (auto): the inlier noise sigma is
+//      re-estimated robustly from the current fit's residual norms
+//      (EstimatePoseNoise; for the marker model EstimateNoiseScale on the
+//      frames' marker residuals) and the scale set by AutoLossScale so that
+//      the loss rejects the residuals outside the radius holding
+//      `rejection_quantile` of the inlier noise, refitting until the scale
+//      settles (relative change below `scale_tolerance`);
+//   3. the robust refinement from that start with that loss: RefinePivotPoses
+//      (pose model) or RefinePivotJoint (marker model; the consensus runs on
+//      the Horn poses of the frames, the scale on the frames' marker
+//      residuals, dof 3n - 3 for n markers).
+// Why re-estimate sigma rather than an M-estimator with concomitant scale
+// (Huber's proposal 2): the median inside the 95% radius is not moved by the
+// outliers at all, while a concomitant scale is an average over the
+// weighted residuals, which redescending losses make depend on the start.
+//
+// For the pose model the scale iterations use iteratively reweighted least
+// squares (same stationary point as Ceres' robust Levenberg-Marquardt,
+// through PivotNormalEquations, O(K) per step); only the final refinement is
+// a Ceres solve. A loss that rejects nothing (trivial: least squares;
+// tolerant) skips stages 1 and 2 and starts from the closed form; the
+// tolerant loss needs a given scale.
+// The defaults (arctan, 99.9%) were chosen by measurement (README): on
+// seeded synthetic recordings their post RMSE was 0.99-1.01x that of least
+// squares on the true inliers, for both models, without outliers (12
+// frames, sigma 0.5 mm) and with 28% slipped frames (40 frames, 0.25 mm);
+// cauchy lost 11% there (it keeps pulling on far outliers), huber and
+// softl1 2.2-2.9x (marker model). A 95% radius rejects 5% of good frames by
+// construction; 99.9% leaves 0.1%.
+struct RobustPivotOptions {
+  LossOptions loss{"arctan", 1.0, 1.0};
+  bool auto_scale = true;  // false: loss.scale_mm as given
+  ConsensusOptions consensus;
+  // Iteration limit, noise sigma and covariance of the Ceres refinement;
+  // its `loss` is ignored (the loss above, with the chosen scale, is used).
+  RefineOptions refine;
+  // The auto scale puts the loss's rejection point at the radius holding
+  // this fraction of the inlier noise.
+  double rejection_quantile = 0.999;
+  int max_scale_refinements = 10;
+  double scale_tolerance = 0.01;
+
+  // Throws InputError naming the first bad option (the loss too).
+  void Validate() const;
+};
+
+struct RobustPivotEstimate {
+  // tip, post, their independent-noise covariances (ceres::Covariance at the
+  // solution, robust weights included), the model's per-frame residuals,
+  // rejected frames (weight below kRejectedWeight), the solver's report,
+  // the poses used (and for the marker model the refined geometry).
+  PivotEstimate estimate;
+  PivotMethod model = PivotMethod::kPose;  // kPose or kMarkers
+  // The loss the refinement used, scale_mm the number chosen.
+  LossOptions loss;
+  LossScaleReport scale;
+  // Per frame, rho'(s_k) / rho'(0) at the solution (1 for least squares),
+  // with s_k the frame's squared residual norm as the loss sees it
+  // (|F_k tip - post|^2; the marker model's summed squared marker
+  // residuals). estimate.rejected_frames are those below kRejectedWeight.
+  std::vector<double> frame_weights;
+  ConsensusResult consensus;  // the start (empty when skipped)
+  bool consensus_used = false;
+  uint64_t seed = 0;  // consensus.seed, for printing
+};
+
+// From per-frame poses (a pose recording): the pose model. Checks the poses
+// (CheckPivotPoses) first. Throws InputError on bad options, unusable poses,
+// or a loss that leaves fewer than 3 frames.
+RobustPivotEstimate EstimatePivotRobustFromPoses(
+    const std::vector<Rigid3>& poses, const RobustPivotOptions& options = {},
+    const PivotOptions& pivot = {});
+
+// From raw marker frames: the marker model (joint, RefinePivotJoint), the
+// per-frame poses by `registration` (EstimateProbePoses).
+RobustPivotEstimate EstimatePivotRobust(
+    const std::vector<PointCloud>& frames,
+    const RobustPivotOptions& options = {}, const PivotOptions& pivot = {},
+    RegistrationMethod registration = RegistrationMethod::kHorn);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_PIVOT_ROBUST_H_

@@ -28,6 +28,7 @@ add_library(ciscal_solvers
   pivot_normal_equations.cc
   pivot_robust.cc
   pivot_sksurgery_ransac.cc
+  recording_hygiene.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)
 set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)

@@ -47,16 +47,6 @@ double RegularizedGammaP(double a, double x) {
   return 1.0 - std::exp(log_prefix) * h;
 }
 
-double Median(std::vector<double> values) {
-  CHECK(!values.empty());
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  return 0.5 *
-         (upper + *std::max_element(values.begin(), values.begin() + mid));
-}
-
 }  // namespace
 
 double ChiSquareQuantile(double p, double dof) {
@@ -66,7 +56,7 @@ double ChiSquareQuantile(double p, double dof) {
   double low = 0.0;
   double high = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
   while (RegularizedGammaP(0.5 * dof, 0.5 * high) < p) high *= 2.0;
-  for (int i = 0; i < 200 && high - low > 1e-12 * high; ++i) {
+  for (int i = 0; i < 200 && high - low > 1e-10 * high; ++i) {
     const double mid = 0.5 * (low + high);
     (RegularizedGammaP(0.5 * dof, 0.5 * mid) < p ? low : high) = mid;
   }
@@ -85,26 +75,32 @@ NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
         "got " +
         std::to_string(residual_norms_mm.size()));
   }
+  // Sorted once, the median of the residuals inside a radius is a lookup.
+  std::vector<double> sorted = residual_norms_mm;
+  std::sort(sorted.begin(), sorted.end());
+  auto median_of_first = [&](size_t count) {
+    return count % 2 == 1 ? sorted[count / 2]
+                          : 0.5 * (sorted[count / 2 - 1] + sorted[count / 2]);
+  };
+  auto count_inside = [&](double radius) {
+    return static_cast<size_t>(
+        std::upper_bound(sorted.begin(), sorted.end(), radius) -
+        sorted.begin());
+  };
   const double radius_factor = std::sqrt(ChiSquareQuantile(0.95, dof));
   const double truncated_median = std::sqrt(ChiSquareQuantile(0.475, dof));
+  const double median = median_of_first(sorted.size());
   NoiseScale scale;
   scale.dof = dof;
-  scale.sigma_mm =
-      initial_sigma_mm > 0.0
-          ? initial_sigma_mm
-          : Median(residual_norms_mm) / std::sqrt(ChiSquareQuantile(0.5, dof));
+  scale.sigma_mm = initial_sigma_mm > 0.0
+                       ? initial_sigma_mm
+                       : median / std::sqrt(ChiSquareQuantile(0.5, dof));
   constexpr int kMaxIterations = 100;
-  std::vector<double> inside;
-  inside.reserve(residual_norms_mm.size());
   while (scale.sigma_mm > 0.0 && scale.iterations < kMaxIterations) {
     ++scale.iterations;
-    const double radius = radius_factor * scale.sigma_mm;
-    inside.clear();
-    for (double r : residual_norms_mm) {
-      if (r <= radius) inside.push_back(r);
-    }
-    if (inside.empty()) break;
-    const double next = Median(inside) / truncated_median;
+    const size_t inside = count_inside(radius_factor * scale.sigma_mm);
+    if (inside == 0) break;
+    const double next = median_of_first(inside) / truncated_median;
     const double change = std::abs(next - scale.sigma_mm);
     scale.sigma_mm = next;
     if (change <= 1e-6 * next) {
@@ -114,15 +110,12 @@ NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
   }
   // Never more than half the residuals outside the 95% radius: with few
   // residuals the iteration can otherwise shrink onto the smallest ones.
-  scale.sigma_mm =
-      std::max(scale.sigma_mm, Median(residual_norms_mm) / radius_factor);
+  scale.sigma_mm = std::max(scale.sigma_mm, median / radius_factor);
   // Exact data (a synthetic recording without noise) has residuals at the
   // rounding level; a nanometre floor keeps the scale usable.
   scale.sigma_mm = std::max(scale.sigma_mm, kMinNoiseSigmaMm);
   scale.radius_mm = radius_factor * scale.sigma_mm;
-  scale.inliers = static_cast<int>(
-      std::count_if(residual_norms_mm.begin(), residual_norms_mm.end(),
-                    [&](double r) { return r <= scale.radius_mm; }));
+  scale.inliers = static_cast<int>(count_inside(scale.radius_mm));
   return scale;
 }
 

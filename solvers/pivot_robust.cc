@@ -43,12 +43,16 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
                             const PivotResult& start,
                             const LossOptions& loss_options) {
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
+  // RobustWeight's rho'(s) / rho'(0), with rho'(0) evaluated once.
+  double rho[3];
+  loss->Evaluate(0.0, rho);
+  const double slope_at_zero = rho[1];
   PivotResult result = start;
   for (int i = 0; i < kMaxIrlsIterations; ++i) {
     PivotNormalEquations equations;
     for (const Rigid3& pose : poses) {
-      const double s = (pose * result.tip - result.post).squaredNorm();
-      equations.Add(pose, RobustWeight(loss.get(), s));
+      loss->Evaluate((pose * result.tip - result.post).squaredNorm(), rho);
+      equations.Add(pose, rho[1] / slope_at_zero);
     }
     Vec3 tip, post;
     if (!equations.Solve(&tip, &post)) break;
@@ -56,7 +60,8 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
         (tip - result.tip).norm() + (post - result.post).norm();
     result.tip = tip;
     result.post = post;
-    if (change <= 1e-10 * (1.0 + result.post.norm())) break;
+    // Ceres polishes the last digits.
+    if (change <= 1e-6) break;
   }
   ComputePivotResiduals(poses, &result);
   return result;

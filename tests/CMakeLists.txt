@@ -48,7 +48,7 @@ endforeach()
 target_sources(bad_input_catalogue_test PRIVATE input_catalogue.cc)
 
 # Robust pivot calibration (issue 11, branch robust).
-foreach(test loss_scale_test pivot_robust_test)
+foreach(test loss_scale_test pivot_robust_test recording_hygiene_test)
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

@@ -88,11 +88,11 @@ struct LossScaleReport {
   NoiseScale noise;  // the estimated inlier noise (auto), or of the fit
   // Frames whose robust weight at the solution is >= kRejectedWeight.
   double inlier_fraction = 0.0;
-  // Refinements run while the scale settled (1 for a given scale).
+  // Refinements run while the scale settled (1 for a given scale), whether
+  // it settled, and the quantile whose radius the auto scale rejects beyond.
   int refinements = 0;
-  // How it was chosen, in words, e.g. "auto: 95% radius 3.45 mm of the
-  // inlier noise (sigma 1.234 mm), settled after 3 refinements".
-  std::string description;
+  bool settled = true;
+  double quantile = 0.0;
 };
 
 }  // namespace ciscal

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "core/error.h"
 #include "solvers/pivot_joint.h"
@@ -14,12 +13,6 @@ namespace ciscal {
 namespace {
 
 constexpr int kMaxIrlsIterations = 200;
-
-std::string Format(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), format, value);
-  return buffer;
-}
 
 // sqrt(sum_j |G_kj - (R_k (g_j - tip) + post)|^2) per frame: the marker
 // model's residual norm of frame k as its loss sees it.
@@ -67,17 +60,6 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
   return result;
 }
 
-std::string AutoDescription(const NoiseScale& noise, double quantile,
-                            int refinements, bool settled) {
-  return "auto: " + Format("%g", 100 * quantile) + "% radius " +
-         Format("%.3f", noise.Radius(quantile)) +
-         " mm of the inlier noise (sigma " + Format("%.3f", noise.sigma_mm) +
-         " mm, dof " + Format("%.1f", noise.dof) + "), " +
-         (settled ? "settled" : "not settled") + " after " +
-         std::to_string(refinements) + " refinement" +
-         (refinements == 1 ? "" : "s");
-}
-
 // Weights, rejected fraction and the scale report's remaining fields;
 // `fit_noise` computes the noise of the final fit when the scale was not
 // chosen from the data.
@@ -119,8 +101,8 @@ void SettleScale(const RobustPivotOptions& options, NoiseScale noise,
   }
   report.noise = noise;
   report.scale_mm = to_scale(noise.Radius(options.rejection_quantile));
-  report.description = AutoDescription(noise, options.rejection_quantile,
-                                       report.refinements, settled);
+  report.settled = settled;
+  report.quantile = options.rejection_quantile;
   robust->loss.scale_mm = report.scale_mm;
 }
 
@@ -131,9 +113,19 @@ void DescribeFixedScale(RobustPivotEstimate* robust) {
       least_squares ? LossScaleSource::kNone : LossScaleSource::kGiven;
   report.scale_mm = least_squares ? 0.0 : robust->loss.scale_mm;
   report.refinements = 1;
-  report.description = least_squares
-                           ? "none: least squares"
-                           : "given: " + Format("%g", report.scale_mm) + " mm";
+}
+
+// Stage 1: the consensus start, with the recording's rotation spread.
+PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
+                           const RobustPivotOptions& options,
+                           const PivotOptions& pivot,
+                           RobustPivotEstimate* robust) {
+  const double spread = CheckPivotPoses(poses, pivot);
+  robust->consensus = PivotConsensus(poses, options.consensus);
+  robust->consensus_used = true;
+  PivotResult start = robust->consensus.pivot;
+  start.rotation_spread_deg = spread;
+  return start;
 }
 
 bool UsesConsensus(const RobustPivotOptions& options) {
@@ -185,11 +177,7 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
   robust.loss = options.loss;
   PivotResult start;
   if (UsesConsensus(options)) {
-    const double spread = CheckPivotPoses(poses, pivot);
-    robust.consensus = PivotConsensus(poses, options.consensus);
-    robust.consensus_used = true;
-    start = robust.consensus.pivot;
-    start.rotation_spread_deg = spread;
+    start = ConsensusStart(poses, options, pivot, &robust);
     if (options.auto_scale) {
       auto refit = [&](double scale, const NoiseScale& previous) {
         LossOptions loss = options.loss;
@@ -244,11 +232,7 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
   robust.loss = options.loss;
   PivotResult start;
   if (UsesConsensus(options)) {
-    const double spread = CheckPivotPoses(probe.poses, pivot);
-    robust.consensus = PivotConsensus(probe.poses, options.consensus);
-    robust.consensus_used = true;
-    start = robust.consensus.pivot;
-    start.rotation_spread_deg = spread;
+    start = ConsensusStart(probe.poses, options, pivot, &robust);
     if (options.auto_scale) {
       auto refit = [&](double scale, const NoiseScale& previous) {
         LossOptions loss = options.loss;

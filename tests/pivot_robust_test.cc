@@ -338,9 +338,11 @@ TEST(RobustPivot, RealRecordingRejectsAtMostOneFifth) {
       EstimatePivotRobustFromPoses(recording.poses);
   const double rejected =
       static_cast<double>(robust.estimate.rejected_frames.size()) / 1151;
-  std::printf("real recording: rejected %.1f%%, scale %.3f mm (%s)\n",
-              100 * rejected, robust.scale.scale_mm,
-              robust.scale.description.c_str());
+  std::printf(
+      "real recording: rejected %.1f%%, scale %.3f mm, sigma %.3f mm, "
+      "dof %.2f\n",
+      100 * rejected, robust.scale.scale_mm, robust.scale.noise.sigma_mm,
+      robust.scale.noise.dof);
   EXPECT_LE(rejected, 0.20);
   EXPECT_GT(rejected, 0.0);  // the slip-like segments 489-523, 721-734
   EXPECT_NEAR(robust.scale.inlier_fraction, 1.0 - rejected, 1e-12);

@@ -33,3 +33,5 @@ target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
 add_executable(real_recording real_recording.cc)
 target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
                       ciscal_warnings)
+# Realistic scenarios with the peers (issue 11, item 8).
+target_sources(ciscal_bench PRIVATE scenario_sweep.cc)

@@ -8,8 +8,10 @@
 
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,87 +19,127 @@
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_estimate.h"
+#include "solvers/pivot_robust.h"
 #include "solvers/split_consistency.h"
+#include "solvers/tracker_error_model.h"
 
 DEFINE_string(poses, "../shared/data/real/sksurgery-pivot-1151",
               "the pose recording (file or folder)");
 DEFINE_string(parts, "1,2,4", "numbers of contiguous parts to split into");
+DEFINE_string(tracker, "polaris_spectra",
+              "tracker whose stated accuracy models its error field");
+DEFINE_double(tracker_accuracy_mm, -1.0,
+              "tracker 3D RMS accuracy (mm); negative: --tracker's");
 
 namespace ciscal {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start)
+      .count();
+}
+
 struct Method {
   std::string name;
-  PivotMethod method;
-  LossOptions loss;
+  // The estimate and the loss it was fitted with.
+  std::function<std::pair<PivotEstimate, LossOptions>(
+      const std::vector<Rigid3>&)>
+      solve;
 };
 
-struct PartResult {
-  Vec3 post;
-  Vec3 sigma_iid;
-  Vec3 sigma_hac;
-  CorrelatedPivotUncertainty hac;
-};
+const std::vector<Method>& Methods() {
+  static const std::vector<Method> methods = {
+      {"closed form",
+       [](const std::vector<Rigid3>& poses) {
+         return std::make_pair(
+             EstimatePivotFromPoses(poses, PivotMethod::kAlgebraic),
+             LossOptions{});
+       }},
+      {"robust default (pivot_robust.h)",
+       [](const std::vector<Rigid3>& poses) {
+         const RobustPivotEstimate r = EstimatePivotRobustFromPoses(poses);
+         return std::make_pair(r.estimate, r.loss);
+       }},
+      {"pose cauchy 1 mm",
+       [](const std::vector<Rigid3>& poses) {
+         RefineOptions refine;
+         refine.loss = {"cauchy", 1.0, 1.0};
+         return std::make_pair(
+             EstimatePivotFromPoses(poses, PivotMethod::kPose, refine),
+             refine.loss);
+       }},
+  };
+  return methods;
+}
 
-PartResult Calibrate(const std::vector<Rigid3>& poses, const Method& method) {
-  RefineOptions refine;
-  refine.loss = method.loss;
-  const PivotEstimate estimate =
-      EstimatePivotFromPoses(poses, method.method, refine);
-  PartResult result;
-  result.post = estimate.pivot.post;
-  result.sigma_iid = estimate.post.sigma_mm;
-  const LossOptions used =
-      method.method == PivotMethod::kAlgebraic ? LossOptions{} : method.loss;
-  result.hac = PoseModelCorrelatedUncertainty(poses, estimate, used);
-  result.sigma_hac = result.hac.post.sigma_mm;
-  return result;
+std::vector<int> ParseCounts(const std::string& text) {
+  std::vector<int> counts;
+  for (size_t pos = 0; pos < text.size();) {
+    const size_t comma = std::min(text.find(',', pos), text.size());
+    counts.push_back(std::stoi(text.substr(pos, comma - pos)));
+    pos = comma + 1;
+  }
+  return counts;
 }
 
 int Run() {
   const PoseRecording recording = ReadPoseRecording(FLAGS_poses);
   const std::vector<Rigid3>& poses = recording.poses;
-  std::printf("%s: %zu poses\n", FLAGS_poses.c_str(), poses.size());
-  const std::vector<Method> methods = {
-      {"closed form", PivotMethod::kAlgebraic, {}},
-      {"pose trivial", PivotMethod::kPose, {}},
-      {"pose cauchy 1", PivotMethod::kPose, {"cauchy", 1.0, 1.0}},
-      {"pose cauchy 5", PivotMethod::kPose, {"cauchy", 5.0, 1.0}},
-  };
-  std::vector<int> part_counts;
-  for (size_t pos = 0; pos < FLAGS_parts.size();) {
-    const size_t comma = FLAGS_parts.find(',', pos);
-    part_counts.push_back(std::stoi(FLAGS_parts.substr(pos, comma - pos)));
-    pos = comma == std::string::npos ? FLAGS_parts.size() : comma + 1;
-  }
-  for (const Method& method : methods) {
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = FLAGS_tracker_accuracy_mm >= 0.0
+                            ? FLAGS_tracker_accuracy_mm
+                            : TrackerAccuracyMm(FLAGS_tracker);
+  std::printf(
+      "%s: %zu poses; tracker error %.3f mm RMS, correlation length %.0f "
+      "mm\n",
+      FLAGS_poses.c_str(), poses.size(), tracker.accuracy_mm,
+      tracker.correlation_length_mm);
+  std::printf(
+      "scatter / sigma = sqrt(sum_parts sum_axes ((p_i - pbar_w) / "
+      "sigma_i)^2 / (3 (K - 1))); honest sigmas give about 1\n");
+  for (const Method& method : Methods()) {
     std::printf("\n%s\n", method.name.c_str());
-    for (int k : part_counts) {
-      std::vector<Vec3> posts, sigmas_iid, sigmas_hac;
+    for (int k : ParseCounts(FLAGS_parts)) {
+      std::vector<Vec3> posts, iid, within, total;
       for (const auto& [begin, end] : ContiguousParts(poses.size(), k)) {
         const std::vector<Rigid3> part(poses.begin() + begin,
                                        poses.begin() + end);
-        const auto start = std::chrono::steady_clock::now();
-        const PartResult r = Calibrate(part, method);
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - start)
-                              .count();
-        posts.push_back(r.post);
-        sigmas_iid.push_back(r.sigma_iid);
-        sigmas_hac.push_back(r.sigma_hac);
+        auto start = Clock::now();
+        const auto [estimate, loss] = method.solve(part);
+        const double estimate_ms = Ms(start);
+        start = Clock::now();
+        const CorrelatedPivotUncertainty hac =
+            PoseModelCorrelatedUncertainty(part, estimate, loss);
+        const double hac_ms = Ms(start);
+        start = Clock::now();
+        const CorrelatedPivotUncertainty sum = AddTrackerError(
+            hac, TrackerErrorCovariance(part, estimate, loss, tracker));
+        const double tracker_ms = Ms(start);
+        posts.push_back(estimate.pivot.post);
+        iid.push_back(estimate.post.sigma_mm);
+        within.push_back(hac.post.sigma_mm);
+        total.push_back(sum.post.sigma_mm);
         std::printf(
             "  frames %4d-%4d post %9.3f %9.3f %9.3f  sigma iid %.3f %.3f "
-            "%.3f  hac %.3f %.3f %.3f  L %3d rho %.3f Neff %6.1f nu %5.1f "
-            "%.2f ms\n",
-            begin, end - 1, r.post.x(), r.post.y(), r.post.z(), r.sigma_iid.x(),
-            r.sigma_iid.y(), r.sigma_iid.z(), r.sigma_hac.x(), r.sigma_hac.y(),
-            r.sigma_hac.z(), r.hac.bandwidth_frames, r.hac.lag1_autocorrelation,
-            r.hac.effective_frames, r.hac.degrees_of_freedom, ms);
+            "%.3f  within %.3f %.3f %.3f  total %.3f %.3f %.3f  L %3d rho "
+            "%.3f Neff %5.1f rejected %4zu  ms: fit %.2f hac %.2f tracker "
+            "%.2f\n",
+            begin, end - 1, estimate.pivot.post.x(), estimate.pivot.post.y(),
+            estimate.pivot.post.z(), iid.back().x(), iid.back().y(),
+            iid.back().z(), within.back().x(), within.back().y(),
+            within.back().z(), total.back().x(), total.back().y(),
+            total.back().z(), hac.bandwidth_frames, hac.lag1_autocorrelation,
+            hac.effective_frames, estimate.rejected_frames.size(), estimate_ms,
+            hac_ms, tracker_ms);
       }
       if (k >= 2) {
-        std::printf("  %d parts: scatter / sigma  iid %.2f  hac %.2f\n", k,
-                    SplitScatter(posts, sigmas_iid),
-                    SplitScatter(posts, sigmas_hac));
+        std::printf(
+            "  %d parts: scatter / sigma  iid %.2f  within %.2f  total "
+            "%.2f\n",
+            k, SplitScatter(posts, iid), SplitScatter(posts, within),
+            SplitScatter(posts, total));
       }
     }
   }

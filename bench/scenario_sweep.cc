@@ -55,7 +55,8 @@ Outcome Judge(const Trial& trial, const PivotEstimate& estimate,
       TrackerErrorCovariance(trial.poses, estimate, loss, *trial.tracker));
   out.has_uncertainty = true;
   out.post_covered = Inside(total.post, total.quantile_95, out.post_error);
-  out.post_covered_iid = Inside(estimate.post, kChiSquare3Dof95, out.post_error);
+  out.post_covered_iid =
+      Inside(estimate.post, kChiSquare3Dof95, out.post_error);
   out.tip_covered = Inside(total.tip, total.quantile_95, out.tip_error);
   out.tip_covered_within =
       Inside(within.tip, within.quantile_95, out.tip_error);
@@ -80,8 +81,8 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
        }},
       {"sphere",
        [](const Trial& t) {
-         return FromPivot(
-             t, SolvePivotSphere(t.truth->recording.frames, t.poses));
+         return FromPivot(t,
+                          SolvePivotSphere(t.truth->recording.frames, t.poses));
        }},
       {"algebraic",
        [](const Trial& t) {
@@ -157,8 +158,9 @@ std::vector<ScenarioSpec> SelectScenarios(const std::string& names) {
   while (pos <= names.size()) {
     const size_t comma = std::min(names.find(',', pos), names.size());
     const std::string name = names.substr(pos, comma - pos);
-    const auto it = std::find_if(all.begin(), all.end(),
-                                 [&](const ScenarioSpec& s) { return s.name == name; });
+    const auto it =
+        std::find_if(all.begin(), all.end(),
+                     [&](const ScenarioSpec& s) { return s.name == name; });
     if (it == all.end()) {
       std::string valid;
       for (const ScenarioSpec& s : all) valid += " " + s.name;
@@ -285,9 +287,9 @@ void PrintScenarioTable(const std::vector<ScenarioSummary>& rows,
                         std::ostream& out) {
   char line[512];
   std::snprintf(line, sizeof(line),
-                "%-13s %-17s %5s %9s %8s %7s %8s %8s %8s %8s %6s\n",
-                "scenario", "method", "fail", "post RMSE", "/oracle",
-                "tip RMSE", "cover", "iid", "tip tot", "tip in", "Neff");
+                "%-13s %-17s %5s %9s %8s %7s %8s %8s %8s %8s %6s\n", "scenario",
+                "method", "fail", "post RMSE", "/oracle", "tip RMSE", "cover",
+                "iid", "tip tot", "tip in", "Neff");
   out << line;
   for (const ScenarioSummary& r : rows) {
     auto percent = [](double v) {
@@ -303,8 +305,7 @@ void PrintScenarioTable(const std::vector<ScenarioSummary>& rows,
                   r.tip_rmse_mm, percent(r.post_cover_honest).c_str(),
                   percent(r.post_cover_iid).c_str(),
                   percent(r.tip_cover_total).c_str(),
-                  percent(r.tip_cover_within).c_str(),
-                  r.mean_effective_frames);
+                  percent(r.tip_cover_within).c_str(), r.mean_effective_frames);
     out << line;
   }
 }

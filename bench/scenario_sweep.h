@@ -66,7 +66,8 @@ struct ScenarioSummary {
   double mean_frames = 0.0;
 };
 
-std::vector<ScenarioSummary> RunScenarioSweep(const ScenarioSweepConfig& config);
+std::vector<ScenarioSummary> RunScenarioSweep(
+    const ScenarioSweepConfig& config);
 
 // CSV: scenario,method,trials,failures,post_rmse_mm,tip_rmse_mm,
 // post_ratio_to_oracle,post_cover_honest,post_cover_iid,tip_cover_total,

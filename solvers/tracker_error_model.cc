@@ -133,7 +133,8 @@ CorrelatedPivotUncertainty AddTrackerError(
     const Eigen::Matrix<double, 6, 6>& tracker) {
   CorrelatedPivotUncertainty total = within;
   total.covariance = within.covariance + tracker;
-  const double within_trace = within.covariance.bottomRightCorner<3, 3>().trace();
+  const double within_trace =
+      within.covariance.bottomRightCorner<3, 3>().trace();
   const double total_trace = total.covariance.bottomRightCorner<3, 3>().trace();
   if (!within.model_floor && within_trace > 0.0) {
     const double ratio = total_trace / within_trace;

@@ -205,11 +205,11 @@ TEST(TrackerErrorCovariance, TotalRegionCoversTheTipOverSessions) {
     const Eigen::Matrix<double, 6, 6> tracker =
         TrackerErrorCovariance(poses, closed, LossOptions{}, model);
     const Vec3 error = closed.pivot.tip - rec.tip;
-    const PointUncertainty total = MakePointUncertaintyAt(
-        hac.tip.covariance + tracker.topLeftCorner<3, 3>(), kChiSquare3Dof95);
-    covered_total += Covers(total, kChiSquare3Dof95, error);
+    const CorrelatedPivotUncertainty total = AddTrackerError(hac, tracker);
+    EXPECT_GE(total.degrees_of_freedom, hac.degrees_of_freedom);
+    covered_total += Covers(total.tip, total.quantile_95, error);
     covered_within += Covers(hac.tip, hac.quantile_95, error);
-    predicted += total.covariance.trace();
+    predicted += total.tip.covariance.trace();
     observed += error.squaredNorm();
   }
   EXPECT_GE(covered_total, 0.90 * kSessions);

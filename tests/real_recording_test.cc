@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <functional>
 #include <string>
 
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_estimate.h"
+#include "solvers/pivot_robust.h"
 #include "solvers/split_consistency.h"
+#include "solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -29,25 +32,33 @@ std::string RealRecordingDir() {
 
 struct Scatter {
   double iid = 0.0;
-  double honest = 0.0;
+  double within = 0.0;  // correlation-aware
+  double total = 0.0;   // with a Polaris Spectra's 0.25 mm error field
 };
 
+// An estimate and the loss it was fitted with.
+using Solver = std::function<std::pair<PivotEstimate, LossOptions>(
+    const std::vector<Rigid3>&)>;
+
 Scatter SplitScatterOf(const std::vector<Rigid3>& poses, int num_parts,
-                       PivotMethod method, const LossOptions& loss) {
-  std::vector<Vec3> posts, iid, honest;
+                       const Solver& solve) {
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
+  std::vector<Vec3> posts, iid, within, total;
   for (const auto& [begin, end] : ContiguousParts(poses.size(), num_parts)) {
     const std::vector<Rigid3> part(poses.begin() + begin, poses.begin() + end);
-    RefineOptions refine;
-    refine.loss = loss;
-    const PivotEstimate estimate = EstimatePivotFromPoses(part, method, refine);
-    const CorrelatedPivotUncertainty hac = PoseModelCorrelatedUncertainty(
-        part, estimate,
-        method == PivotMethod::kAlgebraic ? LossOptions{} : loss);
+    const auto [estimate, loss] = solve(part);
+    const CorrelatedPivotUncertainty hac =
+        PoseModelCorrelatedUncertainty(part, estimate, loss);
     posts.push_back(estimate.pivot.post);
     iid.push_back(estimate.post.sigma_mm);
-    honest.push_back(hac.post.sigma_mm);
+    within.push_back(hac.post.sigma_mm);
+    total.push_back(AddTrackerError(hac, TrackerErrorCovariance(part, estimate,
+                                                                loss, tracker))
+                        .post.sigma_mm);
   }
-  return {SplitScatter(posts, iid), SplitScatter(posts, honest)};
+  return {SplitScatter(posts, iid), SplitScatter(posts, within),
+          SplitScatter(posts, total)};
 }
 
 class RealRecording : public ::testing::Test {
@@ -63,21 +74,35 @@ class RealRecording : public ::testing::Test {
 };
 
 TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
-  struct Case {
-    PivotMethod method;
-    LossOptions loss;
+  const std::vector<std::pair<std::string, Solver>> methods = {
+      {"closed form",
+       [](const std::vector<Rigid3>& p) {
+         return std::make_pair(
+             EstimatePivotFromPoses(p, PivotMethod::kAlgebraic), LossOptions{});
+       }},
+      {"robust default",
+       [](const std::vector<Rigid3>& p) {
+         const RobustPivotEstimate r = EstimatePivotRobustFromPoses(p);
+         return std::make_pair(r.estimate, r.loss);
+       }},
+      {"pose cauchy 1 mm",
+       [](const std::vector<Rigid3>& p) {
+         RefineOptions refine;
+         refine.loss = {"cauchy", 1.0, 1.0};
+         return std::make_pair(
+             EstimatePivotFromPoses(p, PivotMethod::kPose, refine),
+             refine.loss);
+       }},
   };
-  for (const Case& c :
-       {Case{PivotMethod::kAlgebraic, {}}, Case{PivotMethod::kPose, {}},
-        Case{PivotMethod::kPose, {"cauchy", 1.0, 1.0}},
-        Case{PivotMethod::kPose, {"cauchy", 5.0, 1.0}}}) {
+  for (const auto& [name, solve] : methods) {
     for (int parts : {2, 4}) {
-      SCOPED_TRACE(std::string(PivotMethodName(c.method)) + " " + c.loss.name +
-                   " " + std::to_string(c.loss.scale_mm) + " mm, " +
-                   std::to_string(parts) + " parts");
-      const Scatter s = SplitScatterOf(poses_, parts, c.method, c.loss);
-      EXPECT_GE(s.honest, 0.5);
-      EXPECT_LE(s.honest, 2.0);
+      SCOPED_TRACE(name + ", " + std::to_string(parts) + " parts");
+      const Scatter s = SplitScatterOf(poses_, parts, solve);
+      EXPECT_GE(s.within, 0.5);
+      EXPECT_LE(s.within, 2.0);
+      EXPECT_GE(s.total, 0.5);
+      EXPECT_LE(s.total, 2.0);
+      EXPECT_LE(s.total, s.within);
       // What independent-frame sigmas claim: 4.5-13 times too little.
       EXPECT_GT(s.iid, 4.0);
     }

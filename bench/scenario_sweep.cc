@@ -79,10 +79,13 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
        [](const Trial& t) {
          return FromPivot(t, SolvePivotSksurgeryRansac(t.poses).pivot);
        }},
-      {"sphere",
+      {"sphere",  // on the tool origins, as scikit-surgery fits it
        [](const Trial& t) {
-         return FromPivot(t,
-                          SolvePivotSphere(t.truth->recording.frames, t.poses));
+         std::vector<PointCloud> origins;
+         for (const Rigid3& pose : t.poses) {
+           origins.push_back(PointCloud(Eigen::Matrix3Xd(pose.translation())));
+         }
+         return FromPivot(t, SolvePivotSphere(origins, t.poses));
        }},
       {"algebraic",
        [](const Trial& t) {

@@ -35,7 +35,8 @@ std::vector<ScenarioSpec> RealisticScenarios();
 std::vector<ScenarioSpec> SelectScenarios(const std::string& names);
 
 // The methods, in a fixed order: peers (sksurgery_ransac: scikit-surgery's
-// RANSAC with its defaults; sphere: sphere fitting), ciscal's closed form
+// RANSAC with its defaults; sphere: a sphere fitted to the tool origins,
+// as scikit-surgery does), ciscal's closed form
 // (algebraic), its robust default on the poses (robust_pose), and the
 // oracle: the closed form on the true inlier frames (the bound with the
 // inliers known).

@@ -41,5 +41,6 @@ target_link_libraries(ciscal_solvers
 target_sources(ciscal_solvers PRIVATE
   pivot_correlated_covariance.cc
   split_consistency.cc
+  pivot_honest_uncertainty.cc
   tracker_error_model.cc
 )

@@ -293,6 +293,9 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
   const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
+  const bool least_squares =
+      dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
+  const std::vector<int>& rejected = estimate.rejected_frames;
   Eigen::MatrixXd scores(6, num_frames);
   std::vector<Eigen::MatrixXd> exact, irls;
   exact.reserve(num_frames);
@@ -300,7 +303,11 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
   for (int k = 0; k < num_frames; ++k) {
     const Eigen::Matrix3d rotation = poses[k].linear();
     const Vec3 e = rotation * tip + poses[k].translation() - post;
-    const auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    if (least_squares &&
+        std::binary_search(rejected.begin(), rejected.end(), k)) {
+      d1 = d2 = 0.0;  // a method without a loss left this frame out
+    }
     Eigen::Matrix<double, 3, 6> j;
     j << rotation, -Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 6, 1> g = j.transpose() * e;

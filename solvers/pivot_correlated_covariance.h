@@ -118,7 +118,9 @@ struct CorrelatedPivotUncertainty {
 
 // The algebraic and pose models: theta = (tip, post), e_k = R_k tip + p_k -
 // post, J_k = [R_k  -I]; `loss` is the one the estimate was fitted with
-// (trivial for the closed form). Uses estimate.pivot.tip and post.
+// (trivial for the closed form). Uses estimate.pivot.tip and post; with the
+// trivial loss, the frames in estimate.rejected_frames (a method that drops
+// frames by a rule of its own) are left out.
 CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const CorrelatedCovarianceOptions& options = {});

@@ -28,6 +28,7 @@ DEFINE_string(poses, "../shared/data/real/sksurgery-pivot-1151",
 DEFINE_string(parts, "1,2,4", "numbers of contiguous parts to split into");
 DEFINE_string(tracker, "polaris_spectra",
               "tracker whose stated accuracy models its error field");
+DEFINE_int32(repeats, 21, "runs per timed stage (the median is printed)");
 DEFINE_double(tracker_accuracy_mm, -1.0,
               "tracker 3D RMS accuracy (mm); negative: --tracker's");
 
@@ -99,6 +100,31 @@ int Run() {
   std::printf(
       "scatter / sigma = sqrt(sum_parts sum_axes ((p_i - pbar_w) / "
       "sigma_i)^2 / (3 (K - 1))); honest sigmas give about 1\n");
+  // Speed on the whole recording: median of --repeats runs of each stage.
+  auto median_ms = [](const std::function<void()>& work) {
+    std::vector<double> times;
+    for (int i = 0; i < FLAGS_repeats; ++i) {
+      const auto start = Clock::now();
+      work();
+      times.push_back(Ms(start));
+    }
+    std::sort(times.begin(), times.end());
+    return std::make_pair(times[times.size() / 2], times.front());
+  };
+  const RobustPivotEstimate robust = EstimatePivotRobustFromPoses(poses);
+  const auto fit = median_ms([&] { EstimatePivotRobustFromPoses(poses); });
+  const auto hac = median_ms([&] {
+    PoseModelCorrelatedUncertainty(poses, robust.estimate, robust.loss);
+  });
+  const auto field = median_ms([&] {
+    TrackerErrorCovariance(poses, robust.estimate, robust.loss, tracker);
+  });
+  std::printf(
+      "speed on %zu frames, median (min) of %d runs: robust default %.2f "
+      "(%.2f) ms, correlation-aware covariance %.2f (%.2f) ms, tracker "
+      "error %.2f (%.2f) ms\n",
+      poses.size(), FLAGS_repeats, fit.first, fit.second, hac.first, hac.second,
+      field.first, field.second);
   for (const Method& method : Methods()) {
     std::printf("\n%s\n", method.name.c_str());
     for (int k : ParseCounts(FLAGS_parts)) {

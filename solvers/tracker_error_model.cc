@@ -1,6 +1,8 @@
 #include "solvers/tracker_error_model.h"
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "core/error.h"
@@ -102,13 +104,41 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   for (int m = 0; m < modes; ++m) {
     for (int i = 0; i < 3; ++i) frequencies(i, m) = normal(rng);
   }
-  Eigen::Matrix3Xd origins(3, num_frames);
-  for (int k = 0; k < num_frames; ++k) origins.col(k) = poses[k].translation();
-  const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // K x M
+  // Frames whose tool origins share a cell of l / 8 see the same field to
+  // within a phase of about 0.1 rad (|f| ~ 1 / l, 0.9 cells from the
+  // cell's mean): sum them, so that the cost grows with the volume swept,
+  // not with the frames.
+  const double cell = model.correlation_length_mm / 8.0;
+  std::map<std::array<int64_t, 3>, int> cells;
+  std::vector<int> cell_of(num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    const Vec3 c = poses[k].translation() / cell;
+    const std::array<int64_t, 3> key = {
+        static_cast<int64_t>(std::floor(c.x())),
+        static_cast<int64_t>(std::floor(c.y())),
+        static_cast<int64_t>(std::floor(c.z()))};
+    cell_of[k] =
+        cells.emplace(key, static_cast<int>(cells.size())).first->second;
+  }
+  const int num_cells = static_cast<int>(cells.size());
+  Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(18, num_cells);
+  Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(18, num_cells);
+  Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
+  for (int k = 0; k < num_frames; ++k) {
+    g_cells.col(cell_of[k]) += g.col(k);
+    q_cells.col(cell_of[k]) += q.col(k);
+    origins.col(cell_of[k]) += poses[k].translation();
+    counts(cell_of[k]) += 1.0;
+  }
+  origins = origins.array().rowwise() / counts.transpose().array();
+  const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // C x M
   const Eigen::MatrixXd cosines = phase.array().cos().matrix();
   const Eigen::MatrixXd sines = phase.array().sin().matrix();
-  const Eigen::MatrixXd g_cos = g * cosines, g_sin = g * sines;  // 18 x M
-  const Eigen::MatrixXd q_cos = q * cosines, q_sin = q * sines;
+  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 18 x M
+  const Eigen::MatrixXd g_sin = g_cells * sines;
+  const Eigen::MatrixXd q_cos = q_cells * cosines;
+  const Eigen::MatrixXd q_sin = q_cells * sines;
 
   // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient.
   Mat6 spread = Mat6::Zero();

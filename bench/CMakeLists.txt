@@ -35,3 +35,6 @@ target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
                       ciscal_warnings)
 # Realistic scenarios with the peers (issue 11, item 8).
 target_sources(ciscal_bench PRIVATE scenario_sweep.cc)
+add_executable(scenarios scenarios.cc)
+target_link_libraries(scenarios PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)

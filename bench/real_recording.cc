@@ -44,10 +44,7 @@ double Ms(Clock::time_point start) {
 
 struct Method {
   std::string name;
-  // The estimate and the loss it was fitted with.
-  std::function<std::pair<PivotEstimate, LossOptions>(
-      const std::vector<Rigid3>&)>
-      solve;
+  PoseCalibration solve;
 };
 
 const std::vector<Method>& Methods() {
@@ -128,44 +125,30 @@ int Run() {
   for (const Method& method : Methods()) {
     std::printf("\n%s\n", method.name.c_str());
     for (int k : ParseCounts(FLAGS_parts)) {
-      std::vector<Vec3> posts, iid, within, total;
-      for (const auto& [begin, end] : ContiguousParts(poses.size(), k)) {
-        const std::vector<Rigid3> part(poses.begin() + begin,
-                                       poses.begin() + end);
-        auto start = Clock::now();
-        const auto [estimate, loss] = method.solve(part);
-        const double estimate_ms = Ms(start);
-        start = Clock::now();
-        const CorrelatedPivotUncertainty hac =
-            PoseModelCorrelatedUncertainty(part, estimate, loss);
-        const double hac_ms = Ms(start);
-        start = Clock::now();
-        const CorrelatedPivotUncertainty sum = AddTrackerError(
-            hac, TrackerErrorCovariance(part, estimate, loss, tracker));
-        const double tracker_ms = Ms(start);
-        posts.push_back(estimate.pivot.post);
-        iid.push_back(estimate.post.sigma_mm);
-        within.push_back(hac.post.sigma_mm);
-        total.push_back(sum.post.sigma_mm);
+      const std::vector<PartCalibration> parts =
+          CalibrateParts(poses, k, method.solve, tracker);
+      for (const PartCalibration& part : parts) {
+        const Vec3& post = part.estimate.pivot.post;
+        const Vec3& iid = part.estimate.post.sigma_mm;
+        const CorrelatedPivotUncertainty& within = part.honest.within;
+        const Vec3& total = part.honest.post.sigma_mm;
         std::printf(
             "  frames %4d-%4d post %9.3f %9.3f %9.3f  sigma iid %.3f %.3f "
             "%.3f  within %.3f %.3f %.3f  total %.3f %.3f %.3f  L %3d rho "
-            "%.3f Neff %5.1f rejected %4zu  ms: fit %.2f hac %.2f tracker "
-            "%.2f\n",
-            begin, end - 1, estimate.pivot.post.x(), estimate.pivot.post.y(),
-            estimate.pivot.post.z(), iid.back().x(), iid.back().y(),
-            iid.back().z(), within.back().x(), within.back().y(),
-            within.back().z(), total.back().x(), total.back().y(),
-            total.back().z(), hac.bandwidth_frames, hac.lag1_autocorrelation,
-            hac.effective_frames, estimate.rejected_frames.size(), estimate_ms,
-            hac_ms, tracker_ms);
+            "%.3f Neff %5.1f rejected %4zu\n",
+            part.begin, part.end - 1, post.x(), post.y(), post.z(), iid.x(),
+            iid.y(), iid.z(), within.post.sigma_mm.x(),
+            within.post.sigma_mm.y(), within.post.sigma_mm.z(), total.x(),
+            total.y(), total.z(), within.bandwidth_frames,
+            within.lag1_autocorrelation, within.effective_frames,
+            part.estimate.rejected_frames.size());
       }
       if (k >= 2) {
+        const SplitScatters s = SplitScattersOf(parts);
         std::printf(
             "  %d parts: scatter / sigma  iid %.2f  within %.2f  total "
             "%.2f\n",
-            k, SplitScatter(posts, iid), SplitScatter(posts, within),
-            SplitScatter(posts, total));
+            k, s.iid, s.within, s.total);
       }
     }
   }

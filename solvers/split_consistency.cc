@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <cmath>
+#include <tuple>
 
 namespace ciscal {
 
@@ -38,6 +39,40 @@ double SplitScatter(const std::vector<Vec3>& posts,
     sum += (posts[i] - mean).cwiseQuotient(sigmas_mm[i]).squaredNorm();
   }
   return std::sqrt(sum / (3.0 * (num_parts - 1)));
+}
+
+std::vector<PartCalibration> CalibrateParts(const std::vector<Rigid3>& poses,
+                                            int num_parts,
+                                            const PoseCalibration& calibrate,
+                                            const TrackerErrorModel& tracker) {
+  std::vector<PartCalibration> parts;
+  for (const auto& [begin, end] :
+       ContiguousParts(static_cast<int>(poses.size()), num_parts)) {
+    const std::vector<Rigid3> frames(poses.begin() + begin,
+                                     poses.begin() + end);
+    PartCalibration part;
+    part.begin = begin;
+    part.end = end;
+    LossOptions loss;
+    std::tie(part.estimate, loss) = calibrate(frames);
+    part.estimate.poses = frames;
+    part.honest =
+        EstimateHonestUncertainty(part.estimate, false, {}, loss, tracker);
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+SplitScatters SplitScattersOf(const std::vector<PartCalibration>& parts) {
+  std::vector<Vec3> posts, iid, within, total;
+  for (const PartCalibration& part : parts) {
+    posts.push_back(part.estimate.pivot.post);
+    iid.push_back(part.estimate.post.sigma_mm);
+    within.push_back(part.honest.within.post.sigma_mm);
+    total.push_back(part.honest.post.sigma_mm);
+  }
+  return {SplitScatter(posts, iid), SplitScatter(posts, within),
+          SplitScatter(posts, total)};
 }
 
 }  // namespace ciscal

@@ -1,9 +1,15 @@
 #ifndef CISCAL_SOLVERS_SPLIT_CONSISTENCY_H_
 #define CISCAL_SOLVERS_SPLIT_CONSISTENCY_H_
 
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_honest_uncertainty.h"
+#include "solvers/robust_loss.h"
+#include "solvers/tracker_error_model.h"
 
 namespace ciscal {
 
@@ -27,6 +33,33 @@ std::vector<std::pair<int, int>> ContiguousParts(int num_frames, int num_parts);
 // positive sigmas.
 double SplitScatter(const std::vector<Vec3>& posts,
                     const std::vector<Vec3>& sigmas_mm);
+
+// A pose-recording calibration: the estimate and the loss it was fitted
+// with (trivial for the closed form).
+using PoseCalibration = std::function<std::pair<PivotEstimate, LossOptions>(
+    const std::vector<Rigid3>&)>;
+
+// One contiguous part calibrated alone, with its honest uncertainty.
+struct PartCalibration {
+  int begin = 0;  // frames [begin, end)
+  int end = 0;
+  PivotEstimate estimate;
+  HonestUncertainty honest;
+};
+
+std::vector<PartCalibration> CalibrateParts(const std::vector<Rigid3>& poses,
+                                            int num_parts,
+                                            const PoseCalibration& calibrate,
+                                            const TrackerErrorModel& tracker);
+
+// SplitScatter of the parts' posts against their independent-noise,
+// within-recording and total sigmas.
+struct SplitScatters {
+  double iid = 0.0;
+  double within = 0.0;
+  double total = 0.0;
+};
+SplitScatters SplitScattersOf(const std::vector<PartCalibration>& parts);
 
 }  // namespace ciscal
 

@@ -30,37 +30,6 @@ std::string RealRecordingDir() {
   return PathExists(dir) ? dir : "";
 }
 
-struct Scatter {
-  double iid = 0.0;
-  double within = 0.0;  // correlation-aware
-  double total = 0.0;   // with a Polaris Spectra's 0.25 mm error field
-};
-
-// An estimate and the loss it was fitted with.
-using Solver = std::function<std::pair<PivotEstimate, LossOptions>(
-    const std::vector<Rigid3>&)>;
-
-Scatter SplitScatterOf(const std::vector<Rigid3>& poses, int num_parts,
-                       const Solver& solve) {
-  TrackerErrorModel tracker;
-  tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
-  std::vector<Vec3> posts, iid, within, total;
-  for (const auto& [begin, end] : ContiguousParts(poses.size(), num_parts)) {
-    const std::vector<Rigid3> part(poses.begin() + begin, poses.begin() + end);
-    const auto [estimate, loss] = solve(part);
-    const CorrelatedPivotUncertainty hac =
-        PoseModelCorrelatedUncertainty(part, estimate, loss);
-    posts.push_back(estimate.pivot.post);
-    iid.push_back(estimate.post.sigma_mm);
-    within.push_back(hac.post.sigma_mm);
-    total.push_back(AddTrackerError(hac, TrackerErrorCovariance(part, estimate,
-                                                                loss, tracker))
-                        .post.sigma_mm);
-  }
-  return {SplitScatter(posts, iid), SplitScatter(posts, within),
-          SplitScatter(posts, total)};
-}
-
 class RealRecording : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -74,7 +43,9 @@ class RealRecording : public ::testing::Test {
 };
 
 TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
-  const std::vector<std::pair<std::string, Solver>> methods = {
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
+  const std::vector<std::pair<std::string, PoseCalibration>> methods = {
       {"closed form",
        [](const std::vector<Rigid3>& p) {
          return std::make_pair(
@@ -97,7 +68,8 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
   for (const auto& [name, solve] : methods) {
     for (int parts : {2, 4}) {
       SCOPED_TRACE(name + ", " + std::to_string(parts) + " parts");
-      const Scatter s = SplitScatterOf(poses_, parts, solve);
+      const SplitScatters s =
+          SplitScattersOf(CalibrateParts(poses_, parts, solve, tracker));
       EXPECT_GE(s.within, 0.5);
       EXPECT_LE(s.within, 2.0);
       EXPECT_GE(s.total, 0.5);

@@ -8,10 +8,9 @@
 #include "core/error.h"
 #include "core/pa1_io.h"
 #include "core/pose_io.h"
-#include "solvers/distortion_correction.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pa1_pipeline.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/pose_quality.h"
+#include "solvers/tracker_error_model.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
 DEFINE_string(optpivot, "",
@@ -53,32 +52,36 @@ DEFINE_int32(max_iterations, 100, "Iteration limit of the Ceres solver.");
 DEFINE_double(min_rotation_deg, 15.0,
               "Smallest rotation spread (largest angle between two frames' "
               "orientations) a pivot recording must show.");
+DEFINE_string(tracker, "auto",
+              "Tracker whose spatially varying error enters the total "
+              "uncertainty: none, polaris_vicra, polaris_spectra (0.25 mm "
+              "RMS), polaris_vega (0.12 mm); auto: polaris_spectra for "
+              "--poses, none for the PA1 inputs (simulated).");
+DEFINE_double(tracker_accuracy_mm, -1.0,
+              "The tracker's 3D RMS accuracy in mm; overrides --tracker "
+              "(negative: --tracker's).");
+DEFINE_double(tracker_correlation_mm, 200.0,
+              "Correlation length (mm) of the tracker's error field.");
 
 namespace ciscal {
 
-RegistrationMethod RegistrationFromFlags() {
-  return ParseRegistrationMethod(FLAGS_registration);
-}
-
-RefineOptions RefineOptionsFromFlags() {
-  RefineOptions options;
-  options.loss.name = FLAGS_loss;
-  options.loss.scale_mm = FLAGS_loss_scale;
-  options.loss.scale2_mm = FLAGS_loss_scale2;
-  options.noise_sigma_mm = FLAGS_noise_sigma;
-  options.max_iterations = FLAGS_max_iterations;
-  if (FLAGS_noise_sigma < 0.0) {
-    throw InputError("--noise_sigma must be >= 0 (0 estimates it)");
-  }
-  if (FLAGS_max_iterations < 1)
-    throw InputError("--max_iterations must be >= 1");
-  MakeLoss(options.loss);  // validates the name and scales
-  return options;
-}
-
-PivotOptions PivotOptionsFromFlags() {
-  PivotOptions options;
-  options.min_rotation_deg = FLAGS_min_rotation_deg;
+PivotCalibrationOptions CalibrationOptionsFromFlags() {
+  PivotCalibrationOptions options;
+  options.registration = ParseRegistrationMethod(FLAGS_registration);
+  options.refine.loss.type = ParseLossType(FLAGS_loss);
+  options.refine.loss.scale_mm = FLAGS_loss_scale;
+  options.refine.loss.scale2_mm = FLAGS_loss_scale2;
+  options.refine.noise_sigma_mm = FLAGS_noise_sigma;
+  options.refine.max_iterations = FLAGS_max_iterations;
+  options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
+  const std::string tracker =
+      FLAGS_tracker != "auto"
+          ? FLAGS_tracker
+          : (FLAGS_poses.empty() ? "none" : "polaris_spectra");
+  options.tracker.accuracy_mm = FLAGS_tracker_accuracy_mm >= 0.0
+                                    ? FLAGS_tracker_accuracy_mm
+                                    : TrackerAccuracyMm(tracker);
+  options.tracker.correlation_length_mm = FLAGS_tracker_correlation_mm;
   return options;
 }
 
@@ -89,14 +92,13 @@ namespace {
 void CorrectEmDistortion(const CalBody& calbody,
                          const std::vector<CalFrame>& calreadings,
                          RegistrationMethod registration, PivotInput* input) {
-  const DistortionFit fit =
-      FitDistortionFromCalibration(calbody, calreadings, registration);
-  const CorrectedFrames corrected = CorrectDistortion(fit.model, input->frames);
-  input->frames = corrected.frames;
-  std::string description = DescribeDistortionFit(fit);
+  EmCorrection correction =
+      CorrectEmPivot(calbody, calreadings, input->frames, registration);
+  const CorrectedFrames& corrected = correction.empivot;
+  std::string description = DescribeDistortionFit(correction.fit);
   description.pop_back();  // the final newline
   input->notes.push_back(description);
-  if (fit.degree > 0 && corrected.num_outside > 0) {
+  if (correction.fit.degree > 0 && corrected.num_outside > 0) {
     input->notes.push_back(
         std::to_string(corrected.num_outside) + " of " +
         std::to_string(corrected.num_points) +
@@ -105,6 +107,7 @@ void CorrectEmDistortion(const CalBody& calbody,
             static_cast<int>(std::lround(corrected.max_outside_mm))) +
         " mm from it");
   }
+  input->frames = std::move(correction.empivot.frames);
 }
 
 PivotInput PoseInputFromFlags() {
@@ -125,7 +128,7 @@ PivotInput PoseInputFromFlags() {
   if (!skipped.empty()) input.notes.push_back(skipped);
   // Refuse a static or barely rotated recording before solving.
   PoseQualityOptions quality;
-  quality.pivot = PivotOptionsFromFlags();
+  quality.pivot = CalibrationOptionsFromFlags().pivot;
   quality.min_translation_mm = FLAGS_min_translation_mm;
   CheckPoseQuality(input.poses, quality);
   return input;
@@ -195,14 +198,12 @@ std::vector<PivotInput> PivotInputsFromFileRoot(
 }
 
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
-                                     PivotMethod method,
-                                     const RefineOptions& refine,
-                                     const PivotOptions& pivot,
-                                     RegistrationMethod registration) {
+                                     const PivotMethodInfo& method,
+                                     const PivotCalibrationOptions& options) {
   PivotEstimate estimate =
       input.poses.empty()
-          ? EstimatePivot(input.frames, method, refine, pivot, registration)
-          : EstimatePivotFromPoses(input.poses, method, refine, pivot);
+          ? EstimatePivot(method, input.frames, options)
+          : EstimatePivotFromPoses(method, input.poses, options);
   // Report rejected frames by the source's numbering.
   if (!input.frame_numbers.empty()) {
     for (int& frame : estimate.rejected_frames) {

@@ -26,20 +26,6 @@ std::string Triple(const Vec3& v) {
   return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
 }
 
-std::string ModelDescription(const PivotRun& run) {
-  switch (run.model) {
-    case PivotMethod::kAlgebraic:
-      return "closed form (Horn per frame, algebraic least-squares pivot)";
-    case PivotMethod::kPose:
-      return "Ceres pose model sum_k rho(|F_k tip - post|^2), loss " +
-             run.refine.loss.name;
-    case PivotMethod::kMarkers:
-      return "Ceres joint marker model (maximum likelihood), loss " +
-             run.refine.loss.name;
-  }
-  return "";
-}
-
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) return "null";
   return Printf("%.10g", value);
@@ -94,8 +80,20 @@ PoseQuality MeasureMotion(const PivotEstimate& estimate) {
 
 }  // namespace
 
+// The headline uncertainty: the honest (total) one when there is one.
+const PointUncertainty& HeadlineTip(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.tip : estimate.tip;
+}
+const PointUncertainty& HeadlinePost(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.post : estimate.post;
+}
+
+double Radius95(const PointUncertainty& u) {
+  return u.valid ? u.semi_axes_95_mm.maxCoeff() : NAN;
+}
+
 double PostRadius95(const PivotEstimate& estimate) {
-  return estimate.post.valid ? estimate.post.semi_axes_95_mm.maxCoeff() : NAN;
+  return Radius95(HeadlinePost(estimate));
 }
 
 std::string PivotReportText(const PivotInput& input, const PivotRun& run,
@@ -103,22 +101,40 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   const PivotResult& pivot = estimate.pivot;
   std::ostringstream out;
   out << input.label << " from " << input.source << "\n";
-  out << "method   " << run.method << ": " << ModelDescription(run) << "\n";
+  out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
+      << DescribePivotMethod(*run.method, run.options) << "\n";
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
-  if (estimate.post.valid) {
-    out << "  sigma  " << Triple(estimate.post.sigma_mm)
+  const PointUncertainty& post = HeadlinePost(estimate);
+  const HonestUncertainty& honest = estimate.honest;
+  if (post.valid) {
+    out << "  sigma  " << Triple(post.sigma_mm)
         << "  mm; 95% ellipsoid semi-axes "
-        << Printf("%.4f %.4f %.4f mm", estimate.post.semi_axes_95_mm.x(),
-                  estimate.post.semi_axes_95_mm.y(),
-                  estimate.post.semi_axes_95_mm.z())
+        << Printf("%.4f %.4f %.4f mm", post.semi_axes_95_mm.x(),
+                  post.semi_axes_95_mm.y(), post.semi_axes_95_mm.z())
+        << (honest.valid ? Printf(" (total: within-recording + tracker "
+                                  "%.2f mm RMS)",
+                                  honest.tracker_accuracy_mm)
+                         : std::string())
+        << "\n";
+  }
+  if (honest.valid && estimate.post.valid) {
+    out << "  within " << Triple(honest.within.post.sigma_mm)
+        << "  mm; independent-noise sigma "
+        << Printf("%.4f %.4f %.4f mm", estimate.post.sigma_mm.x(),
+                  estimate.post.sigma_mm.y(), estimate.post.sigma_mm.z())
+        << Printf("; %.1f effective frames (lag-1 autocorrelation %.2f, "
+                  "bandwidth %d)",
+                  honest.within.effective_frames,
+                  honest.within.lag1_autocorrelation,
+                  honest.within.bandwidth_frames)
         << "\n";
   }
   out << "tip      " << Triple(pivot.tip)
       << (input.poses.empty()
               ? "  mm (probe frame: first frame's marker centroid)\n"
               : "  mm (tool frame of the recording)\n");
-  if (estimate.tip.valid) {
-    out << "  sigma  " << Triple(estimate.tip.sigma_mm) << "  mm\n";
+  if (HeadlineTip(estimate).valid) {
+    out << "  sigma  " << Triple(HeadlineTip(estimate).sigma_mm) << "  mm\n";
   }
   if (input.true_post) {
     out << "true post" << Triple(*input.true_post) << "  error "
@@ -139,7 +155,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << "\n";
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
-  if (run.model != PivotMethod::kAlgebraic) {
+  if (run.method->takes_loss) {
     out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
                   estimate.solver.iterations, estimate.solver.initial_cost,
                   estimate.solver.final_cost,
@@ -157,26 +173,45 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                             bool last = false) {
     out << "  " << JsonString(name) << ": " << value << (last ? "\n" : ",\n");
   };
-  field("method", JsonString(run.method));
-  field("model", JsonString(PivotMethodName(run.model)));
-  field("loss", JsonString(run.model == PivotMethod::kAlgebraic
-                               ? "trivial"
-                               : run.refine.loss.name));
-  field("loss_scale_mm", JsonNumber(run.refine.loss.scale_mm));
-  field("registration", JsonString(RegistrationMethodName(run.registration)));
+  const RefineOptions& refine = run.options.refine;
+  field("method", JsonString(PivotMethodLabel(*run.method, run.options)));
+  field("model", JsonString(run.method->id));
+  field("loss",
+        JsonString(run.method->takes_loss ? LossTypeToString(refine.loss.type)
+                                          : "trivial"));
+  field("loss_scale_mm", JsonNumber(refine.loss.scale_mm));
+  field("registration",
+        JsonString(RegistrationMethodName(run.options.registration)));
   field("probe", JsonString(input.label));
   field("input", JsonString(input.source));
   field("frames", std::to_string(pivot.frame_residuals_mm.size()));
   field("tip", JsonArray(pivot.tip));
   field("post", JsonArray(pivot.post));
-  field("tip_sigma_mm",
-        estimate.tip.valid ? JsonArray(estimate.tip.sigma_mm) : "null");
-  field("post_sigma_mm",
-        estimate.post.valid ? JsonArray(estimate.post.sigma_mm) : "null");
-  field("post_semi_axes_95_mm", estimate.post.valid
-                                    ? JsonArray(estimate.post.semi_axes_95_mm)
-                                    : "null");
-  field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
+  // The headline (honest: total, correlation-aware) uncertainty, then the
+  // within-recording part and the independent-noise one ("_iid").
+  const auto uncertainty = [&field](const std::string& suffix,
+                                    const PointUncertainty& tip,
+                                    const PointUncertainty& post) {
+    field("tip_sigma_mm" + suffix,
+          tip.valid ? JsonArray(tip.sigma_mm) : "null");
+    field("post_sigma_mm" + suffix,
+          post.valid ? JsonArray(post.sigma_mm) : "null");
+    field("tip_semi_axes_95_mm" + suffix,
+          tip.valid ? JsonArray(tip.semi_axes_95_mm) : "null");
+    field("post_semi_axes_95_mm" + suffix,
+          post.valid ? JsonArray(post.semi_axes_95_mm) : "null");
+    field("post_radius_95_mm" + suffix, JsonNumber(Radius95(post)));
+  };
+  const HonestUncertainty& honest = estimate.honest;
+  uncertainty("", HeadlineTip(estimate), HeadlinePost(estimate));
+  uncertainty("_within", honest.within.tip, honest.within.post);
+  uncertainty("_iid", estimate.tip, estimate.post);
+  field("effective_frames", JsonNumber(honest.within.effective_frames));
+  field("bandwidth_frames", std::to_string(honest.within.bandwidth_frames));
+  field("lag1_autocorrelation",
+        JsonNumber(honest.within.lag1_autocorrelation));
+  field("quantile_95", JsonNumber(honest.total.quantile_95));
+  field("tracker_accuracy_mm", JsonNumber(honest.tracker_accuracy_mm));
   field("rms_mm", JsonNumber(pivot.rms_mm));
   field("max_mm", JsonNumber(pivot.max_mm));
   field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));
@@ -198,11 +233,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("iterations", std::to_string(estimate.solver.iterations));
   field("initial_cost", JsonNumber(estimate.solver.initial_cost));
   field("final_cost", JsonNumber(estimate.solver.final_cost));
-  field("usable",
-        estimate.solver.usable || run.model == PivotMethod::kAlgebraic
-            ? "true"
-            : "false",
-        /*last=*/true);
+  field("usable", estimate.solver.usable ? "true" : "false", /*last=*/true);
   out << "}\n";
   return out.str();
 }

@@ -18,7 +18,8 @@
 #include "core/error.h"
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/split_consistency.h"
 #include "solvers/tracker_error_model.h"
@@ -52,7 +53,7 @@ const std::vector<Method>& Methods() {
       {"closed form",
        [](const std::vector<Rigid3>& poses) {
          return std::make_pair(
-             EstimatePivotFromPoses(poses, PivotMethod::kAlgebraic),
+             EstimatePivotFromPoses(FindPivotMethod("algebraic"), poses),
              LossOptions{});
        }},
       {"robust default (pivot_robust.h)",
@@ -63,9 +64,9 @@ const std::vector<Method>& Methods() {
       {"pose cauchy 1 mm",
        [](const std::vector<Rigid3>& poses) {
          RefineOptions refine;
-         refine.loss = {"cauchy", 1.0, 1.0};
+         refine.loss = {LossType::kCauchy, 1.0, 1.0};
          return std::make_pair(
-             EstimatePivotFromPoses(poses, PivotMethod::kPose, refine),
+             EstimatePivotFromPoses(FindPivotMethod("pose"), poses, {{}, refine}),
              refine.loss);
        }},
   };

@@ -142,7 +142,7 @@ double RejectionPoint(const std::string& loss_name) {
   // The weight decreases in |r| for every other loss: bisect on the unit
   // scale loss.
   const std::unique_ptr<ceres::LossFunction> loss =
-      MakeLoss(LossOptions{loss_name, 1.0, 1.0});
+      MakeLoss(LossOptions{ParseLossType(loss_name), 1.0, 1.0});
   double low = 0.0;
   double high = 100.0;
   for (int i = 0; i < 100; ++i) {

@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
+#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/point_uncertainty.h"
 #include "solvers/robust_loss.h"
 
@@ -98,23 +100,6 @@ double Hotelling3Quantile95(double nu);
 // instead of chi^2_3(0.95).
 PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
                                         double quantile);
-
-// The correlation-aware uncertainty of a pivot estimate.
-struct CorrelatedPivotUncertainty {
-  PointUncertainty tip;   // probe frame, semi-axes at quantile_95
-  PointUncertainty post;  // tracker frame
-  Eigen::Matrix<double, 6, 6> covariance;  // of [tip; post]
-  int bandwidth_frames = 0;                // L
-  double lag1_autocorrelation = 0.0;
-  // K tr(C_post, lag 0) / tr(C_post): how many independent frames the
-  // recording is worth, in [1, K].
-  double effective_frames = 0.0;
-  double degrees_of_freedom = 0.0;
-  double quantile_95 = kChiSquare3Dof95;
-  // The estimate's own independent-noise covariance claimed less
-  // precision than the sandwich and was kept (with chi^2_3(0.95)).
-  bool model_floor = false;
-};
 
 // The algebraic and pose models: theta = (tip, post), e_k = R_k tip + p_k -
 // post, J_k = [R_k  -I]; `loss` is the one the estimate was fitted with

@@ -5,7 +5,9 @@
 
 #include "core/point_cloud.h"
 #include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
+#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/robust_loss.h"
 #include "solvers/tracker_error_model.h"
 
@@ -21,15 +23,6 @@ namespace ciscal {
 //            loss, the frames they rejected left out);
 //   total  = within + the tracker's error field (tracker_error_model.h),
 //            what another recording of the same tool could differ by.
-struct HonestUncertainty {
-  bool valid = false;
-  PointUncertainty tip;  // total; semi-axes at total.quantile_95
-  PointUncertainty post;
-  CorrelatedPivotUncertainty within;
-  CorrelatedPivotUncertainty total;
-  double tracker_accuracy_mm = 0.0;
-};
-
 // `frames` are the marker frames when `marker_model` (the estimate is
 // RefinePivotJoint's), else ignored; the estimate's poses are used. Returns
 // valid = false (and no throw) when the estimate has fewer than 3 poses.

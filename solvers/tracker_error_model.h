@@ -7,7 +7,9 @@
 
 #include "core/point_cloud.h"
 #include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
+#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
@@ -34,13 +36,8 @@ namespace ciscal {
 // num_modes random Fourier modes (frequencies ~ N(0, I / l^2), fixed by
 // `seed`), each with a cosine and a sine coefficient vector ~ N(0, I), and
 // the covariance of [tip; post] is propagated through them exactly: cheap
-// (two K x 6 x modes products) and deterministic.
-struct TrackerErrorModel {
-  double accuracy_mm = 0.0;  // 3D RMS over the volume; 0: no tracker error
-  double correlation_length_mm = 200.0;
-  int num_modes = 128;
-  uint64_t seed = 1;
-};
+// (two K x 6 x modes products) and deterministic. TrackerErrorModel
+// (solvers/pivot_uncertainty_types.h) holds accuracy, length, modes, seed.
 
 // Named trackers and their stated 3D RMS volumetric accuracy (mm) for a
 // single marker:

@@ -90,7 +90,7 @@ TEST(AutoLossScale, RejectsExactlyOutsideTheRadius) {
        {"huber", "softl1", "cauchy", "arctan", "tukey"}) {
     SCOPED_TRACE(name);
     const double scale = AutoLossScale(name, 3.0);
-    const auto loss = MakeLoss(LossOptions{name, scale, 1.0});
+    const auto loss = MakeLoss(LossOptions{ParseLossType(name), scale, 1.0});
     EXPECT_GE(RobustWeight(loss.get(), 2.99 * 2.99), kRejectedWeight);
     EXPECT_LT(RobustWeight(loss.get(), 3.01 * 3.01), kRejectedWeight);
   }

@@ -142,7 +142,7 @@ TEST(PoseModelCorrelatedUncertainty, DoesNotShrinkWhenFramesAreDownWeighted) {
   const PivotResult start = SolvePivotAlgebraic(poses);
   const PivotEstimate closed = AlgebraicPivotUncertainty(poses, start);
   RefineOptions options;
-  options.loss = {"cauchy", 0.2, 1.0};
+  options.loss = {LossType::kCauchy, 0.2, 1.0};
   const PivotEstimate robust = RefinePivotPoses(poses, start, options);
   const CorrelatedPivotUncertainty hac_ls =
       PoseModelCorrelatedUncertainty(poses, closed, LossOptions{});

@@ -11,7 +11,8 @@
 
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/split_consistency.h"
 #include "solvers/tracker_error_model.h"
@@ -49,7 +50,7 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
       {"closed form",
        [](const std::vector<Rigid3>& p) {
          return std::make_pair(
-             EstimatePivotFromPoses(p, PivotMethod::kAlgebraic), LossOptions{});
+             EstimatePivotFromPoses(FindPivotMethod("algebraic"), p), LossOptions{});
        }},
       {"robust default",
        [](const std::vector<Rigid3>& p) {
@@ -59,9 +60,9 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
       {"pose cauchy 1 mm",
        [](const std::vector<Rigid3>& p) {
          RefineOptions refine;
-         refine.loss = {"cauchy", 1.0, 1.0};
+         refine.loss = {LossType::kCauchy, 1.0, 1.0};
          return std::make_pair(
-             EstimatePivotFromPoses(p, PivotMethod::kPose, refine),
+             EstimatePivotFromPoses(FindPivotMethod("pose"), p, {{}, refine}),
              refine.loss);
        }},
   };
@@ -83,7 +84,7 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
 
 TEST_F(RealRecording, AboutFiftyIndependentFrames) {
   const PivotEstimate closed =
-      EstimatePivotFromPoses(poses_, PivotMethod::kAlgebraic);
+      EstimatePivotFromPoses(FindPivotMethod("algebraic"), poses_);
   const CorrelatedPivotUncertainty hac =
       PoseModelCorrelatedUncertainty(poses_, closed, LossOptions{});
   EXPECT_GT(hac.lag1_autocorrelation, 0.9);

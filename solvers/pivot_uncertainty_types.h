@@ -1,0 +1,55 @@
+#ifndef CISCAL_SOLVERS_PIVOT_UNCERTAINTY_TYPES_H_
+#define CISCAL_SOLVERS_PIVOT_UNCERTAINTY_TYPES_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "solvers/point_uncertainty.h"
+
+namespace ciscal {
+
+// The types of the honest uncertainty every pivot estimate carries
+// (PivotEstimate::honest) and of the tracker error model the options give
+// (PivotCalibrationOptions::tracker); what they mean and how they are
+// estimated: solvers/pivot_correlated_covariance.h,
+// solvers/tracker_error_model.h, solvers/pivot_honest_uncertainty.h.
+
+// The correlation-aware uncertainty of a pivot estimate.
+struct CorrelatedPivotUncertainty {
+  PointUncertainty tip;   // probe frame, semi-axes at quantile_95
+  PointUncertainty post;  // tracker frame
+  Eigen::Matrix<double, 6, 6> covariance;  // of [tip; post]
+  int bandwidth_frames = 0;                // L
+  double lag1_autocorrelation = 0.0;
+  // K tr(C_post, lag 0) / tr(C_post): how many independent frames the
+  // recording is worth, in [1, K].
+  double effective_frames = 0.0;
+  double degrees_of_freedom = 0.0;
+  double quantile_95 = kChiSquare3Dof95;
+  // The estimate's own independent-noise covariance claimed less
+  // precision than the sandwich and was kept (with chi^2_3(0.95)).
+  bool model_floor = false;
+};
+
+// The tracker's spatially varying error (solvers/tracker_error_model.h).
+struct TrackerErrorModel {
+  double accuracy_mm = 0.0;  // 3D RMS over the volume; 0: no tracker error
+  double correlation_length_mm = 200.0;
+  int num_modes = 128;
+  uint64_t seed = 1;
+};
+
+// The headline uncertainty of a pivot estimate
+// (solvers/pivot_honest_uncertainty.h).
+struct HonestUncertainty {
+  bool valid = false;
+  PointUncertainty tip;  // total; semi-axes at total.quantile_95
+  PointUncertainty post;
+  CorrelatedPivotUncertainty within;
+  CorrelatedPivotUncertainty total;
+  double tracker_accuracy_mm = 0.0;
+};
+
+}  // namespace ciscal
+
+#endif  // CISCAL_SOLVERS_PIVOT_UNCERTAINTY_TYPES_H_

@@ -315,7 +315,7 @@ TEST(RobustPivot, MarkerModelFindsTheSlippedFrames) {
     RobustPivotOptions options;
     options.consensus.seed = seed;
     const RobustPivotEstimate robust = EstimatePivotRobust(rec.frames, options);
-    EXPECT_EQ(robust.model, PivotMethod::kMarkers);
+    EXPECT_EQ(robust.model, PivotInputKind::kMarkers);
     const std::vector<int>& rejected = robust.estimate.rejected_frames;
     EXPECT_TRUE(std::includes(rejected.begin(), rejected.end(),
                               rec.outlier_frames.begin(),

@@ -11,6 +11,7 @@
 #include "pa1/pa1_pipeline.h"
 #include "solvers/pose_quality.h"
 #include "solvers/tool_frame.h"
+#include "solvers/tracker_error_model.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
 DEFINE_string(optpivot, "",
@@ -56,6 +57,16 @@ DEFINE_int32(max_iterations, 100, "Iteration limit of the Ceres solver.");
 DEFINE_double(min_rotation_deg, 15.0,
               "Smallest rotation spread (largest angle between two frames' "
               "orientations) a pivot recording must show.");
+DEFINE_string(tracker, "auto",
+              "Tracker whose spatially varying error enters the total "
+              "uncertainty: none, polaris_vicra, polaris_spectra (0.25 mm "
+              "RMS), polaris_vega (0.12 mm); auto: polaris_spectra for "
+              "--poses, none for the PA1 inputs (simulated).");
+DEFINE_double(tracker_accuracy_mm, -1.0,
+              "The tracker's 3D RMS accuracy in mm; overrides --tracker "
+              "(negative: --tracker's).");
+DEFINE_double(tracker_correlation_mm, 200.0,
+              "Correlation length (mm) of the tracker's error field.");
 
 namespace ciscal {
 
@@ -68,6 +79,14 @@ PivotCalibrationOptions CalibrationOptionsFromFlags() {
   options.refine.noise_sigma_mm = FLAGS_noise_sigma;
   options.refine.max_iterations = FLAGS_max_iterations;
   options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
+  const std::string tracker =
+      FLAGS_tracker != "auto"
+          ? FLAGS_tracker
+          : (FLAGS_poses.empty() ? "none" : "polaris_spectra");
+  options.tracker.accuracy_mm = FLAGS_tracker_accuracy_mm >= 0.0
+                                    ? FLAGS_tracker_accuracy_mm
+                                    : TrackerAccuracyMm(tracker);
+  options.tracker.correlation_length_mm = FLAGS_tracker_correlation_mm;
   return options;
 }
 

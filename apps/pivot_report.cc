@@ -76,8 +76,20 @@ std::string RejectedList(const std::vector<std::string>& frames) {
 
 }  // namespace
 
+// The headline uncertainty: the honest (total) one when there is one.
+const PointUncertainty& HeadlineTip(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.tip : estimate.tip;
+}
+const PointUncertainty& HeadlinePost(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.post : estimate.post;
+}
+
+double Radius95(const PointUncertainty& u) {
+  return u.valid ? u.semi_axes_95_mm.maxCoeff() : NAN;
+}
+
 double PostRadius95(const PivotEstimate& estimate) {
-  return estimate.post.valid ? estimate.post.semi_axes_95_mm.maxCoeff() : NAN;
+  return Radius95(HeadlinePost(estimate));
 }
 
 std::string PivotReportText(const PivotInput& input, const PivotRun& run,
@@ -88,20 +100,37 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
       << DescribePivotMethod(*run.method, run.options) << "\n";
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
-  if (estimate.post.valid) {
-    out << "  sigma  " << Triple(estimate.post.sigma_mm)
+  const PointUncertainty& post = HeadlinePost(estimate);
+  const HonestUncertainty& honest = estimate.honest;
+  if (post.valid) {
+    out << "  sigma  " << Triple(post.sigma_mm)
         << "  mm; 95% ellipsoid semi-axes "
-        << StringPrintf("%.4f %.4f %.4f mm", estimate.post.semi_axes_95_mm.x(),
-                        estimate.post.semi_axes_95_mm.y(),
-                        estimate.post.semi_axes_95_mm.z())
+        << StringPrintf("%.4f %.4f %.4f mm", post.semi_axes_95_mm.x(),
+                  post.semi_axes_95_mm.y(), post.semi_axes_95_mm.z())
+        << (honest.valid ? StringPrintf(" (total: within-recording + tracker "
+                                  "%.2f mm RMS)",
+                                  honest.tracker_accuracy_mm)
+                         : std::string())
+        << "\n";
+  }
+  if (honest.valid && estimate.post.valid) {
+    out << "  within " << Triple(honest.within.post.sigma_mm)
+        << "  mm; independent-noise sigma "
+        << StringPrintf("%.4f %.4f %.4f mm", estimate.post.sigma_mm.x(),
+                  estimate.post.sigma_mm.y(), estimate.post.sigma_mm.z())
+        << StringPrintf("; %.1f effective frames (lag-1 autocorrelation %.2f, "
+                  "bandwidth %d)",
+                  honest.within.effective_frames,
+                  honest.within.lag1_autocorrelation,
+                  honest.within.bandwidth_frames)
         << "\n";
   }
   out << "tip      " << Triple(pivot.tip)
       << (input.poses.empty()
               ? "  mm (probe frame: first frame's marker centroid)\n"
               : "  mm (tool frame of the recording)\n");
-  if (estimate.tip.valid) {
-    out << "  sigma  " << Triple(estimate.tip.sigma_mm) << "  mm\n";
+  if (HeadlineTip(estimate).valid) {
+    out << "  sigma  " << Triple(HeadlineTip(estimate).sigma_mm) << "  mm\n";
   }
   if (input.true_post) {
     out << "true post" << Triple(*input.true_post) << "  error "
@@ -159,14 +188,31 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("frames", std::to_string(pivot.frame_residuals_mm.size()));
   field("tip", JsonArray(pivot.tip));
   field("post", JsonArray(pivot.post));
-  field("tip_sigma_mm",
-        estimate.tip.valid ? JsonArray(estimate.tip.sigma_mm) : "null");
-  field("post_sigma_mm",
-        estimate.post.valid ? JsonArray(estimate.post.sigma_mm) : "null");
-  field("post_semi_axes_95_mm", estimate.post.valid
-                                    ? JsonArray(estimate.post.semi_axes_95_mm)
-                                    : "null");
-  field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
+  // The headline (honest: total, correlation-aware) uncertainty, then the
+  // within-recording part and the independent-noise one ("_iid").
+  const auto uncertainty = [&field](const std::string& suffix,
+                                    const PointUncertainty& tip,
+                                    const PointUncertainty& post) {
+    field("tip_sigma_mm" + suffix,
+          tip.valid ? JsonArray(tip.sigma_mm) : "null");
+    field("post_sigma_mm" + suffix,
+          post.valid ? JsonArray(post.sigma_mm) : "null");
+    field("tip_semi_axes_95_mm" + suffix,
+          tip.valid ? JsonArray(tip.semi_axes_95_mm) : "null");
+    field("post_semi_axes_95_mm" + suffix,
+          post.valid ? JsonArray(post.semi_axes_95_mm) : "null");
+    field("post_radius_95_mm" + suffix, JsonNumber(Radius95(post)));
+  };
+  const HonestUncertainty& honest = estimate.honest;
+  uncertainty("", HeadlineTip(estimate), HeadlinePost(estimate));
+  uncertainty("_within", honest.within.tip, honest.within.post);
+  uncertainty("_iid", estimate.tip, estimate.post);
+  field("effective_frames", JsonNumber(honest.within.effective_frames));
+  field("bandwidth_frames", std::to_string(honest.within.bandwidth_frames));
+  field("lag1_autocorrelation",
+        JsonNumber(honest.within.lag1_autocorrelation));
+  field("quantile_95", JsonNumber(honest.total.quantile_95));
+  field("tracker_accuracy_mm", JsonNumber(honest.tracker_accuracy_mm));
   // What rms_mm, max_mm and frame_residuals_mm measure: |F_k tip - post|,
   // or the marker model's RMS marker distance per frame.
   field("residual",

@@ -34,3 +34,13 @@ endif()
 add_executable(pivot_accuracy pivot_accuracy.cc)
 target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_sim ciscal_app_main
                       ciscal_warnings)
+
+# The honesty of the claimed uncertainty on a real recording (issue 11).
+add_executable(real_recording real_recording.cc)
+target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
+                      ciscal_warnings)
+# Realistic scenarios with the peers (issue 11, item 8).
+target_sources(ciscal_bench PRIVATE scenario_sweep.cc)
+add_executable(scenarios scenarios.cc)
+target_link_libraries(scenarios PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)

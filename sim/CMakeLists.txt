@@ -2,7 +2,9 @@
 add_library(ciscal_sim
   distortion.cc
   random.cc
+  smooth_error_field.cc
   synthetic.cc
+  synthetic_realistic.cc
 )
 add_library(ciscal::sim ALIAS ciscal_sim)
 set_target_properties(ciscal_sim PROPERTIES EXPORT_NAME sim)

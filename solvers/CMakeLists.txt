@@ -4,19 +4,27 @@ add_library(ciscal_solvers
   distortion_correction.cc
   distortion_fit.cc
   horn_registration.cc
+  loss_scale.cc
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc
+  pivot_consensus.cc
+  pivot_correlated_covariance.cc
   pivot_crlb.cc
+  pivot_honest_uncertainty.cc
   pivot_joint.cc
   pivot_methods.cc
+  pivot_normal_equations.cc
   pivot_plus_rule.cc
   pivot_pose_refine.cc
+  pivot_robust.cc
+  pivot_sksurgery_ransac.cc
   pivot_sphere.cc
   pivot_types.cc
   point_uncertainty.cc
   pose_quality.cc
   probe_geometry_average.cc
   probe_poses.cc
+  recording_hygiene.cc
   refine_epilogue.cc
   refine_options.cc
   registration.cc
@@ -24,8 +32,10 @@ add_library(ciscal_solvers
   registration_input.cc
   registration_refine.cc
   robust_loss.cc
+  split_consistency.cc
   svd_registration.cc
   tool_frame.cc
+  tracker_error_model.cc
 )
 add_library(ciscal::solvers ALIAS ciscal_solvers)
 set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)

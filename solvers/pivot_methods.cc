@@ -6,6 +6,7 @@
 #include "core/string_util.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
+#include "solvers/pivot_honest_uncertainty.h"
 #include "solvers/pivot_joint.h"
 #include "solvers/pivot_plus_rule.h"
 #include "solvers/pivot_pose_refine.h"
@@ -96,6 +97,14 @@ PivotEstimate Run(const PivotMethodInfo& method, const PivotData& data,
   PivotEstimate estimate = method.run(data, options);
   if (estimate.geometry.size() == 0) estimate.geometry = data.probe.geometry;
   if (estimate.poses.empty()) estimate.poses = data.probe.poses;
+  // Every method's headline uncertainty, the same way: the marker model's
+  // profiled sandwich for marker residuals, otherwise the pose model's at
+  // the method's solution with the loss it used.
+  const bool markers = estimate.residual == PivotResidual::kMarkerDistance;
+  estimate.honest = EstimateHonestUncertainty(
+      estimate, markers, data.frames,
+      method.takes_loss ? options.refine.loss : LossOptions{},
+      options.tracker);
   return estimate;
 }
 

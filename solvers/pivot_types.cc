@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "solvers/tracker_error_model.h"
 
 namespace ciscal {
 
@@ -22,6 +23,7 @@ void PivotOptions::Validate() const {
 void PivotCalibrationOptions::Validate() const {
   pivot.Validate();
   refine.Validate();
+  ValidateTrackerErrorModel(tracker);
 }
 
 }  // namespace ciscal

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/point_uncertainty.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"
@@ -66,6 +67,10 @@ struct PivotEstimate {
   // marker model; no geometry for a pose recording).
   PointCloud geometry;
   std::vector<Rigid3> poses;
+  // The headline uncertainty: correlation-aware within this recording, and
+  // total with the tracker's error field; tip and post above are the
+  // independent-noise ones. Filled by the registry (pivot_methods.h).
+  HonestUncertainty honest;
 };
 
 // Every option of a pivot calibration, as the registry's methods
@@ -76,6 +81,9 @@ struct PivotCalibrationOptions {
   RefineOptions refine;  // loss, iterations, noise sigma, covariance
   // Per-frame registration of the probe's markers (marker recordings).
   RegistrationMethod registration = RegistrationMethod::kHorn;
+  // The tracker's error field, added to every estimate's total uncertainty
+  // (accuracy 0: none).
+  TrackerErrorModel tracker;
 
   // Throws InputError, naming the option, on any invalid value.
   void Validate() const;

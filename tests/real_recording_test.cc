@@ -1,0 +1,96 @@
+// The honesty goal of issue 11 on the shared real recording (scikit-surgery's
+// 1151 NDI poses): split into contiguous halves and quarters, the parts'
+// posts scatter about as much as their own claimed sigmas allow. Skipped
+// without the shared data.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <functional>
+#include <string>
+
+#include "core/pose_io.h"
+#include "solvers/pivot_correlated_covariance.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/pivot_types.h"
+#include "solvers/pivot_robust.h"
+#include "solvers/split_consistency.h"
+#include "solvers/tracker_error_model.h"
+#include "tests/test_support.h"
+
+namespace ciscal {
+namespace {
+
+// $CISCAL_DATA_DIR/../real/sksurgery-pivot-1151, or the shared folder beside
+// the project; empty when missing.
+std::string RealRecordingDir() {
+  const char* env = std::getenv("CISCAL_DATA_DIR");
+  const std::string dir =
+      env != nullptr ? std::string(env) + "/../real/sksurgery-pivot-1151"
+                     : CISCAL_REAL_RECORDING_DEFAULT;
+  return PathExists(dir) ? dir : "";
+}
+
+class RealRecording : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = RealRecordingDir();
+    if (dir_.empty()) GTEST_SKIP() << "shared real recording not found";
+    poses_ = ReadPoseRecording(dir_).poses;
+    ASSERT_EQ(poses_.size(), 1151u);
+  }
+  std::string dir_;
+  std::vector<Rigid3> poses_;
+};
+
+TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
+  const std::vector<std::pair<std::string, PoseCalibration>> methods = {
+      {"closed form",
+       [](const std::vector<Rigid3>& p) {
+         return std::make_pair(
+             EstimatePivotFromPoses(FindPivotMethod("algebraic"), p), LossOptions{});
+       }},
+      {"robust default",
+       [](const std::vector<Rigid3>& p) {
+         const RobustPivotEstimate r = EstimatePivotRobustFromPoses(p);
+         return std::make_pair(r.estimate, r.loss);
+       }},
+      {"pose cauchy 1 mm",
+       [](const std::vector<Rigid3>& p) {
+         RefineOptions refine;
+         refine.loss = {LossType::kCauchy, 1.0, 1.0};
+         return std::make_pair(
+             EstimatePivotFromPoses(FindPivotMethod("pose"), p, {{}, refine}),
+             refine.loss);
+       }},
+  };
+  for (const auto& [name, solve] : methods) {
+    for (int parts : {2, 4}) {
+      SCOPED_TRACE(name + ", " + std::to_string(parts) + " parts");
+      const SplitScatters s =
+          SplitScattersOf(CalibrateParts(poses_, parts, solve, tracker));
+      EXPECT_GE(s.within, 0.5);
+      EXPECT_LE(s.within, 2.0);
+      EXPECT_GE(s.total, 0.5);
+      EXPECT_LE(s.total, 2.0);
+      EXPECT_LE(s.total, s.within);
+      // What independent-frame sigmas claim: 4.5-13 times too little.
+      EXPECT_GT(s.iid, 4.0);
+    }
+  }
+}
+
+TEST_F(RealRecording, AboutFiftyIndependentFrames) {
+  const PivotEstimate closed =
+      EstimatePivotFromPoses(FindPivotMethod("algebraic"), poses_);
+  const CorrelatedPivotUncertainty hac =
+      PoseModelCorrelatedUncertainty(poses_, closed, LossOptions{});
+  EXPECT_GT(hac.lag1_autocorrelation, 0.9);
+  EXPECT_GT(hac.effective_frames, 20.0);
+  EXPECT_LT(hac.effective_frames, 120.0);
+}
+
+}  // namespace
+}  // namespace ciscal

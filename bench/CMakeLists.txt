@@ -28,3 +28,9 @@ endif()
 add_executable(pivot_accuracy pivot_accuracy.cc)
 target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
                       ciscal_warnings)
+
+# The measurement behind the robust estimator's defaults (issue 11, branch
+# robust); prints figures.
+add_executable(robust_choice robust_choice.cc)
+target_link_libraries(robust_choice PRIVATE ciscal_solvers gflags
+                      ciscal_warnings)

@@ -1,0 +1,215 @@
+// robust_choice: the measurement behind the robust estimator's defaults
+// (solvers/pivot_robust.h): post RMSE of each loss x rejection quantile,
+// for the pose and the marker model, against least squares on the true
+// inliers (the oracle) and scikit-surgery's RANSAC, on seeded synthetic
+// scenarios; with --real, the share of the real recording's frames each
+// choice rejects. Trial i of a scenario uses seed (seed + i) for the
+// recording and the consensus.
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/pose_io.h"
+#include "core/synthetic.h"
+#include "solvers/pivot_joint.h"
+#include "solvers/pivot_robust.h"
+#include "solvers/pivot_sksurgery_ransac.h"
+#include "solvers/probe_poses.h"
+#include "solvers/registration.h"
+
+DEFINE_int32(trials, 100, "Trials per scenario.");
+DEFINE_uint64(seed, 5000, "Seed of trial 0.");
+DEFINE_string(losses, "cauchy,tukey,huber,arctan,softl1", "Losses.");
+DEFINE_string(quantiles, "0.95,0.99,0.999", "Rejection quantiles.");
+DEFINE_string(real, "", "The real recording (a folder of 4x4 files).");
+
+namespace ciscal {
+namespace {
+
+template <typename T>
+std::vector<T> Split(const std::string& text) {
+  std::vector<T> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    std::stringstream value(item);
+    T parsed;
+    value >> parsed;
+    values.push_back(parsed);
+  }
+  return values;
+}
+
+struct Scenario {
+  const char* name;
+  int frames;
+  double outliers;
+  double sigma_mm;
+};
+
+std::vector<Rigid3> TrackerPoses(const PivotRecording& rec) {
+  std::vector<Rigid3> poses;
+  for (const PointCloud& frame : rec.frames) {
+    poses.push_back(Register(RegistrationMethod::kHorn, rec.geometry, frame));
+  }
+  return poses;
+}
+
+RobustPivotOptions Options(const std::string& loss, double quantile,
+                           uint64_t seed) {
+  RobustPivotOptions options;
+  options.loss.name = loss;
+  options.rejection_quantile = quantile;
+  options.consensus.inlier_quantile = quantile;
+  options.consensus.seed = seed;
+  options.refine.compute_covariance = false;
+  return options;
+}
+
+void RunScenario(const Scenario& scenario,
+                 const std::vector<std::string>& losses,
+                 const std::vector<double>& quantiles) {
+  const size_t cells = losses.size() * quantiles.size();
+  std::vector<double> pose_squares(cells), marker_squares(cells);
+  double oracle_pose = 0.0, oracle_markers = 0.0, ransac = 0.0;
+  int ransac_failures = 0;
+  for (int trial = 0; trial < FLAGS_trials; ++trial) {
+    const uint64_t seed = FLAGS_seed + trial;
+    Rng rng(seed);
+    PivotScenario generator;
+    generator.num_frames = scenario.frames;
+    generator.outlier_fraction = scenario.outliers;
+    generator.noise_sigma_mm = scenario.sigma_mm;
+    const PivotRecording rec = GeneratePivotRecording(generator, &rng);
+    const std::vector<Rigid3> poses = TrackerPoses(rec);
+    std::vector<Rigid3> inlier_poses;
+    std::vector<PointCloud> inlier_frames;
+    for (int k = 0; k < scenario.frames; ++k) {
+      if (std::binary_search(rec.outlier_frames.begin(),
+                             rec.outlier_frames.end(), k)) {
+        continue;
+      }
+      inlier_poses.push_back(poses[k]);
+      inlier_frames.push_back(rec.frames[k]);
+    }
+    oracle_pose +=
+        (SolvePivotAlgebraic(inlier_poses).post - rec.post).squaredNorm();
+    const ProbePoses probe =
+        EstimateProbePoses(inlier_frames, RegistrationMethod::kHorn);
+    RefineOptions least_squares;
+    least_squares.compute_covariance = false;
+    oracle_markers +=
+        (RefinePivotJoint(inlier_frames, probe,
+                          SolvePivotAlgebraic(probe.poses), least_squares)
+             .pivot.post -
+         rec.post)
+            .squaredNorm();
+    SksurgeryRansacOptions ransac_options;
+    ransac_options.seed = seed;
+    try {
+      ransac += (SolvePivotSksurgeryRansac(poses, ransac_options).pivot.post -
+                 rec.post)
+                    .squaredNorm();
+    } catch (const InputError&) {
+      ++ransac_failures;
+    }
+    for (size_t l = 0; l < losses.size(); ++l) {
+      for (size_t q = 0; q < quantiles.size(); ++q) {
+        const RobustPivotOptions options =
+            Options(losses[l], quantiles[q], seed);
+        const size_t cell = l * quantiles.size() + q;
+        pose_squares[cell] +=
+            (EstimatePivotRobustFromPoses(poses, options).estimate.pivot.post -
+             rec.post)
+                .squaredNorm();
+        marker_squares[cell] +=
+            (EstimatePivotRobust(rec.frames, options).estimate.pivot.post -
+             rec.post)
+                .squaredNorm();
+      }
+    }
+  }
+  const double n = FLAGS_trials;
+  const double pose_oracle = std::sqrt(oracle_pose / n);
+  const double marker_oracle = std::sqrt(oracle_markers / n);
+  std::printf(
+      "\n%s: %d frames, %.0f%% slipped 5-20 mm, marker sigma %.2f mm, seeds "
+      "%lu..%lu\n",
+      scenario.name, scenario.frames, 100 * scenario.outliers,
+      scenario.sigma_mm, static_cast<unsigned long>(FLAGS_seed),
+      static_cast<unsigned long>(FLAGS_seed + FLAGS_trials - 1));
+  std::printf(
+      "  oracle (least squares on the true inliers): pose %.4f mm, "
+      "markers %.4f mm\n",
+      pose_oracle, marker_oracle);
+  std::printf(
+      "  scikit-surgery RANSAC: %.4f mm (%.2fx the pose oracle), %d "
+      "failures left out\n",
+      std::sqrt(ransac / (n - ransac_failures)),
+      std::sqrt(ransac / (n - ransac_failures)) / pose_oracle, ransac_failures);
+  std::printf("  %-8s %-8s %12s %8s %12s %8s\n", "loss", "quantile",
+              "pose RMSE", "/oracle", "markers RMSE", "/oracle");
+  for (size_t l = 0; l < losses.size(); ++l) {
+    for (size_t q = 0; q < quantiles.size(); ++q) {
+      const size_t cell = l * quantiles.size() + q;
+      const double pose = std::sqrt(pose_squares[cell] / n);
+      const double markers = std::sqrt(marker_squares[cell] / n);
+      std::printf("  %-8s %-8g %12.4f %8.3f %12.4f %8.3f\n", losses[l].c_str(),
+                  quantiles[q], pose, pose / pose_oracle, markers,
+                  markers / marker_oracle);
+    }
+  }
+}
+
+void RunReal(const std::string& dir, const std::vector<std::string>& losses,
+             const std::vector<double>& quantiles) {
+  const PoseRecording recording = ReadPoseRecording(dir);
+  const double n = static_cast<double>(recording.poses.size());
+  std::printf("\nreal recording %s (%zu frames): frames rejected\n",
+              dir.c_str(), recording.poses.size());
+  for (const std::string& loss : losses) {
+    std::printf("  %-8s", loss.c_str());
+    for (double quantile : quantiles) {
+      const RobustPivotEstimate robust = EstimatePivotRobustFromPoses(
+          recording.poses, Options(loss, quantile, 1));
+      std::printf("  q%-6g %5.1f%%", quantile,
+                  100 * robust.estimate.rejected_frames.size() / n);
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+}  // namespace ciscal
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "Post RMSE of the robust estimator per loss and rejection quantile "
+      "against least squares on the true inliers and scikit-surgery's "
+      "RANSAC.");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  const auto losses = ciscal::Split<std::string>(FLAGS_losses);
+  const auto quantiles = ciscal::Split<double>(FLAGS_quantiles);
+  const std::vector<ciscal::Scenario> scenarios = {
+      {"Gaussian noise", 12, 0.0, 0.5},
+      {"28% slipped frames", 40, 0.28, 0.25},
+      {"28% slipped frames, slips near the noise", 200, 0.28, 1.0},
+  };
+  try {
+    for (const auto& scenario : scenarios) {
+      ciscal::RunScenario(scenario, losses, quantiles);
+    }
+    if (!FLAGS_real.empty()) ciscal::RunReal(FLAGS_real, losses, quantiles);
+  } catch (const ciscal::InputError& error) {
+    std::fprintf(stderr, "error: %s\n", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -6,7 +6,7 @@ add_library(ciscal_bench STATIC
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench
-  PUBLIC ciscal_solvers
+  PUBLIC ciscal_pa1
   PRIVATE ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
@@ -18,15 +18,15 @@ target_link_libraries(accuracy PRIVATE ciscal_bench ciscal_app_main
 if(CISCAL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(speed_bench speed_bench.cc)
-  target_link_libraries(speed_bench PRIVATE ciscal_bench benchmark::benchmark
-                        ciscal_warnings)
+  target_link_libraries(speed_bench PRIVATE ciscal_bench ciscal_app_main
+                        benchmark::benchmark ciscal_warnings)
   target_compile_definitions(speed_bench PRIVATE
     CISCAL_SYNTH_A_ROOT="${PROJECT_SOURCE_DIR}/data/synth-a")
 endif()
 
 # Seeded accuracy study of the pivot methods (issue 3); prints figures.
 add_executable(pivot_accuracy pivot_accuracy.cc)
-target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers gflags
+target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_app_main
                       ciscal_warnings)
 
 # The measurement behind the robust estimator's defaults (issue 11, branch

@@ -5,7 +5,7 @@ set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
 add_library(ciscal_test_support STATIC test_support.cc)
 target_link_libraries(ciscal_test_support
-  PUBLIC ciscal_solvers GTest::gtest GTest::gmock
+  PUBLIC ciscal_pa1 GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
@@ -97,4 +97,12 @@ if(CISCAL_BUILD_BENCH)
   target_compile_definitions(accuracy_app_test PRIVATE
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
+endif()
+
+# structure-b (issue 10): every bench program goes through AppMain; the app
+# test checks pivot_accuracy's exit status too.
+if(CISCAL_BUILD_BENCH)
+  target_compile_definitions(accuracy_app_test PRIVATE
+    CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
+  add_dependencies(accuracy_app_test pivot_accuracy)
 endif()

@@ -65,7 +65,7 @@ std::vector<Rigid3> TrackerPoses(const PivotRecording& rec) {
 RobustPivotOptions Options(const std::string& loss, double quantile,
                            uint64_t seed) {
   RobustPivotOptions options;
-  options.loss.name = loss;
+  options.loss.type = ParseLossType(loss);
   options.rejection_quantile = quantile;
   options.consensus.inlier_quantile = quantile;
   options.consensus.seed = seed;

@@ -137,12 +137,14 @@ double EffectiveDof(const Eigen::Matrix3d& scatter, int samples) {
   return std::clamp(c_trace_squared / c_squares, 1.0, 3.0);
 }
 
-double RejectionPoint(const std::string& loss_name) {
-  if (loss_name == "trivial" || loss_name == "tolerant") return 0.0;
+double RejectionPoint(LossType loss_type) {
+  if (loss_type == LossType::kTrivial || loss_type == LossType::kTolerant) {
+    return 0.0;
+  }
   // The weight decreases in |r| for every other loss: bisect on the unit
   // scale loss.
   const std::unique_ptr<ceres::LossFunction> loss =
-      MakeLoss(LossOptions{loss_name, 1.0, 1.0});
+      MakeLoss(LossOptions{loss_type, 1.0, 1.0});
   double low = 0.0;
   double high = 100.0;
   for (int i = 0; i < 100; ++i) {
@@ -164,14 +166,14 @@ const char* LossScaleSourceName(LossScaleSource source) {
   return "unknown";
 }
 
-double AutoLossScale(const std::string& loss_name, double radius_mm) {
-  const double point = RejectionPoint(loss_name);
+double AutoLossScale(LossType loss, double radius_mm) {
+  const double point = RejectionPoint(loss);
   if (point <= 0.0) {
     throw InputError(
-        "the " + loss_name +
+        std::string("the ") + LossTypeToString(loss) +
         " loss rejects no residual, so no loss scale can be chosen from the "
         "data (auto); " +
-        (loss_name == "tolerant"
+        (loss == LossType::kTolerant
              ? "its weight grows with the residual (it is not an outlier "
                "loss); give its scales in mm"
              : "it needs no scale"));

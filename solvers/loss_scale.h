@@ -53,7 +53,7 @@ NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
 // sqrt(3) for softl1, 1 for cauchy and arctan, 0.541 for tukey. 0 for the
 // trivial and tolerant losses, which reject nothing (the tolerant loss's
 // weight grows with the residual: it is not an outlier loss).
-double RejectionPoint(const std::string& loss_name);
+double RejectionPoint(LossType loss);
 
 // How a loss scale was chosen.
 enum class LossScaleSource {
@@ -71,7 +71,7 @@ const char* LossScaleSourceName(LossScaleSource source);
 // the residuals outside that radius, whatever its shape; the scale is the
 // same for every loss up to that factor. Throws InputError for the trivial
 // and tolerant losses (no outlier scale).
-double AutoLossScale(const std::string& loss_name, double radius_mm);
+double AutoLossScale(LossType loss, double radius_mm);
 
 // The effective degrees of freedom of |e|^2 for a Gaussian error e of
 // covariance C (Satterthwaite): |e|^2 is about g chi^2_h with

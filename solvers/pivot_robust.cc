@@ -108,7 +108,7 @@ void SettleScale(const RobustPivotOptions& options, NoiseScale noise,
 
 void DescribeFixedScale(RobustPivotEstimate* robust) {
   LossScaleReport& report = robust->scale;
-  const bool least_squares = robust->loss.name == "trivial";
+  const bool least_squares = robust->loss.type == LossType::kTrivial;
   report.source =
       least_squares ? LossScaleSource::kNone : LossScaleSource::kGiven;
   report.scale_mm = least_squares ? 0.0 : robust->loss.scale_mm;
@@ -129,7 +129,7 @@ PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
 }
 
 bool UsesConsensus(const RobustPivotOptions& options) {
-  return RejectionPoint(options.loss.name) > 0.0;
+  return RejectionPoint(options.loss.type) > 0.0;
 }
 
 RefineOptions RefineWith(const RobustPivotOptions& options,
@@ -143,12 +143,11 @@ RefineOptions RefineWith(const RobustPivotOptions& options,
 }  // namespace
 
 void RobustPivotOptions::Validate() const {
-  if (auto_scale && UsesConsensus(*this)) {
-    MakeLoss(LossOptions{loss.name, 1.0, 1.0});  // the name only
-  } else if (auto_scale && loss.name == "tolerant") {
-    AutoLossScale(loss.name, 1.0);  // throws, saying why
-  } else {
-    MakeLoss(loss);
+  // From the data, the given scale is not used.
+  if (auto_scale && loss.type == LossType::kTolerant) {
+    AutoLossScale(loss.type, 1.0);  // throws, saying why
+  } else if (!auto_scale) {
+    loss.Validate();
   }
   consensus.Validate();
   if (refine.max_iterations < 1) {
@@ -173,7 +172,6 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
     const PivotOptions& pivot) {
   options.Validate();
   RobustPivotEstimate robust;
-  robust.model = PivotMethod::kPose;
   robust.loss = options.loss;
   PivotResult start;
   if (UsesConsensus(options)) {
@@ -188,7 +186,7 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
         return EstimatePoseNoise(poses, start.tip, start.post, &previous);
       };
       auto to_scale = [&](double radius) {
-        return AutoLossScale(options.loss.name, radius);
+        return AutoLossScale(options.loss.type, radius);
       };
       SettleScale(options, robust.consensus.noise, refit, to_scale, &robust);
     } else {
@@ -228,7 +226,6 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
       std::max(1.0, 3.0 * n - 3.0 - (3.0 * n + 3.0) / frames.size());
   const double root_n = std::sqrt(static_cast<double>(n));
   RobustPivotEstimate robust;
-  robust.model = PivotMethod::kMarkers;
   robust.loss = options.loss;
   PivotResult start;
   if (UsesConsensus(options)) {
@@ -249,7 +246,7 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
       };
       // The joint model's loss acts on a frame's RMS marker distance.
       auto to_scale = [&](double radius) {
-        return AutoLossScale(options.loss.name, radius / root_n);
+        return AutoLossScale(options.loss.type, radius / root_n);
       };
       SettleScale(
           options,

@@ -8,7 +8,7 @@
 #include "solvers/loss_scale.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_consensus.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_types.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"
 
@@ -47,7 +47,7 @@ namespace ciscal {
 // softl1 2.2-2.9x (marker model). A 95% radius rejects 5% of good frames by
 // construction; 99.9% leaves 0.1%.
 struct RobustPivotOptions {
-  LossOptions loss{"arctan", 1.0, 1.0};
+  LossOptions loss{LossType::kArctan, 1.0, 1.0};
   bool auto_scale = true;  // false: loss.scale_mm as given
   ConsensusOptions consensus;
   // Iteration limit, noise sigma and covariance of the Ceres refinement;
@@ -69,7 +69,6 @@ struct RobustPivotEstimate {
   // rejected frames (weight below kRejectedWeight), the solver's report,
   // the poses used (and for the marker model the refined geometry).
   PivotEstimate estimate;
-  PivotMethod model = PivotMethod::kPose;  // kPose or kMarkers
   // The loss the refinement used, scale_mm the number chosen.
   LossOptions loss;
   LossScaleReport scale;

@@ -75,27 +75,28 @@ TEST(EstimateNoiseScale, ExactDataGetsTheFloorAndTooFewResidualsAreRefused) {
 }
 
 TEST(RejectionPoint, WhereEachLossWeightFallsToOneHalf) {
-  EXPECT_NEAR(RejectionPoint("huber"), 2.0, 1e-9);
-  EXPECT_NEAR(RejectionPoint("softl1"), std::sqrt(3.0), 1e-9);
-  EXPECT_NEAR(RejectionPoint("cauchy"), 1.0, 1e-9);
-  EXPECT_NEAR(RejectionPoint("arctan"), 1.0, 1e-9);
-  EXPECT_NEAR(RejectionPoint("tukey"), std::sqrt(1.0 - std::sqrt(0.5)), 1e-9);
-  EXPECT_EQ(RejectionPoint("trivial"), 0.0);
-  EXPECT_EQ(RejectionPoint("tolerant"), 0.0);
-  EXPECT_THROW(RejectionPoint("nonsense"), InputError);
+  EXPECT_NEAR(RejectionPoint(LossType::kHuber), 2.0, 1e-9);
+  EXPECT_NEAR(RejectionPoint(LossType::kSoftLOne), std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(RejectionPoint(LossType::kCauchy), 1.0, 1e-9);
+  EXPECT_NEAR(RejectionPoint(LossType::kArctan), 1.0, 1e-9);
+  EXPECT_NEAR(RejectionPoint(LossType::kTukey), std::sqrt(1.0 - std::sqrt(0.5)),
+              1e-9);
+  EXPECT_EQ(RejectionPoint(LossType::kTrivial), 0.0);
+  EXPECT_EQ(RejectionPoint(LossType::kTolerant), 0.0);
 }
 
 TEST(AutoLossScale, RejectsExactlyOutsideTheRadius) {
-  for (const std::string name :
-       {"huber", "softl1", "cauchy", "arctan", "tukey"}) {
-    SCOPED_TRACE(name);
-    const double scale = AutoLossScale(name, 3.0);
-    const auto loss = MakeLoss(LossOptions{name, scale, 1.0});
+  for (const LossType type :
+       {LossType::kHuber, LossType::kSoftLOne, LossType::kCauchy,
+        LossType::kArctan, LossType::kTukey}) {
+    SCOPED_TRACE(LossTypeToString(type));
+    const double scale = AutoLossScale(type, 3.0);
+    const auto loss = MakeLoss(LossOptions{type, scale, 1.0});
     EXPECT_GE(RobustWeight(loss.get(), 2.99 * 2.99), kRejectedWeight);
     EXPECT_LT(RobustWeight(loss.get(), 3.01 * 3.01), kRejectedWeight);
   }
-  EXPECT_THROW(AutoLossScale("tolerant", 3.0), InputError);
-  EXPECT_THROW(AutoLossScale("trivial", 3.0), InputError);
+  EXPECT_THROW(AutoLossScale(LossType::kTolerant, 3.0), InputError);
+  EXPECT_THROW(AutoLossScale(LossType::kTrivial, 3.0), InputError);
 }
 
 }  // namespace

@@ -219,11 +219,11 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
   options.consensus.seed = 9;
   const RobustPivotEstimate robust =
       EstimatePivotRobustFromPoses(poses, options);
-  EXPECT_EQ(robust.model, PivotMethod::kPose);
+  EXPECT_EQ(robust.estimate.residual, PivotResidual::kTipToPost);
   EXPECT_TRUE(robust.consensus_used);
   EXPECT_EQ(robust.seed, 9u);
   EXPECT_EQ(robust.scale.source, LossScaleSource::kAuto);
-  EXPECT_EQ(robust.loss.name, "arctan");
+  EXPECT_EQ(robust.loss.type, LossType::kArctan);
   EXPECT_EQ(robust.loss.scale_mm, robust.scale.scale_mm);
   ASSERT_EQ(robust.frame_weights.size(), poses.size());
   std::vector<int> below;
@@ -245,7 +245,7 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
       EstimatePivotRobustFromPoses(poses, options);
   EXPECT_EQ(given.scale.source, LossScaleSource::kGiven);
   EXPECT_EQ(given.loss.scale_mm, 2.5);
-  options.loss.name = "trivial";
+  options.loss.type = LossType::kTrivial;
   const RobustPivotEstimate least_squares =
       EstimatePivotRobustFromPoses(poses, options);
   EXPECT_FALSE(least_squares.consensus_used);
@@ -257,7 +257,7 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
       1e-6);
 
   options.auto_scale = true;
-  options.loss.name = "tolerant";
+  options.loss.type = LossType::kTolerant;
   EXPECT_THROW(EstimatePivotRobustFromPoses(poses, options), InputError);
 }
 
@@ -315,7 +315,7 @@ TEST(RobustPivot, MarkerModelFindsTheSlippedFrames) {
     RobustPivotOptions options;
     options.consensus.seed = seed;
     const RobustPivotEstimate robust = EstimatePivotRobust(rec.frames, options);
-    EXPECT_EQ(robust.model, PivotMethod::kMarkers);
+    EXPECT_EQ(robust.estimate.residual, PivotResidual::kMarkerDistance);
     const std::vector<int>& rejected = robust.estimate.rejected_frames;
     EXPECT_TRUE(std::includes(rejected.begin(), rejected.end(),
                               rec.outlier_frames.begin(),

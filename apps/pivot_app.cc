@@ -12,30 +12,32 @@
 
 DECLARE_string(poses);  // apps/pivot_input.cc
 
-DEFINE_string(method, "ceres",
-              "horn: the closed form (per-frame registration by "
-              "--registration, algebraic pivot); ceres: refines it with the "
-              "--model below; or any method id of compare_app's list "
+DEFINE_string(method, "robust",
+              "robust: consensus over frames, then the --model below with "
+              "the robust --loss at a scale from the data; horn: the closed "
+              "form (per-frame registration by --registration, algebraic "
+              "pivot); ceres: refines the closed form with the --model "
+              "below; or any method id of compare_app's list "
               "(solvers/pivot_methods.cc).");
 DEFINE_string(model, "",
-              "Ceres model: pose (sum_k rho(|F_k tip - post|^2) over the "
-              "per-frame poses) or markers (joint maximum likelihood over "
-              "the raw markers). Default: markers for marker recordings, "
-              "pose for --poses.");
+              "Model of --method=robust and ceres: pose (sum_k rho(|F_k tip "
+              "- post|^2) over the per-frame poses) or markers (joint "
+              "maximum likelihood over the raw markers). Default: markers "
+              "for marker recordings, pose for --poses.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 
 namespace ciscal {
 namespace {
 
-// --method=horn|ceres [--model=...] as documented, or a registry id.
+// --method=robust|horn|ceres [--model=...] as documented, or a registry id.
 const PivotMethodInfo& MethodFromFlags() {
   if (FLAGS_method == "horn") return FindPivotMethod("algebraic");
-  if (FLAGS_method != "ceres") {
-    std::string valid = "horn, ceres";
+  if (FLAGS_method != "ceres" && FLAGS_method != "robust") {
+    std::string valid = "robust, horn, ceres";
     for (const PivotMethodInfo& method : PivotMethods()) {
       if (FLAGS_method == method.id) {
         if (!FLAGS_model.empty()) {
-          throw InputError("--model goes with --method=ceres");
+          throw InputError("--model goes with --method=robust or ceres");
         }
         return method;
       }
@@ -50,7 +52,7 @@ const PivotMethodInfo& MethodFromFlags() {
   if (model != "pose" && model != "markers") {
     throw InputError("unknown --model \"" + model + "\"; valid: pose, markers");
   }
-  return FindPivotMethod(model);
+  return FindPivotMethod(FLAGS_method == "robust" ? "robust_" + model : model);
 }
 
 int Run(const std::vector<std::string>& args) {
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
       "       | --optpivot=FILE --calbody=FILE\n"
       "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
       "         [--transform=NAME]\n"
-      "       [--method=horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
+      "       [--method=robust|horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
       "       [--loss_scale=MM] [--format=text|json]",
       ciscal::Run);
 }

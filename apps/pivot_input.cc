@@ -3,6 +3,7 @@
 #include <gflags/gflags.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/error.h"
@@ -36,13 +37,19 @@ DEFINE_double(min_translation_mm, 2.0,
               "far between two frames (0 disables the check).");
 DEFINE_string(registration, "horn",
               "Per-frame point-set registration: horn or svd.");
-DEFINE_string(loss, "trivial",
-              "Robust loss of the Ceres refinement: trivial, huber, softl1, "
-              "cauchy, arctan, tolerant, tukey.");
-DEFINE_double(loss_scale, 1.0,
+DEFINE_string(loss, "arctan",
+              "Robust loss of the Ceres refinement: trivial (least squares), "
+              "huber, softl1, cauchy, arctan, tukey, or tolerant (not an "
+              "outlier loss: its weight grows with the residual; it ignores "
+              "residuals below its scale).");
+DEFINE_string(loss_scale, "auto",
               "Loss scale in mm: the residual at which the loss departs from "
               "least squares (pose model: |F_k tip - post|; marker model: a "
-              "frame's RMS marker distance).");
+              "frame's RMS marker distance); auto chooses it from the data "
+              "(the loss then rejects residuals outside the 99.9% radius of "
+              "the inlier noise, estimated robustly).");
+DEFINE_uint64(seed, 1,
+              "Seed of the robust method's consensus over frames (printed).");
 DEFINE_double(loss_scale2, 1.0, "Second scale (mm) of the tolerant loss.");
 DEFINE_double(noise_sigma, 0.0,
               "Noise standard deviation in mm used for the uncertainty; 0 "
@@ -58,7 +65,16 @@ PivotCalibrationOptions CalibrationOptionsFromFlags() {
   PivotCalibrationOptions options;
   options.registration = ParseRegistrationMethod(FLAGS_registration);
   options.refine.loss.type = ParseLossType(FLAGS_loss);
-  options.refine.loss.scale_mm = FLAGS_loss_scale;
+  options.robust.auto_scale = FLAGS_loss_scale == "auto";
+  if (!options.robust.auto_scale) {
+    char* end = nullptr;
+    options.refine.loss.scale_mm = std::strtod(FLAGS_loss_scale.c_str(), &end);
+    if (FLAGS_loss_scale.empty() || *end != '\0') {
+      throw InputError("--loss_scale must be auto or a number of mm, got \"" +
+                       FLAGS_loss_scale + "\"");
+    }
+  }
+  options.robust.seed = FLAGS_seed;
   options.refine.loss.scale2_mm = FLAGS_loss_scale2;
   options.refine.noise_sigma_mm = FLAGS_noise_sigma;
   options.refine.max_iterations = FLAGS_max_iterations;

@@ -2,6 +2,7 @@
 #define CISCAL_SOLVERS_LOSS_SCALE_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,21 @@ struct LossScaleReport {
   int refinements = 0;
   bool settled = true;
   double quantile = 0.0;
+};
+
+// What a pivot method whose loss scale can come from the data reports beside
+// its estimate (PivotEstimate::robust); `used` is false for the others.
+struct RobustReport {
+  bool used = false;
+  LossOptions loss;  // as used: scale_mm is the number chosen
+  LossScaleReport scale;
+  bool consensus = false;  // started from PivotConsensus
+  uint64_t seed = 0;       // the consensus's
+  int consensus_samples = 0;
+  // Per frame, the loss's weight rho'(s_k) / rho'(0) at the solution, and
+  // the mean of rho'(s_k) (1 for least squares; see pivot_robust.h).
+  std::vector<double> frame_weights;
+  double mean_loss_slope = 1.0;
 };
 
 }  // namespace ciscal

@@ -5,8 +5,7 @@
 #include "core/error.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_pose_refine.h"
+#include "solvers/pivot_robust.h"
 #include "solvers/pivot_sphere.h"
 #include "solvers/probe_geometry_average.h"
 
@@ -44,20 +43,6 @@ PivotEstimate RunSphere(const PivotData& data,
   return estimate;
 }
 
-PivotEstimate RunPoseRefine(const PivotData& data,
-                            const PivotCalibrationOptions& options) {
-  const std::vector<Rigid3>& poses = data.probe.poses;
-  return RefinePivotPoses(poses, SolvePivotAlgebraic(poses, options.pivot),
-                          options.refine);
-}
-
-PivotEstimate RunJoint(const PivotData& data,
-                       const PivotCalibrationOptions& options) {
-  return RefinePivotJoint(data.frames, data.probe,
-                          SolvePivotAlgebraic(data.probe.poses, options.pivot),
-                          options.refine);
-}
-
 using Kind = PivotInputKind;
 
 // The registry: one line per method.
@@ -67,8 +52,10 @@ constexpr PivotMethodInfo kPivotMethods[] = {
   {"algebraic", "{registration}", "{registration} (closed form)", "closed form ({Registration} per frame, algebraic least-squares pivot)", Kind::kPoses, false, "algebraic_first_frame", 0.0, RunAlgebraic},
   {"averaged", "averaged", "averaged", "closed form on the marker geometry averaged over all frames (generalised Procrustes, {Registration}), algebraic pivot", Kind::kMarkers, false, "algebraic_averaged", 0.0, RunAveraged},
   {"sphere", "sphere", "sphere", "one sphere centre fitted to every marker's trajectory, least squares", Kind::kMarkers, false, "sphere", 0.0, RunSphere},
-  {"pose", "ceres", "pose", "Ceres pose model sum_k rho(|F_k tip - post|^2), loss {loss}", Kind::kPoses, true, "ceres_pose", 3.0, RunPoseRefine},
-  {"markers", "ceres", "markers", "Ceres joint marker model (maximum likelihood), loss {loss}", Kind::kMarkers, true, "ceres_joint", 1.5, RunJoint},
+  {"pose", "ceres", "pose", "Ceres pose model sum_k rho(|F_k tip - post|^2), loss {loss}", Kind::kPoses, true, "ceres_pose", 3.0, RunPoseModel},
+  {"markers", "ceres", "markers", "Ceres joint marker model (maximum likelihood), loss {loss}", Kind::kMarkers, true, "ceres_joint", 1.5, RunMarkerModel},
+  {"robust_pose", "robust", "robust pose", "consensus start (LO-MSAC over frames, seed {seed}), then the Ceres pose model, loss {loss}", Kind::kPoses, true, "robust_pose", 3.0, RunRobustPoseModel},
+  {"robust_markers", "robust", "robust markers", "consensus start (LO-MSAC over frames, seed {seed}), then the Ceres joint marker model, loss {loss}", Kind::kMarkers, true, "robust_joint", 1.5, RunRobustMarkerModel},
 };
 // clang-format on
 
@@ -85,6 +72,7 @@ std::string Fill(std::string text, const PivotCalibrationOptions& options) {
   replace("{registration}", svd ? "svd" : "horn");
   replace("{Registration}", svd ? "SVD" : "Horn");
   replace("{loss}", LossTypeToString(options.refine.loss.type));
+  replace("{seed}", std::to_string(options.robust.seed));
   return text;
 }
 

@@ -69,8 +69,16 @@ void FinishReport(const std::vector<double>& residual_norms, double norm_scale,
   const std::unique_ptr<ceres::LossFunction> loss =
       MakeLoss(ScaledLossOptions(robust->loss, norm_scale));
   robust->frame_weights.clear();
+  double slope_sum = 0.0;
   for (double r : residual_norms) {
     robust->frame_weights.push_back(RobustWeight(loss.get(), r * r));
+    double rho[3];
+    loss->Evaluate(r * r, rho);
+    slope_sum += rho[1];
+  }
+  robust->mean_loss_slope = slope_sum / residual_norms.size();
+  if (robust->mean_loss_slope < kMinMeanLossSlope) {
+    robust->estimate.solver.usable = false;
   }
   const int total = static_cast<int>(residual_norms.size());
   robust->scale.inlier_fraction =
@@ -128,8 +136,19 @@ PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
   return start;
 }
 
-bool UsesConsensus(const RobustPivotOptions& options) {
+bool RejectsFrames(const RobustPivotOptions& options) {
   return RejectionPoint(options.loss.type) > 0.0;
+}
+
+// Stage 1: the consensus start for a loss that rejects frames (when asked
+// for), else the closed form.
+PivotResult Start(const std::vector<Rigid3>& poses,
+                  const RobustPivotOptions& options, const PivotOptions& pivot,
+                  RobustPivotEstimate* robust) {
+  if (RejectsFrames(options) && options.consensus_start) {
+    return ConsensusStart(poses, options, pivot, robust);
+  }
+  return SolvePivotAlgebraic(poses, pivot);
 }
 
 RefineOptions RefineWith(const RobustPivotOptions& options,
@@ -173,10 +192,9 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
   options.Validate();
   RobustPivotEstimate robust;
   robust.loss = options.loss;
-  PivotResult start;
-  if (UsesConsensus(options)) {
-    start = ConsensusStart(poses, options, pivot, &robust);
-    if (options.auto_scale) {
+  PivotResult start = Start(poses, options, pivot, &robust);
+  if (RejectsFrames(options) && options.auto_scale) {
+    {
       auto refit = [&](double scale, const NoiseScale& previous) {
         LossOptions loss = options.loss;
         loss.scale_mm = scale;
@@ -188,12 +206,13 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
       auto to_scale = [&](double radius) {
         return AutoLossScale(options.loss.type, radius);
       };
-      SettleScale(options, robust.consensus.noise, refit, to_scale, &robust);
-    } else {
-      DescribeFixedScale(&robust);
+      SettleScale(options,
+                  robust.consensus_used
+                      ? robust.consensus.noise
+                      : EstimatePoseNoise(poses, start.tip, start.post),
+                  refit, to_scale, &robust);
     }
   } else {
-    start = SolvePivotAlgebraic(poses, pivot);
     DescribeFixedScale(&robust);
   }
   robust.estimate =
@@ -208,12 +227,13 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
   return robust;
 }
 
-RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
-                                        const RobustPivotOptions& options,
-                                        const PivotOptions& pivot,
-                                        RegistrationMethod registration) {
+namespace {
+
+RobustPivotEstimate EstimateOnMarkers(const std::vector<PointCloud>& frames,
+                                      ProbePoses probe,
+                                      const RobustPivotOptions& options,
+                                      const PivotOptions& pivot) {
   options.Validate();
-  ProbePoses probe = EstimateProbePoses(frames, registration);
   const int n = probe.geometry.size();
   if (n < 3) {
     throw InputError("joint pivot calibration needs at least 3 markers, got " +
@@ -227,10 +247,9 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
   const double root_n = std::sqrt(static_cast<double>(n));
   RobustPivotEstimate robust;
   robust.loss = options.loss;
-  PivotResult start;
-  if (UsesConsensus(options)) {
-    start = ConsensusStart(probe.poses, options, pivot, &robust);
-    if (options.auto_scale) {
+  PivotResult start = Start(probe.poses, options, pivot, &robust);
+  if (RejectsFrames(options) && options.auto_scale) {
+    {
       auto refit = [&](double scale, const NoiseScale& previous) {
         LossOptions loss = options.loss;
         loss.scale_mm = scale;
@@ -253,11 +272,8 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
           EstimateNoiseScale(
               MarkerResidualNorms(frames, probe, start.tip, start.post), dof),
           refit, to_scale, &robust);
-    } else {
-      DescribeFixedScale(&robust);
     }
   } else {
-    start = SolvePivotAlgebraic(probe.poses, pivot);
     DescribeFixedScale(&robust);
   }
   robust.estimate = RefinePivotJoint(frames, probe, start,
@@ -267,6 +283,82 @@ RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
   FinishReport(
       norms, root_n, [&] { return EstimateNoiseScale(norms, dof); }, &robust);
   return robust;
+}
+
+}  // namespace
+
+RobustPivotEstimate EstimatePivotRobust(const std::vector<PointCloud>& frames,
+                                        const RobustPivotOptions& options,
+                                        const PivotOptions& pivot,
+                                        RegistrationMethod registration) {
+  options.Validate();
+  return EstimateOnMarkers(frames, EstimateProbePoses(frames, registration),
+                           options, pivot);
+}
+
+namespace {
+
+RobustPivotOptions FromCalibration(const PivotCalibrationOptions& options,
+                                   bool consensus_start) {
+  RobustPivotOptions robust;
+  robust.loss = options.refine.loss;
+  robust.auto_scale = options.robust.auto_scale;
+  robust.consensus_start = consensus_start;
+  robust.consensus.seed = options.robust.seed;
+  robust.refine = options.refine;
+  return robust;
+}
+
+PivotEstimate ToEstimate(RobustPivotEstimate robust) {
+  PivotEstimate estimate = std::move(robust.estimate);
+  RobustReport& report = estimate.robust;
+  report.used = true;
+  report.loss = robust.loss;
+  report.scale = robust.scale;
+  report.consensus = robust.consensus_used;
+  report.seed = robust.seed;
+  report.consensus_samples = robust.consensus.samples;
+  report.frame_weights = std::move(robust.frame_weights);
+  report.mean_loss_slope = robust.mean_loss_slope;
+  return estimate;
+}
+
+PivotEstimate RunOnPoses(const PivotData& data,
+                         const PivotCalibrationOptions& options,
+                         bool consensus_start) {
+  return ToEstimate(EstimatePivotRobustFromPoses(
+      data.probe.poses, FromCalibration(options, consensus_start),
+      options.pivot));
+}
+
+PivotEstimate RunOnMarkers(const PivotData& data,
+                           const PivotCalibrationOptions& options,
+                           bool consensus_start) {
+  return ToEstimate(EstimateOnMarkers(data.frames, data.probe,
+                                      FromCalibration(options, consensus_start),
+                                      options.pivot));
+}
+
+}  // namespace
+
+PivotEstimate RunRobustPoseModel(const PivotData& data,
+                                 const PivotCalibrationOptions& options) {
+  return RunOnPoses(data, options, true);
+}
+
+PivotEstimate RunRobustMarkerModel(const PivotData& data,
+                                   const PivotCalibrationOptions& options) {
+  return RunOnMarkers(data, options, true);
+}
+
+PivotEstimate RunPoseModel(const PivotData& data,
+                           const PivotCalibrationOptions& options) {
+  return RunOnPoses(data, options, false);
+}
+
+PivotEstimate RunMarkerModel(const PivotData& data,
+                             const PivotCalibrationOptions& options) {
+  return RunOnMarkers(data, options, false);
 }
 
 }  // namespace ciscal

@@ -8,6 +8,7 @@
 #include "solvers/loss_scale.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_consensus.h"
+#include "solvers/pivot_methods.h"
 #include "solvers/pivot_types.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"
@@ -49,6 +50,9 @@ namespace ciscal {
 struct RobustPivotOptions {
   LossOptions loss{LossType::kArctan, 1.0, 1.0};
   bool auto_scale = true;  // false: loss.scale_mm as given
+  // false starts from the closed form instead of the consensus (the Ceres
+  // pose and marker models of the registry).
+  bool consensus_start = true;
   ConsensusOptions consensus;
   // Iteration limit, noise sigma and covariance of the Ceres refinement;
   // its `loss` is ignored (the loss above, with the chosen scale, is used).
@@ -80,7 +84,15 @@ struct RobustPivotEstimate {
   ConsensusResult consensus;  // the start (empty when skipped)
   bool consensus_used = false;
   uint64_t seed = 0;  // consensus.seed, for printing
+  // The mean over frames of rho'(s_k), 1 for least squares. Below
+  // kMinMeanLossSlope the frames carry (almost) no weight at the solution,
+  // whatever the solver says: the tolerant loss does that to residuals below
+  // its scale, and its covariance then claims a 95% radius of 10^5 mm.
+  // estimate.solver.usable is then false.
+  double mean_loss_slope = 1.0;
 };
+
+inline constexpr double kMinMeanLossSlope = 1e-3;
 
 // From per-frame poses (a pose recording): the pose model. Checks the poses
 // (CheckPivotPoses) first. Throws InputError on bad options, unusable poses,
@@ -95,6 +107,20 @@ RobustPivotEstimate EstimatePivotRobust(
     const std::vector<PointCloud>& frames,
     const RobustPivotOptions& options = {}, const PivotOptions& pivot = {},
     RegistrationMethod registration = RegistrationMethod::kHorn);
+
+// The registry's entries (solvers/pivot_methods.cc), from
+// PivotCalibrationOptions (loss: refine.loss; auto scale and seed:
+// options.robust): the robust pose and marker models, which start from the
+// consensus, and the Ceres pose and marker models, which start from the
+// closed form. All four fill PivotEstimate::robust.
+PivotEstimate RunRobustPoseModel(const PivotData& data,
+                                 const PivotCalibrationOptions& options);
+PivotEstimate RunRobustMarkerModel(const PivotData& data,
+                                   const PivotCalibrationOptions& options);
+PivotEstimate RunPoseModel(const PivotData& data,
+                           const PivotCalibrationOptions& options);
+PivotEstimate RunMarkerModel(const PivotData& data,
+                             const PivotCalibrationOptions& options);
 
 }  // namespace ciscal
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/loss_scale.h"
 #include "solvers/point_uncertainty.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"
@@ -66,6 +67,18 @@ struct PivotEstimate {
   // marker model; no geometry for a pose recording).
   PointCloud geometry;
   std::vector<Rigid3> poses;
+  // The loss scale and consensus of the methods that choose them from the
+  // data (solvers/pivot_robust.h).
+  RobustReport robust;
+};
+
+// The robust method's settings (solvers/pivot_robust.h), beside the loss in
+// RefineOptions: with `auto_scale` the loss scale comes from the data and
+// refine.loss.scale_mm is not used (the apps' default; off here, so that
+// library callers and benchmarks get the scale they set).
+struct RobustSettings {
+  bool auto_scale = false;
+  uint64_t seed = 1;  // of the consensus over frames
 };
 
 // Every option of a pivot calibration, as the registry's methods
@@ -76,6 +89,7 @@ struct PivotCalibrationOptions {
   RefineOptions refine;  // loss, iterations, noise sigma, covariance
   // Per-frame registration of the probe's markers (marker recordings).
   RegistrationMethod registration = RegistrationMethod::kHorn;
+  RobustSettings robust;
 
   // Throws InputError, naming the option, on any invalid value.
   void Validate() const;

@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
       "       | --optpivot=FILE --calbody=FILE\n"
       "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
       "         [--transform=NAME]\n"
-      "       [--method=robust|horn|ceres] [--model=pose|markers] [--loss=NAME]\n"
+      "       [--method=robust|horn|ceres] [--model=pose|markers] "
+      "[--loss=NAME]\n"
       "       [--loss_scale=MM] [--format=text|json]",
       ciscal::Run);
 }

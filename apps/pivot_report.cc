@@ -3,9 +3,13 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
+#include "solvers/pivot_consensus.h"
+#include "solvers/pivot_robust.h"
 #include "solvers/pose_quality.h"
+#include "solvers/recording_hygiene.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
@@ -60,13 +64,51 @@ std::string JsonString(const std::string& text) {
   return out + "\"";
 }
 
-std::string RejectedList(const std::vector<int>& frames) {
-  if (frames.empty()) return "none";
-  std::string out;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    out += (i ? " " : "") + std::to_string(frames[i]);
+// Frames by the source's numbering (pose recordings skip frames).
+std::vector<int> SourceFrames(const PivotInput& input,
+                              std::vector<int> frames) {
+  if (input.frame_numbers.empty()) return frames;
+  for (int& frame : frames) frame = input.frame_numbers[frame];
+  return frames;
+}
+
+// Static and transit frames (solvers/recording_hygiene.h) of a pose-model
+// estimate, gated by the noise of its residuals |F_k tip - post|; the
+// marker model's poses meet the post exactly, so it has none to judge by.
+std::optional<RecordingHygiene> Hygiene(const PivotInput& input,
+                                        const PivotEstimate& estimate) {
+  if (estimate.residual != PivotResidual::kTipToPost ||
+      estimate.poses.size() < 3) {
+    return std::nullopt;
   }
-  return out;
+  const NoiseScale noise = EstimatePoseNoise(estimate.poses, estimate.pivot.tip,
+                                             estimate.pivot.post);
+  RecordingHygiene hygiene = CheckRecordingHygiene(
+      estimate.poses, estimate.pivot.tip, estimate.pivot.post, noise.sigma_mm,
+      noise.Radius(0.999));
+  hygiene.static_frames = SourceFrames(input, hygiene.static_frames);
+  hygiene.transit_frames = SourceFrames(input, hygiene.transit_frames);
+  return hygiene;
+}
+
+// How the loss scale was chosen, for people.
+std::string DescribeScale(const RobustReport& robust) {
+  const LossScaleReport& scale = robust.scale;
+  switch (scale.source) {
+    case LossScaleSource::kNone:
+      return "least squares";
+    case LossScaleSource::kGiven:
+      return Printf("scale %.4g mm (given)", scale.scale_mm);
+    case LossScaleSource::kAuto:
+      break;
+  }
+  return Printf(
+      "scale %.4g mm (auto: rejects beyond the %g%% radius %.3f mm of the "
+      "inlier noise, sigma %.3f mm, dof %.1f; %s after %d refinement%s)",
+      scale.scale_mm, 100 * scale.quantile, scale.noise.Radius(scale.quantile),
+      scale.noise.sigma_mm, scale.noise.dof,
+      scale.settled ? "settled" : "NOT settled", scale.refinements,
+      scale.refinements == 1 ? "" : "s");
 }
 
 // How far the tool turned and moved, measured on the poses the estimate used.
@@ -80,6 +122,18 @@ PoseQuality MeasureMotion(const PivotEstimate& estimate) {
 
 }  // namespace
 
+std::string UsableText(const PivotEstimate& estimate) {
+  if (estimate.robust.used &&
+      estimate.robust.mean_loss_slope < kMinMeanLossSlope) {
+    return Printf(
+        "NOT usable: the loss gives the frames %.2g of least squares' weight "
+        "at the solution, nothing constrains the fit (the tolerant loss "
+        "ignores residuals below its scale; it is not an outlier loss)",
+        estimate.robust.mean_loss_slope);
+  }
+  return estimate.solver.usable ? "usable" : "NOT usable";
+}
+
 double PostRadius95(const PivotEstimate& estimate) {
   return estimate.post.valid ? estimate.post.semi_axes_95_mm.maxCoeff() : NAN;
 }
@@ -91,6 +145,20 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   out << input.label << " from " << input.source << "\n";
   out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
       << DescribePivotMethod(*run.method, run.options) << "\n";
+  if (estimate.robust.used) {
+    const RobustReport& robust = estimate.robust;
+    out << "loss     " << LossTypeToString(robust.loss.type) << ", "
+        << DescribeScale(robust)
+        << Printf("; inliers %.1f%% of %zu frames",
+                  100 * robust.scale.inlier_fraction,
+                  pivot.frame_residuals_mm.size());
+    if (robust.consensus) {
+      out << Printf("; consensus seed %llu, %d samples",
+                    static_cast<unsigned long long>(robust.seed),
+                    robust.consensus_samples);
+    }
+    out << "\n";
+  }
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
   if (estimate.post.valid) {
     out << "  sigma  " << Triple(estimate.post.sigma_mm)
@@ -113,24 +181,33 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   }
   const int num_frames = static_cast<int>(pivot.frame_residuals_mm.size());
   const int rejected = static_cast<int>(estimate.rejected_frames.size());
-  out << "quality  " << num_frames - rejected << " frames used, " << rejected
-      << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
+  out << "quality  " << num_frames - rejected << " frames used, rejected "
+      << FormatFrameRanges(estimate.rejected_frames)
       << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
                 pivot.rotation_spread_deg,
                 MeasureMotion(estimate).translation_spread_mm)
       << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
                 pivot.max_mm)
-      << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
+      << (estimate.post.valid
+              ? Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
+              : std::string("; post 95% radius not available (singular "
+                            "covariance)"))
       << Printf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
                 estimate.noise_estimated ? "estimated" : "given")
       << "\n";
+  if (const auto hygiene = Hygiene(input, estimate)) {
+    out << "hygiene  static " << FormatFrameRanges(hygiene->static_frames)
+        << "; transit " << FormatFrameRanges(hygiene->transit_frames)
+        << Printf(" (motion gate %.3f mm, the noise at the tip)",
+                  hygiene->gate_mm)
+        << "\n";
+  }
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
   if (run.method->takes_loss) {
     out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
                   estimate.solver.iterations, estimate.solver.initial_cost,
-                  estimate.solver.final_cost,
-                  estimate.solver.usable ? "usable" : "NOT usable");
+                  estimate.solver.final_cost, UsableText(estimate).c_str());
   }
   return out.str();
 }
@@ -150,7 +227,21 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("loss",
         JsonString(run.method->takes_loss ? LossTypeToString(refine.loss.type)
                                           : "trivial"));
-  field("loss_scale_mm", JsonNumber(refine.loss.scale_mm));
+  const RobustReport& robust = estimate.robust;
+  field("loss_scale_mm",
+        JsonNumber(robust.used ? robust.loss.scale_mm : refine.loss.scale_mm));
+  if (robust.used) {
+    field("loss_scale_source",
+          JsonString(LossScaleSourceName(robust.scale.source)));
+    field("loss_scale_quantile", JsonNumber(robust.scale.quantile));
+    field("inlier_noise_sigma_mm", JsonNumber(robust.scale.noise.sigma_mm));
+    field("inlier_noise_dof", JsonNumber(robust.scale.noise.dof));
+    field("inlier_fraction", JsonNumber(robust.scale.inlier_fraction));
+    field("consensus", robust.consensus ? "true" : "false");
+    field("seed", std::to_string(robust.seed));
+    field("consensus_samples", std::to_string(robust.consensus_samples));
+    field("mean_loss_weight", JsonNumber(robust.mean_loss_slope));
+  }
   field("registration",
         JsonString(RegistrationMethodName(run.options.registration)));
   field("probe", JsonString(input.label));
@@ -175,6 +266,10 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("translation_spread_mm",
         JsonNumber(MeasureMotion(estimate).translation_spread_mm));
   field("rejected_frames", JsonList(estimate.rejected_frames));
+  if (const auto hygiene = Hygiene(input, estimate)) {
+    field("static_frames", JsonList(hygiene->static_frames));
+    field("transit_frames", JsonList(hygiene->transit_frames));
+  }
   std::string notes = "[";
   for (size_t i = 0; i < input.notes.size(); ++i) {
     notes += (i ? ", " : "") + JsonString(input.notes[i]);

@@ -22,6 +22,9 @@ if(CISCAL_BUILD_BENCH)
                         benchmark::benchmark ciscal_warnings)
   target_compile_definitions(speed_bench PRIVATE
     CISCAL_SYNTH_A_ROOT="${PROJECT_SOURCE_DIR}/data/synth-a")
+  # The shared real recording (issue 11, branch robust).
+  target_compile_definitions(speed_bench PRIVATE
+    CISCAL_REAL_PIVOT_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151")
 endif()
 
 # Seeded accuracy study of the pivot methods (issue 3); prints figures.

@@ -6,14 +6,19 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
 #include <map>
+#include <string>
 
 #include "apps/app_main.h"
+#include "core/error.h"
+#include "core/pose_io.h"
 #include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_joint.h"
+#include "solvers/pivot_robust.h"
 #include "solvers/probe_poses.h"
 #include "solvers/svd_registration.h"
 
@@ -176,6 +181,46 @@ void BM_Pa1PipelineWithFiles(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Pa1PipelineWithFiles);
+
+// The shared real recording (1151 NDI poses, issue 11): the closed form and
+// the default robust estimate (consensus, auto scale, arctan, covariance).
+// Skipped without the shared data.
+const std::vector<Rigid3>* RealPoses() {
+  static const std::vector<Rigid3>* poses = []() -> std::vector<Rigid3>* {
+    const char* env = std::getenv("CISCAL_DATA_DIR");
+    const std::string dir =
+        env != nullptr ? std::string(env) + "/../real/sksurgery-pivot-1151"
+                       : CISCAL_REAL_PIVOT_DIR;
+    try {
+      return new std::vector<Rigid3>(ReadPoseRecording(dir).poses);
+    } catch (const InputError&) {
+      return nullptr;
+    }
+  }();
+  return poses;
+}
+
+void BM_RealClosedForm(benchmark::State& state) {
+  const std::vector<Rigid3>* poses = RealPoses();
+  if (poses == nullptr) {
+    state.SkipWithError("no shared real recording");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(SolvePivotAlgebraic(*poses));
+}
+BENCHMARK(BM_RealClosedForm)->Unit(benchmark::kMillisecond);
+
+void BM_RealRobustDefault(benchmark::State& state) {
+  const std::vector<Rigid3>* poses = RealPoses();
+  if (poses == nullptr) {
+    state.SkipWithError("no shared real recording");
+    return;
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EstimatePivotRobustFromPoses(*poses));
+  }
+}
+BENCHMARK(BM_RealRobustDefault)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ciscal

@@ -24,9 +24,10 @@ SolverStats SolveProblem(
 // The joint covariance (J^T J)^-1 of the listed Euclidean parameter blocks at
 // the current parameter values, robust weights included, assuming unit
 // residual covariance: multiply by sigma^2 for residuals in mm, which is the
-// same as whitening them by 1/sigma first. Uses DENSE_SVD so that a rank
-// deficiency is detected rather than hidden; returns false if J^T J is
-// singular (an unobservable direction) and leaves `covariance` untouched.
+// same as whitening them by 1/sigma first. Uses SPARSE_QR, and DENSE_SVD
+// where that fails, so that a rank deficiency is detected rather than
+// hidden; returns false if J^T J is singular (an unobservable direction) and
+// leaves `covariance` untouched.
 bool ParameterCovariance(const std::vector<const double*>& blocks,
                          ceres::Problem* problem, Eigen::MatrixXd* covariance);
 

@@ -24,8 +24,9 @@ void ComputePivotResiduals(const std::vector<Rigid3>& poses,
 // Algebraic one-step pivot calibration: with F_k = (R_k, p_k) the probe's
 // pose in frame k, F_k tip = post, so
 //   [R_k  -I] [tip; post] = -p_k   for every k,
-// solved in the least-squares sense by SVD (the method of the PA1 report,
-// PLUS, IGSTK and scikit-surgery). Refuses (InputError) too few frames, too
+// solved in the least-squares sense (the method of the PA1 report, PLUS,
+// IGSTK and scikit-surgery, which use an SVD of the stacked system; here its
+// 3x3 normal equations, PivotNormalEquations, the same optimum in O(K)). Refuses (InputError) too few frames, too
 // little rotation, or rotation about one axis only (rank-deficient system),
 // saying what was seen and what is needed.
 PivotResult SolvePivotAlgebraic(const std::vector<Rigid3>& poses,

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
@@ -66,9 +67,18 @@ TEST(PivotNormalEquations, SameOptimumAsTheStackedSvd) {
   for (const Rigid3& pose : poses) equations.Add(pose);
   Vec3 tip, post;
   ASSERT_TRUE(equations.Solve(&tip, &post));
-  const PivotResult svd = SolvePivotAlgebraic(poses);
-  EXPECT_LT((tip - svd.tip).norm(), 1e-9 * svd.tip.norm());
-  EXPECT_LT((post - svd.post).norm(), 1e-9 * svd.post.norm());
+  const int n = static_cast<int>(poses.size());
+  Eigen::MatrixXd a(3 * n, 6);
+  Eigen::VectorXd b(3 * n);
+  for (int k = 0; k < n; ++k) {
+    a.block<3, 3>(3 * k, 0) = poses[k].linear();
+    a.block<3, 3>(3 * k, 3) = -Eigen::Matrix3d::Identity();
+    b.segment<3>(3 * k) = -poses[k].translation();
+  }
+  const Eigen::VectorXd svd =
+      a.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
+  EXPECT_LT((tip - svd.head<3>()).norm(), 1e-9 * svd.head<3>().norm());
+  EXPECT_LT((post - svd.tail<3>()).norm(), 1e-9 * svd.tail<3>().norm());
 }
 
 TEST(PivotNormalEquations, WeightsSelectFramesAndTwoFramesAreSingular) {

@@ -92,7 +92,7 @@ TEST_F(PivotAppTest, RefusesBadFlagsAndInputs) {
     std::string message;
   } cases[] = {
       {"", "give exactly one recording"},
-      {Em() + " --method=icp", "valid: horn, ceres"},
+      {Em() + " --method=icp", "valid: robust, horn, ceres"},
       {Em() + " --model=sphere", "valid: pose, markers"},
       {Em() + " --format=xml", "valid: text, json"},
       {Em() + " --loss=bogus", "tukey"},
@@ -132,7 +132,8 @@ TEST_F(PivotAppTest, PoseRecordingsInEveryFormat) {
         Pivot("--poses=" + dir + "/" + file +
               " --loss=huber --loss_scale=3 --format=json");
     ASSERT_EQ(run.exit_code, 0) << run.output();
-    EXPECT_THAT(run.out, HasSubstr("\"model\": \"pose\""));
+    // The default for a pose recording: the robust pose model.
+    EXPECT_THAT(run.out, HasSubstr("\"model\": \"robust_pose\""));
     // data/README.md: every fixture holds the same poses about (200, 200, 200).
     EXPECT_LT((JsonVec3(run.out, "post") - Vec3(200, 200, 200)).norm(), 1.0);
     EXPECT_THAT(run.out, HasSubstr("translation_spread_mm"));
@@ -147,7 +148,7 @@ TEST_F(PivotAppTest, PoseRecordingRefusals) {
   CommandResult run = Pivot("--poses=" + mha + " --model=markers");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output(),
-              HasSubstr("'markers' needs the raw marker positions"));
+              HasSubstr("'robust_markers' needs the raw marker positions"));
   run = Pivot("--poses=" + mha + " --min_rotation_deg=170");
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_THAT(run.output(), HasSubstr("rotation"));

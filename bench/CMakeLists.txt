@@ -28,6 +28,9 @@ elseif(CISCAL_BUILD_BENCH)
                         benchmark::benchmark ciscal_warnings)
   target_compile_definitions(speed_bench PRIVATE
     CISCAL_SYNTH_A_ROOT="${PROJECT_SOURCE_DIR}/data/synth-a")
+  # The shared real recording (issue 11, branch robust).
+  target_compile_definitions(speed_bench PRIVATE
+    CISCAL_REAL_PIVOT_DIR="${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151")
 endif()
 
 # Seeded accuracy study of the pivot methods (issue 3); prints figures.
@@ -43,4 +46,10 @@ target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
 target_sources(ciscal_bench PRIVATE scenario_sweep.cc)
 add_executable(scenarios scenarios.cc)
 target_link_libraries(scenarios PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)
+
+# The measurement behind the robust estimator's defaults (issue 11, branch
+# robust); prints figures.
+add_executable(robust_choice robust_choice.cc)
+target_link_libraries(robust_choice PRIVATE ciscal_solvers ciscal_sim gflags
                       ciscal_warnings)

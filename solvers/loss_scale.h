@@ -2,6 +2,7 @@
 #define CISCAL_SOLVERS_LOSS_SCALE_H_
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,7 @@ NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
 // sqrt(3) for softl1, 1 for cauchy and arctan, 0.541 for tukey. 0 for the
 // trivial and tolerant losses, which reject nothing (the tolerant loss's
 // weight grows with the residual: it is not an outlier loss).
-double RejectionPoint(const std::string& loss_name);
+double RejectionPoint(LossType loss);
 
 // How a loss scale was chosen.
 enum class LossScaleSource {
@@ -71,7 +72,7 @@ const char* LossScaleSourceName(LossScaleSource source);
 // the residuals outside that radius, whatever its shape; the scale is the
 // same for every loss up to that factor. Throws InputError for the trivial
 // and tolerant losses (no outlier scale).
-double AutoLossScale(const std::string& loss_name, double radius_mm);
+double AutoLossScale(LossType loss, double radius_mm);
 
 // The effective degrees of freedom of |e|^2 for a Gaussian error e of
 // covariance C (Satterthwaite): |e|^2 is about g chi^2_h with
@@ -93,6 +94,21 @@ struct LossScaleReport {
   int refinements = 0;
   bool settled = true;
   double quantile = 0.0;
+};
+
+// What a pivot method whose loss scale can come from the data reports beside
+// its estimate (PivotEstimate::robust); `used` is false for the others.
+struct RobustReport {
+  bool used = false;
+  LossOptions loss;  // as used: scale_mm is the number chosen
+  LossScaleReport scale;
+  bool consensus = false;  // started from PivotConsensus
+  uint64_t seed = 0;       // the consensus's
+  int consensus_samples = 0;
+  // Per frame, the loss's weight rho'(s_k) / rho'(0) at the solution, and
+  // the mean of rho'(s_k) (1 for least squares; see pivot_robust.h).
+  std::vector<double> frame_weights;
+  double mean_loss_slope = 1.0;
 };
 
 }  // namespace ciscal

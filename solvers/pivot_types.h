@@ -5,6 +5,7 @@
 
 #include "core/point_cloud.h"
 #include "solvers/pivot_uncertainty_types.h"
+#include "solvers/loss_scale.h"
 #include "solvers/point_uncertainty.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"
@@ -71,6 +72,18 @@ struct PivotEstimate {
   // total with the tracker's error field; tip and post above are the
   // independent-noise ones. Filled by the registry (pivot_methods.h).
   HonestUncertainty honest;
+  // The loss scale and consensus of the methods that choose them from the
+  // data (solvers/pivot_robust.h).
+  RobustReport robust;
+};
+
+// The robust method's settings (solvers/pivot_robust.h), beside the loss in
+// RefineOptions: with `auto_scale` the loss scale comes from the data and
+// refine.loss.scale_mm is not used (the apps' default; off here, so that
+// library callers and benchmarks get the scale they set).
+struct RobustSettings {
+  bool auto_scale = false;
+  uint64_t seed = 1;  // of the consensus over frames
 };
 
 // Every option of a pivot calibration, as the registry's methods
@@ -84,6 +97,7 @@ struct PivotCalibrationOptions {
   // The tracker's error field, added to every estimate's total uncertainty
   // (accuracy 0: none).
   TrackerErrorModel tracker;
+  RobustSettings robust;
 
   // Throws InputError, naming the option, on any invalid value.
   void Validate() const;

@@ -14,3 +14,10 @@ target_include_directories(ciscal_core PUBLIC
 target_link_libraries(ciscal_core
   PUBLIC Eigen3::Eigen glog::glog
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Hardening II (issue 15): JSON text for every JSON writer; output files
+# written all or none.
+target_sources(ciscal_core PRIVATE
+  json_util.cc
+  output_files.cc
+)

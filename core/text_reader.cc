@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cfloat>
 #include <cmath>
@@ -52,6 +53,25 @@ size_t LineEnd(const std::string& text, size_t begin, size_t* next) {
   return end;
 }
 
+bool IsSpace(char c) {
+  return std::memchr(kWhitespace, c, sizeof(kWhitespace) - 1) != nullptr;
+}
+
+// The number of fields of a point line: comma-separated or, when it has no
+// comma, white-space separated. Counted without splitting, so that a line of
+// a hundred million fields costs nothing (split into strings it took 19
+// times the file's size).
+size_t CountFields(const std::string& line) {
+  if (line.find(',') != std::string::npos) {
+    return std::count(line.begin(), line.end(), ',') + 1;
+  }
+  size_t count = 0;
+  for (size_t i = 0; i < line.size(); ++i) {
+    count += !IsSpace(line[i]) && (i == 0 || IsSpace(line[i - 1]));
+  }
+  return count;
+}
+
 // Splits a point line on commas or, when it has none, on white space.
 std::vector<std::string> SplitFields(const std::string& line) {
   if (line.find(',') != std::string::npos) return SplitAndTrim(line, ',');
@@ -62,17 +82,47 @@ std::vector<std::string> SplitFields(const std::string& line) {
   return fields;
 }
 
+// Whether `token` is a decimal number as the formats write them:
+// [+-] digits [. digits] [e|E [+-] digits], with digits on at least one side
+// of the point. strtod also takes hex floats (0x1p3), "inf", "infinity" and
+// "nan(...)", none of which a tracker writes; a hex float in a calbody once
+// moved the optical post by 3 mm unnoticed.
+bool IsDecimalNumber(const std::string& token) {
+  size_t i = 0;
+  const size_t n = token.size();
+  const auto digits = [&] {
+    const size_t begin = i;
+    while (i < n && token[i] >= '0' && token[i] <= '9') ++i;
+    return i - begin;
+  };
+  if (i < n && (token[i] == '+' || token[i] == '-')) ++i;
+  size_t mantissa = digits();
+  if (i < n && token[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < n && (token[i] == 'e' || token[i] == 'E')) {
+    ++i;
+    if (i < n && (token[i] == '+' || token[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == n;
+}
+
 bool StartsWith(const std::string& text, const char* prefix) {
   return text.compare(0, std::strlen(prefix), prefix) == 0;
 }
 
 }  // namespace
 
-std::string QuoteForMessage(const std::string& text, size_t max_chars) {
-  const std::string trimmed = Trim(text);
+namespace {
+
+// text[begin, end) with bytes outside printable ASCII shown as \xNN.
+std::string Escape(const std::string& text, size_t begin, size_t end) {
   std::string shown;
-  for (size_t i = 0; i < trimmed.size() && i < max_chars; ++i) {
-    const unsigned char c = trimmed[i];
+  for (size_t i = begin; i < end; ++i) {
+    const unsigned char c = text[i];
     if (c >= 0x20 && c < 0x7f) {
       shown += static_cast<char>(c);
     } else {
@@ -81,8 +131,30 @@ std::string QuoteForMessage(const std::string& text, size_t max_chars) {
       shown += escaped;
     }
   }
-  if (trimmed.size() > max_chars) shown += "...";
-  return "\"" + shown + "\"";
+  return shown;
+}
+
+}  // namespace
+
+std::string QuoteForMessage(const std::string& text, size_t max_chars) {
+  // Trimmed by offsets: copying a 256 MiB line to show 60 bytes of it is
+  // what made a long line cost gigabytes.
+  const size_t begin = text.find_first_not_of(kWhitespace);
+  if (begin == std::string::npos) return "\"\"";
+  const size_t end = text.find_last_not_of(kWhitespace) + 1;
+  const bool cut = end - begin > max_chars;
+  return "\"" + Escape(text, begin, cut ? begin + max_chars : end) +
+         (cut ? "..." : "") + "\"";
+}
+
+std::string PathForMessage(const std::string& path) {
+  for (const char c : path) {
+    const unsigned char byte = c;
+    if (byte < 0x20 || byte >= 0x7f) {
+      return "\"" + Escape(path, 0, path.size()) + "\"";
+    }
+  }
+  return path;
 }
 
 std::vector<std::string> SplitAndTrim(const std::string& text, char separator) {
@@ -98,7 +170,7 @@ std::vector<std::string> SplitAndTrim(const std::string& text, char separator) {
 }
 
 bool ParseFiniteDouble(const std::string& token, double* value) {
-  if (token.empty()) return false;
+  if (!IsDecimalNumber(token)) return false;
   errno = 0;
   char* end = nullptr;
   const double parsed = std::strtod(token.c_str(), &end);
@@ -114,23 +186,35 @@ bool ParseFiniteDouble(const std::string& token, double* value) {
 
 std::string ReadFileBytes(const std::string& path, const std::string& expected,
                           long long max_bytes, bool keep_first) {
+  const std::string shown = PathForMessage(path);
   struct stat info;
   if (stat(path.c_str(), &info) != 0) {
-    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+    throw InputError(shown + ": cannot open file: " + std::strerror(errno));
   }
   if (S_ISDIR(info.st_mode)) {
-    throw InputError(path + ": is a folder, expected " + expected);
+    throw InputError(shown + ": is a folder, expected " + expected);
+  }
+  // Opening a FIFO blocks until a writer comes, forever; a device has no
+  // size. Only a regular file is read.
+  if (!S_ISREG(info.st_mode)) {
+    throw InputError(shown + ": is not a regular file (" +
+                     (S_ISFIFO(info.st_mode)   ? "a FIFO"
+                      : S_ISCHR(info.st_mode)  ? "a character device"
+                      : S_ISBLK(info.st_mode)  ? "a block device"
+                      : S_ISSOCK(info.st_mode) ? "a socket"
+                                               : "a special file") +
+                     "), expected " + expected);
   }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
-    throw InputError(path + ": cannot open file: " + std::strerror(errno));
+    throw InputError(shown + ": cannot open file: " + std::strerror(errno));
   }
   file.seekg(0, std::ios::end);
   std::streamoff size = file.tellg();
-  if (size < 0) throw InputError(path + ": cannot read file");
+  if (size < 0) throw InputError(shown + ": cannot read file");
   if (size > max_bytes) {
     if (!keep_first) {
-      throw InputError(path + ": file is " + std::to_string(size) +
+      throw InputError(shown + ": file is " + std::to_string(size) +
                        " bytes, more than the " + std::to_string(max_bytes) +
                        " " + expected + " may have");
     }
@@ -139,7 +223,7 @@ std::string ReadFileBytes(const std::string& path, const std::string& expected,
   file.seekg(0);
   std::string content(static_cast<size_t>(size), '\0');
   if (!file.read(content.data(), size)) {
-    throw InputError(path + ": cannot read file");
+    throw InputError(shown + ": cannot read file");
   }
   return content;
 }
@@ -162,8 +246,9 @@ TextReader::TextReader(const std::string& path)
 }
 
 void TextReader::Fail(const std::string& message) const {
-  throw InputError(path_ + ":" + std::to_string(std::max(current_line_, 1LL)) +
-                   ": " + message);
+  throw InputError(PathForMessage(path_) + ":" +
+                   std::to_string(std::max(current_line_, 1LL)) + ": " +
+                   message);
 }
 
 bool TextReader::NextLine(std::string* line) {
@@ -192,12 +277,14 @@ std::vector<long long> TextReader::ReadHeader(int num_counts,
   if (IsBlank(line)) {
     Fail("expected a header \"" + format + "\", found an empty line");
   }
-  const std::vector<std::string> fields = SplitAndTrim(line, ',');
-  if (static_cast<int>(fields.size()) < num_counts ||
-      static_cast<int>(fields.size()) > num_counts + 1) {
+  // Counted before splitting (see CountFields).
+  const size_t num_fields = std::count(line.begin(), line.end(), ',') + 1;
+  if (num_fields < static_cast<size_t>(num_counts) ||
+      num_fields > static_cast<size_t>(num_counts) + 1) {
     Fail("expected a header \"" + format + "\", found " +
          QuoteForMessage(line));
   }
+  const std::vector<std::string> fields = SplitAndTrim(line, ',');
   std::vector<long long> counts;
   for (int i = 0; i < num_counts; ++i) {
     const std::string& field = fields[i];
@@ -230,14 +317,15 @@ void TextReader::ExpectPoints(long long num_points, const std::string& what) {
     pos = next;
   }
   if (remaining < num_points) {
-    throw InputError(path_ + ":" + std::to_string(std::max(last_line, 1LL)) +
+    throw InputError(PathForMessage(path_) + ":" +
+                     std::to_string(std::max(last_line, 1LL)) +
                      ": the header announces " + std::to_string(num_points) +
                      " point lines (" + what + ") but the file has only " +
                      std::to_string(remaining) +
                      " (truncated, or a wrong count in the header)");
   }
   if (remaining > num_points) {
-    throw InputError(path_ + ":1: the header announces " +
+    throw InputError(PathForMessage(path_) + ":1: the header announces " +
                      std::to_string(num_points) + " point lines (" + what +
                      ") but the file has " + std::to_string(remaining) +
                      " (a wrong count in the header?)");
@@ -246,11 +334,12 @@ void TextReader::ExpectPoints(long long num_points, const std::string& what) {
 
 Vec3 TextReader::ParsePoint(const std::string& text,
                             const std::string& what) const {
-  const std::vector<std::string> fields = SplitFields(text);
-  if (fields.size() != 3) {
+  const size_t num_fields = CountFields(text);
+  if (num_fields != 3) {
     Fail("expected 3 numbers \"x, y, z\" (" + what + "), found " +
-         std::to_string(fields.size()) + " fields in " + QuoteForMessage(text));
+         std::to_string(num_fields) + " fields in " + QuoteForMessage(text));
   }
+  const std::vector<std::string> fields = SplitFields(text);
   Vec3 point;
   for (int i = 0; i < 3; ++i) {
     if (!ParseFiniteDouble(fields[i], &point[i])) {

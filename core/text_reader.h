@@ -67,7 +67,9 @@ class TextReader {
   long long current_line_ = 0;  // 1-based number of the line read last
 };
 
-// Parses a decimal number that must be finite; returns false otherwise.
+// Parses a decimal number ([+-] digits [. digits] [e [+-] digits]) that must
+// be finite; returns false otherwise, also for what strtod alone would take
+// but the formats do not define: hex floats, inf, nan, leading white space.
 // Values too small for a double read as their rounded value (0).
 bool ParseFiniteDouble(const std::string& token, double* value);
 
@@ -78,10 +80,16 @@ std::vector<std::string> SplitAndTrim(const std::string& text, char separator);
 // ASCII shown as \xNN, for one-line error messages.
 std::string QuoteForMessage(const std::string& text, size_t max_chars = 60);
 
+// `path` as it is when it is printable ASCII, else quoted with the other
+// bytes shown as \xNN: a file name's newline or terminal escape must not
+// reach the terminal raw.
+std::string PathForMessage(const std::string& path);
+
 // The raw bytes of `path`: all of them, refusing a file over `max_bytes`, or
 // with `keep_first` only its first `max_bytes` (a header followed by binary
-// data). Throws InputError for a missing file, a folder (`expected` names
-// what was wanted, e.g. "a data file") or a read error.
+// data). Throws InputError for a missing file, a folder or anything else
+// that is not a regular file (a FIFO would block open() forever; `expected`
+// names what was wanted, e.g. "a data file") or a read error.
 std::string ReadFileBytes(const std::string& path, const std::string& expected,
                           long long max_bytes, bool keep_first = false);
 

@@ -28,3 +28,11 @@ set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)
 target_link_libraries(ciscal_solvers
   PUBLIC ciscal_core Ceres::ceres
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Hardening II (issue 15): linear pose spreads, the joint model's Schur
+# covariance, marker conditioning.
+target_sources(ciscal_solvers PRIVATE
+  pose_spread.cc
+  schur_covariance.cc
+  marker_conditioning.cc
+)

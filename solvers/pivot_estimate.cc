@@ -1,6 +1,7 @@
 #include "solvers/pivot_estimate.h"
 
 #include "core/error.h"
+#include "solvers/marker_conditioning.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_joint.h"
 #include "solvers/pivot_pose_refine.h"
@@ -59,6 +60,9 @@ PivotEstimate EstimatePivot(const std::vector<PointCloud>& frames,
     return RefinePivotJoint(frames, probe,
                             SolvePivotAlgebraic(probe.poses, pivot), refine);
   }
+  // The per-frame pose fits must be well determined for the pose-level
+  // methods; the marker model fixes each rotation by the pivot instead.
+  CheckPoseMethodConditioning(MeasureMarkerConditioning(frames, probe));
   PivotEstimate estimate =
       EstimatePivotFromPoses(probe.poses, method, refine, pivot);
   estimate.geometry = probe.geometry;

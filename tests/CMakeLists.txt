@@ -10,6 +10,14 @@ target_link_libraries(ciscal_test_support
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
 
+# Hardening II (issue 15).
+set(CISCAL_HARDENING_TESTS
+    pose_spread_test
+    schur_covariance_test
+    marker_conditioning_test
+    json_util_test
+    output_files_test)
+
 foreach(test
     point_cloud_test
     text_reader_test
@@ -38,7 +46,8 @@ foreach(test
     synthetic_distortion_test
     bad_input_catalogue_test
     degenerate_geometry_test
-    determinism_test)
+    determinism_test
+    ${CISCAL_HARDENING_TESTS})
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)

@@ -47,19 +47,28 @@ std::string FormatNumber(const char* format, double value) {
 }
 
 // Parses the white-space separated numbers of `text` into *values; returns
-// an error message (empty on success) naming `what`.
+// an error message (empty on success) naming `what`. A matrix has at most 16
+// numbers on a line: beyond that they are counted, not kept, so that a line
+// of a hundred million numbers costs no more than the line.
 std::string ParseNumbers(const std::string& text, const std::string& what,
                          std::vector<double>* values) {
+  constexpr size_t kMaxNumbers = 16;
   values->clear();
   std::istringstream tokens(text);
   std::string token;
+  size_t count = 0;
   while (tokens >> token) {
+    if (++count > kMaxNumbers) continue;
     double value = 0.0;
     if (!ParseFiniteDouble(token, &value)) {
       return "expected a finite number (" + what + "), found " +
              QuoteForMessage(token, 40);
     }
     values->push_back(value);
+  }
+  if (count > kMaxNumbers) {
+    return "expected at most 16 numbers (" + what + "), found " +
+           std::to_string(count);
   }
   return "";
 }
@@ -237,11 +246,17 @@ std::string Unquote(const std::string& field) {
   return field;
 }
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields = SplitAndTrim(line, ',');
+// The first `max_fields` fields of a CSV line (a row's columns beyond the
+// last one used are ignored, not split: a line of a hundred million commas
+// took gigabytes).
+std::vector<std::string> SplitCsv(const std::string& line, size_t max_fields) {
+  std::vector<std::string> fields = SplitAndTrim(line, ',', max_fields);
   for (std::string& field : fields) field = Unquote(field);
   return fields;
 }
+
+// More header columns than this is no tracker export.
+constexpr size_t kMaxCsvColumns = 10000;
 
 // Column positions the CSV reader uses; -1 when absent.
 struct CsvColumns {
@@ -601,7 +616,13 @@ PoseRecording ReadPoseCsv(const std::string& path) {
         "expected a header row naming Tx, Ty, Tz, Q0, Qx, Qy, Qz, found " +
         (line.empty() ? std::string("nothing") : QuoteForMessage(line)));
   }
-  const std::vector<std::string> header = SplitCsv(line);
+  const size_t num_columns = std::count(line.begin(), line.end(), ',') + 1;
+  if (num_columns > kMaxCsvColumns) {
+    reader.Fail("expected a header row of at most " +
+                std::to_string(kMaxCsvColumns) + " columns, found " +
+                std::to_string(num_columns));
+  }
+  const std::vector<std::string> header = SplitCsv(line, kMaxCsvColumns);
   const CsvColumns columns = FindCsvColumns(header, &reader);
   PoseRecording recording;
   recording.source = path;
@@ -609,7 +630,8 @@ PoseRecording ReadPoseCsv(const std::string& path) {
   int row = 0;
   while (reader.NextLine(&line)) {
     if (IsBlankLine(line)) continue;
-    const CsvRow parsed = ParseCsvRow(SplitCsv(line), header, columns, reader);
+    const CsvRow parsed =
+        ParseCsvRow(SplitCsv(line, columns.needed), header, columns, reader);
     if (parsed.skip_reason.empty()) {
       AddPose(parsed.pose, row, &recording);
       if (columns.error >= 0) {

@@ -157,10 +157,11 @@ std::string PathForMessage(const std::string& path) {
   return path;
 }
 
-std::vector<std::string> SplitAndTrim(const std::string& text, char separator) {
+std::vector<std::string> SplitAndTrim(const std::string& text, char separator,
+                                      size_t max_parts) {
   std::vector<std::string> parts;
   size_t begin = 0;
-  while (true) {
+  while (parts.size() < max_parts) {
     const size_t end = text.find(separator, begin);
     parts.push_back(Trim(text.substr(begin, end - begin)));
     if (end == std::string::npos) break;
@@ -228,8 +229,13 @@ std::string ReadFileBytes(const std::string& path, const std::string& expected,
   return content;
 }
 
-TextReader::TextReader(const std::string& path)
-    : path_(path), content_(ReadFileBytes(path, "a data file", kMaxFileBytes)) {
+TextReader::TextReader(const std::string& path) : TextReader(path, -1) {}
+
+TextReader::TextReader(const std::string& path, long long max_bytes)
+    : path_(path),
+      content_(ReadFileBytes(path, "a data file",
+                             max_bytes < 0 ? kMaxFileBytes : max_bytes,
+                             /*keep_first=*/max_bytes >= 0)) {
   if (StartsWith(content_, "\xFF\xFE") || StartsWith(content_, "\xFE\xFF")) {
     current_line_ = 1;
     Fail("UTF-16 text; expected ASCII or UTF-8 (save it as plain text)");
@@ -303,6 +309,17 @@ std::vector<long long> TextReader::ReadHeader(int num_counts,
     counts.push_back(count);
   }
   return counts;
+}
+
+std::optional<std::vector<long long>> PeekHeader(const std::string& path,
+                                                 int num_counts,
+                                                 const std::string& format) {
+  constexpr long long kPeekBytes = 64 << 10;
+  TextReader reader(path, kPeekBytes);
+  std::string line;
+  // The first line must end within the bytes read, or its counts may be cut.
+  if (!reader.NextLine(&line) || !reader.NextLine(&line)) return std::nullopt;
+  return TextReader(path, kPeekBytes).ReadHeader(num_counts, format);
 }
 
 void TextReader::ExpectPoints(long long num_points, const std::string& what) {

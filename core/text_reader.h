@@ -2,6 +2,8 @@
 #define CISCAL_CORE_TEXT_READER_H_
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,8 @@ class TextReader {
   // Reads the whole file; throws when it is missing, a folder, unreadable,
   // too large, binary or UTF-16. An empty file is refused by ReadHeader.
   explicit TextReader(const std::string& path);
+  // Reads only the file's first `max_bytes` (e.g. to look at its header).
+  TextReader(const std::string& path, long long max_bytes);
 
   const std::string& path() const { return path_; }
 
@@ -67,14 +71,25 @@ class TextReader {
   long long current_line_ = 0;  // 1-based number of the line read last
 };
 
+// The counts of `path`'s header, as TextReader::ReadHeader parses them, from
+// its first 64 KiB only: the counts of a data set's files can then be
+// compared before any of them is parsed (180 MB of input used to take 20 s
+// and 1.9 GB before a count mismatch was found). Nothing when the first line
+// does not end within those bytes; ReadHeader then reports it.
+std::optional<std::vector<long long>> PeekHeader(const std::string& path,
+                                                 int num_counts,
+                                                 const std::string& format);
+
 // Parses a decimal number ([+-] digits [. digits] [e [+-] digits]) that must
 // be finite; returns false otherwise, also for what strtod alone would take
 // but the formats do not define: hex floats, inf, nan, leading white space.
 // Values too small for a double read as their rounded value (0).
 bool ParseFiniteDouble(const std::string& token, double* value);
 
-// Splits `text` on `separator` and trims white space (and CR) from each part.
-std::vector<std::string> SplitAndTrim(const std::string& text, char separator);
+// Splits `text` on `separator` and trims white space (and CR) from each part;
+// only the first `max_parts` parts are kept (the rest is not split).
+std::vector<std::string> SplitAndTrim(const std::string& text, char separator,
+                                      size_t max_parts = SIZE_MAX);
 
 // `text` trimmed, cut to `max_chars` and quoted, with bytes outside printable
 // ASCII shown as \xNN, for one-line error messages.

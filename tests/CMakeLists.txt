@@ -16,7 +16,8 @@ set(CISCAL_HARDENING_TESTS
     schur_covariance_test
     marker_conditioning_test
     json_util_test
-    output_files_test)
+    output_files_test
+    pa1_input_test)
 
 foreach(test
     point_cloud_test

@@ -153,6 +153,11 @@ const std::vector<BadInput>& BadInputs() {
       {"overflow",
        [](const std::string& good) -> Text { return WithZ(good, "1e999"); },
        At(2, kNotANumber), At(2, kNotANumber)},
+      // strtod reads hex floats; the formats define decimal numbers only
+      // (issue 15: 0x1p3 in a calbody moved the optical post 3 mm).
+      {"hex_float",
+       [](const std::string& good) -> Text { return WithZ(good, "0x1p3"); },
+       At(2, kNotANumber), At(2, kNotANumber)},
       {"out_of_range",
        [](const std::string& good) -> Text { return WithZ(good, "1e300"); },
        At(2, "expected a coordinate within +-1e9 mm"),

@@ -6,11 +6,14 @@
 
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 
 #include "apps/app_main.h"
 #include "core/error.h"
+#include "core/output_files.h"
 #include "core/pa1_io.h"
+#include "core/text_reader.h"
 #include "pa1/pa1_pipeline.h"
 
 DEFINE_string(output_dir, "OUTPUT",
@@ -40,16 +43,26 @@ bool FileExists(const std::string& path) {
   return stat(path.c_str(), &info) == 0;
 }
 
-void MakeDirectory(const std::string& dir) {
-  struct stat info;
-  if (stat(dir.c_str(), &info) == 0) {
-    if (!S_ISDIR(info.st_mode)) {
-      throw InputError(dir + ": exists and is not a folder");
+// The output must never replace one of the data set's own files: with
+// --output_dir=<the set's folder> it would replace the course's expected
+// output1, and the next run would compare against itself.
+void CheckNotAnInput(const std::string& out_path, const std::string& root) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path out = fs::weakly_canonical(out_path, error);
+  if (error) return;
+  for (const char* kind : {"calbody", "calreadings", "empivot", "optpivot",
+                           "output1", "auxilliary1"}) {
+    const std::string input = root + "-" + kind + ".txt";
+    const fs::path in = fs::weakly_canonical(input, error);
+    if (!error && in == out) {
+      throw InputError(PathForMessage(out_path) +
+                       ": writing the output there "
+                       "would overwrite the data set's " +
+                       kind + " file " + PathForMessage(input) +
+                       " (the reference it is compared against); choose "
+                       "another --output_dir");
     }
-    return;
-  }
-  if (mkdir(dir.c_str(), 0755) != 0) {
-    throw InputError(dir + ": cannot create the output folder");
   }
 }
 
@@ -121,11 +134,12 @@ int Run(const std::vector<std::string>& args) {
     options.distortion.emplace();
     options.distortion->max_degree = FLAGS_distortion_max_degree;
   }
-  const Pa1Result result = RunPa1(input, options);
-
-  MakeDirectory(FLAGS_output_dir);
   const std::string out_path =
       FLAGS_output_dir + "/" + BaseName(root) + "-output1.txt";
+  CheckNotAnInput(out_path, root);
+  const Pa1Result result = RunPa1(input, options);
+
+  CreateFolders(FLAGS_output_dir);
   WriteOutput1(out_path, result.output);
   const double cpu_ms = 1000.0 * (std::clock() - start) / CLOCKS_PER_SEC;
 

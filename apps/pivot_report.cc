@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/json_util.h"
+#include "core/text_reader.h"
 #include "solvers/pose_quality.h"
+#include "solvers/pose_spread.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
@@ -26,54 +29,6 @@ std::string Triple(const Vec3& v) {
   return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
 }
 
-std::string ModelDescription(const PivotRun& run) {
-  switch (run.model) {
-    case PivotMethod::kAlgebraic:
-      return "closed form (Horn per frame, algebraic least-squares pivot)";
-    case PivotMethod::kPose:
-      return "Ceres pose model sum_k rho(|F_k tip - post|^2), loss " +
-             run.refine.loss.name;
-    case PivotMethod::kMarkers:
-      return "Ceres joint marker model (maximum likelihood), loss " +
-             run.refine.loss.name;
-  }
-  return "";
-}
-
-std::string JsonNumber(double value) {
-  if (!std::isfinite(value)) return "null";
-  return Printf("%.10g", value);
-}
-
-std::string JsonArray(const Vec3& v) {
-  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " +
-         JsonNumber(v.z()) + "]";
-}
-
-template <typename Container>
-std::string JsonList(const Container& values) {
-  std::string out = "[";
-  for (size_t i = 0; i < values.size(); ++i) {
-    out += (i ? ", " : "") + JsonNumber(values[i]);
-  }
-  return out + "]";
-}
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += Printf("\\u%04x", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string RejectedList(const std::vector<int>& frames) {
   if (frames.empty()) return "none";
   std::string out;
@@ -81,15 +36,6 @@ std::string RejectedList(const std::vector<int>& frames) {
     out += (i ? " " : "") + std::to_string(frames[i]);
   }
   return out;
-}
-
-// How far the tool turned and moved, measured on the poses the estimate used.
-PoseQuality MeasureMotion(const PivotEstimate& estimate) {
-  PoseQualityOptions measure_only;
-  measure_only.pivot.min_frames = 0;
-  measure_only.pivot.min_rotation_deg = 0.0;
-  measure_only.min_translation_mm = 0.0;
-  return CheckPoseQuality(estimate.poses, measure_only);
 }
 
 }  // namespace
@@ -102,8 +48,9 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
                             const PivotEstimate& estimate) {
   const PivotResult& pivot = estimate.pivot;
   std::ostringstream out;
-  out << input.label << " from " << input.source << "\n";
-  out << "method   " << run.method << ": " << ModelDescription(run) << "\n";
+  out << input.label << " from " << PathForMessage(input.source) << "\n";
+  out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
+      << DescribePivotMethod(*run.method, run.options) << "\n";
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
   if (estimate.post.valid) {
     out << "  sigma  " << Triple(estimate.post.sigma_mm)
@@ -130,7 +77,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << " rejected (" << RejectedList(estimate.rejected_frames) << ")"
       << Printf("; rotation spread %.1f deg, translation spread %.1f mm",
                 pivot.rotation_spread_deg,
-                MeasureMotion(estimate).translation_spread_mm)
+                MaxTranslationDistanceMm(estimate.poses))
       << Printf("; residual RMS %.4f mm, max %.4f mm", pivot.rms_mm,
                 pivot.max_mm)
       << Printf("; post 95%% radius %.4f mm", PostRadius95(estimate))
@@ -139,7 +86,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << "\n";
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
-  if (run.model != PivotMethod::kAlgebraic) {
+  if (run.method->takes_loss) {
     out << Printf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
                   estimate.solver.iterations, estimate.solver.initial_cost,
                   estimate.solver.final_cost,
@@ -157,13 +104,15 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                             bool last = false) {
     out << "  " << JsonString(name) << ": " << value << (last ? "\n" : ",\n");
   };
-  field("method", JsonString(run.method));
-  field("model", JsonString(PivotMethodName(run.model)));
-  field("loss", JsonString(run.model == PivotMethod::kAlgebraic
-                               ? "trivial"
-                               : run.refine.loss.name));
-  field("loss_scale_mm", JsonNumber(run.refine.loss.scale_mm));
-  field("registration", JsonString(RegistrationMethodName(run.registration)));
+  const RefineOptions& refine = run.options.refine;
+  field("method", JsonString(PivotMethodLabel(*run.method, run.options)));
+  field("model", JsonString(run.method->id));
+  field("loss",
+        JsonString(run.method->takes_loss ? LossTypeToString(refine.loss.type)
+                                          : "trivial"));
+  field("loss_scale_mm", JsonNumber(refine.loss.scale_mm));
+  field("registration",
+        JsonString(RegistrationMethodName(run.options.registration)));
   field("probe", JsonString(input.label));
   field("input", JsonString(input.source));
   field("frames", std::to_string(pivot.frame_residuals_mm.size()));
@@ -179,13 +128,13 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("post_radius_95_mm", JsonNumber(PostRadius95(estimate)));
   field("rms_mm", JsonNumber(pivot.rms_mm));
   field("max_mm", JsonNumber(pivot.max_mm));
-  field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));
+  field("frame_residuals_mm", JsonArray(pivot.frame_residuals_mm));
   field("noise_sigma_mm", JsonNumber(estimate.noise_sigma_mm));
   field("noise_estimated", estimate.noise_estimated ? "true" : "false");
   field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
   field("translation_spread_mm",
-        JsonNumber(MeasureMotion(estimate).translation_spread_mm));
-  field("rejected_frames", JsonList(estimate.rejected_frames));
+        JsonNumber(MaxTranslationDistanceMm(estimate.poses)));
+  field("rejected_frames", JsonArray(estimate.rejected_frames));
   std::string notes = "[";
   for (size_t i = 0; i < input.notes.size(); ++i) {
     notes += (i ? ", " : "") + JsonString(input.notes[i]);
@@ -198,11 +147,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   field("iterations", std::to_string(estimate.solver.iterations));
   field("initial_cost", JsonNumber(estimate.solver.initial_cost));
   field("final_cost", JsonNumber(estimate.solver.final_cost));
-  field("usable",
-        estimate.solver.usable || run.model == PivotMethod::kAlgebraic
-            ? "true"
-            : "false",
-        /*last=*/true);
+  field("usable", estimate.solver.usable ? "true" : "false", /*last=*/true);
   out << "}\n";
   return out.str();
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/output_files.h"
 #include "core/text_reader.h"
 
 namespace ciscal {
@@ -31,6 +32,18 @@ void AppendPoints(const PointCloud& cloud, std::string* out) {
 
 std::string Header(const std::vector<long long>& counts,
                    const std::string& path) {
+  // The reader splits the header on commas and reads it as one line: a name
+  // it would refuse is refused before anything is written.
+  const std::string name = BaseName(path);
+  for (const char c : name) {
+    if (c == ',' || static_cast<unsigned char>(c) < 0x20) {
+      throw InputError(
+          PathForMessage(path) +
+          ": a data file's name may not hold a comma or a "
+          "control character (it is written into the file's "
+          "header \"N, ..., NAME\", which could not be read back)");
+    }
+  }
   std::string header;
   for (long long count : counts) header += std::to_string(count) + ", ";
   return header + BaseName(path) + "\n";
@@ -167,20 +180,7 @@ Auxiliary ReadAuxiliary(const std::string& path) {
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& content) {
-  std::string temp = path + ".tmp.XXXXXX";
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) throw InputError(path + ": cannot create file");
-  // mkstemp creates the file 0600; give it the mode a plain create would.
-  const mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-  const bool written = write(fd, content.data(), content.size()) ==
-                       static_cast<ssize_t>(content.size());
-  const bool closed = close(fd) == 0;
-  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw InputError(path + ": cannot write file");
-  }
+  WriteFileWhole(path, content);
 }
 
 void WriteCalBody(const std::string& path, const CalBody& body) {

@@ -71,7 +71,9 @@ void WriteOutput1(const std::string& path, const Output1& output);
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary);
 
 // Writes `content` to `path` through a temporary file in the same folder and
-// a rename, so that no partial file is ever left behind.
+// a rename, so that no partial file is ever left behind (WriteFileWhole,
+// core/output_files.h: a short temporary name, removed on failure and on
+// SIGINT, SIGTERM, SIGHUP, SIGQUIT).
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 // The last path component ("dir/pa1-debug-a" -> "pa1-debug-a").

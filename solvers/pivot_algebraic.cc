@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "solvers/pose_spread.h"
 
 namespace ciscal {
 namespace {
@@ -29,22 +30,12 @@ std::string Format(const char* format, double value) {
 }  // namespace
 
 double RotationSpreadDeg(const std::vector<Rigid3>& poses) {
-  // angle = acos((trace(Ri^T Rj) - 1) / 2); the largest angle has the
-  // smallest trace.
-  double min_trace = 3.0;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    for (size_t j = i + 1; j < poses.size(); ++j) {
-      const double trace =
-          (poses[i].linear().cwiseProduct(poses[j].linear())).sum();
-      min_trace = std::min(min_trace, trace);
-    }
-  }
-  const double c = std::clamp((min_trace - 1.0) / 2.0, -1.0, 1.0);
-  return std::acos(c) * 180.0 / M_PI;
+  return MaxRotationAngleDeg(poses);
 }
 
 double CheckPivotPoses(const std::vector<Rigid3>& poses,
                        const PivotOptions& options) {
+  options.Validate();
   if (static_cast<int>(poses.size()) < options.min_frames) {
     throw InputError("pivot calibration needs at least " +
                      std::to_string(options.min_frames) + " frames, got " +

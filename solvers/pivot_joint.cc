@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_error_terms.h"
+#include "solvers/schur_covariance.h"
 
 namespace ciscal {
 namespace {
@@ -59,6 +60,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
                                const ProbePoses& initial_poses,
                                const PivotResult& initial,
                                const RefineOptions& options) {
+  options.Validate();
   CheckFrames(frames, initial_poses);
   const int n = initial_poses.geometry.size();
   const int num_frames = static_cast<int>(frames.size());
@@ -94,6 +96,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   problem.SetParameterBlockConstant(rotations[0].data());
 
   PivotEstimate estimate;
+  estimate.residual = PivotResidual::kMarkerDistance;
   estimate.solver = SolveProblem(options, &problem, ceres::DENSE_SCHUR);
 
   // Back to the PA1 probe frame: origin at the markers' centroid.
@@ -146,7 +149,7 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   blocks.push_back(post.data());
   Eigen::MatrixXd covariance;
   if (options.compute_covariance &&
-      ParameterCovariance(blocks, &problem, &covariance)) {
+      SchurMarginalCovariance(&problem, blocks, &covariance)) {
     covariance *= estimate.noise_sigma_mm * estimate.noise_sigma_mm;
     Eigen::MatrixXd tip_jacobian = Eigen::MatrixXd::Zero(3, 3 * n + 3);
     for (int j = 0; j < n; ++j) {

@@ -6,26 +6,16 @@
 #include <string>
 
 #include "core/error.h"
+#include "solvers/pose_spread.h"
 
 namespace ciscal {
-namespace {
-
-double TranslationSpreadMm(const std::vector<Rigid3>& poses) {
-  double max_squared = 0.0;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    for (size_t j = i + 1; j < poses.size(); ++j) {
-      max_squared = std::max(
-          max_squared,
-          (poses[i].translation() - poses[j].translation()).squaredNorm());
-    }
-  }
-  return std::sqrt(max_squared);
-}
-
-}  // namespace
-
 PoseQuality CheckPoseQuality(const std::vector<Rigid3>& poses,
                              const PoseQualityOptions& options) {
+  options.pivot.Validate();
+  if (!(options.min_translation_mm >= 0.0)) {
+    throw InputError("the minimum translation must be >= 0 mm, got " +
+                     std::to_string(options.min_translation_mm));
+  }
   PoseQuality quality;
   quality.num_frames = static_cast<int>(poses.size());
   if (quality.num_frames < options.pivot.min_frames) {
@@ -34,8 +24,9 @@ PoseQuality CheckPoseQuality(const std::vector<Rigid3>& poses,
                      " frames, the recording has " +
                      std::to_string(quality.num_frames));
   }
-  quality.rotation_spread_deg = RotationSpreadDeg(poses);
-  quality.translation_spread_mm = TranslationSpreadMm(poses);
+  const PoseSpread spread = MeasurePoseSpread(poses);
+  quality.rotation_spread_deg = spread.rotation_deg;
+  quality.translation_spread_mm = spread.translation_mm;
   const bool turned =
       quality.rotation_spread_deg >= options.pivot.min_rotation_deg;
   const bool moved =

@@ -17,7 +17,8 @@ set(CISCAL_HARDENING_TESTS
     marker_conditioning_test
     json_util_test
     output_files_test
-    pa1_input_test)
+    pa1_input_test
+    hardening_app_test)
 
 foreach(test
     point_cloud_test
@@ -63,7 +64,8 @@ foreach(test
     pivot_app_test
     bad_input_catalogue_test
     degenerate_geometry_test
-    determinism_test)
+    determinism_test
+    hardening_app_test)
   target_compile_definitions(${test} PRIVATE
     CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
     CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>"
@@ -75,6 +77,10 @@ foreach(test
 endforeach()
 target_compile_definitions(pose_io_test PRIVATE
   CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+# Hardening II: the app tests also run synth_poses_app.
+target_compile_definitions(hardening_app_test PRIVATE
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>")
+add_dependencies(hardening_app_test synth_poses_app)
 
 # A consumer built without the sanitizer flags cannot link instrumented
 # libraries, so the sanitizer build leaves this test out.
@@ -99,4 +105,12 @@ if(CISCAL_BUILD_BENCH)
   target_compile_definitions(accuracy_app_test PRIVATE
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
+endif()
+
+# structure-b (issue 10): every bench program goes through AppMain; the app
+# test checks pivot_accuracy's exit status too.
+if(CISCAL_BUILD_BENCH)
+  target_compile_definitions(accuracy_app_test PRIVATE
+    CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
+  add_dependencies(accuracy_app_test pivot_accuracy)
 endif()

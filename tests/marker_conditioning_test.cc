@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "core/synthetic.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {
@@ -73,13 +73,14 @@ TEST(MarkerConditioning, NearlyCollinearProbeIsRefusedOrCovered) {
       const PivotRecording rec = NearlyCollinear(offset, 0.1, 30, seed);
       const std::string what = "offset " + std::to_string(offset) +
                                " mm, seed " + std::to_string(seed);
-      for (PivotMethod method : {PivotMethod::kAlgebraic, PivotMethod::kPose}) {
+      for (const char* id : {"algebraic", "pose"}) {
         try {
-          const PivotEstimate estimate = EstimatePivot(rec.frames, method);
+          const PivotEstimate estimate =
+              EstimatePivot(FindPivotMethod(id), rec.frames, {});
           EXPECT_LE(
               MahalanobisSquared(estimate.post, estimate.pivot.post - rec.post),
               kChiSquare3Dof95)
-              << PivotMethodName(method) << ", " << what << ": post "
+              << id << ", " << what << ": post "
               << (estimate.pivot.post - rec.post).norm()
               << " mm off, claimed 95% radius "
               << estimate.post.semi_axes_95_mm.maxCoeff();
@@ -88,7 +89,7 @@ TEST(MarkerConditioning, NearlyCollinearProbeIsRefusedOrCovered) {
         }
       }
       const PivotEstimate joint =
-          EstimatePivot(rec.frames, PivotMethod::kMarkers);
+          EstimatePivot(FindPivotMethod("markers"), rec.frames, {});
       const double error = (joint.pivot.post - rec.post).norm();
       EXPECT_LT(error, 1.0) << what;
       // Coverage at the 99.9% level (chi-square 3 dof: 16.27), so that the

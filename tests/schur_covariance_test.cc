@@ -22,7 +22,7 @@ struct JointProblem {
   std::vector<Vec3> relative;
   Vec3 post;
 
-  JointProblem(const PivotRecording& rec, const std::string& loss_name,
+  JointProblem(const PivotRecording& rec, LossType loss_type,
                const std::vector<int>& held_frames) {
     const int n = rec.geometry.size();
     const Eigen::Matrix3d q0 = rec.poses[0].linear();
@@ -36,7 +36,7 @@ struct JointProblem {
     }
     post = rec.post;
     LossOptions loss;
-    loss.name = loss_name;
+    loss.type = loss_type;
     loss.scale_mm = 0.3;
     ceres::LossFunction* shared_loss =
         MakeLoss(ScaledLossOptions(loss, std::sqrt(n))).release();
@@ -96,7 +96,8 @@ void ExpectSameAsCeres(JointProblem* joint, const std::string& what) {
 TEST(SchurCovariance, EqualsCeresDenseSvdOnTheJointPivotModel) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     for (int markers : {3, 4, 6}) {
-      JointProblem joint(Recording(markers, 10, 0.2, 0.0, seed), "trivial", {});
+      JointProblem joint(Recording(markers, 10, 0.2, 0.0, seed),
+                         LossType::kTrivial, {});
       ExpectSameAsCeres(&joint, "least squares, seed " + std::to_string(seed) +
                                     ", " + std::to_string(markers) +
                                     " markers");
@@ -108,13 +109,13 @@ TEST(SchurCovariance, EqualsCeresWithARobustLossAndHeldFrames) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     const PivotRecording rec = Recording(5, 15, 0.1, 0.2, seed);
     // As RefinePivotJoint does: the slipped frames' rotations held fixed.
-    JointProblem joint(rec, "cauchy", rec.outlier_frames);
+    JointProblem joint(rec, LossType::kCauchy, rec.outlier_frames);
     ExpectSameAsCeres(&joint, "cauchy, seed " + std::to_string(seed));
   }
 }
 
 TEST(SchurCovariance, RefusesAnUnobservableDirectionAsCeresDoes) {
-  JointProblem joint(Recording(4, 8, 0.1, 0.0, 3), "trivial", {});
+  JointProblem joint(Recording(4, 8, 0.1, 0.0, 3), LossType::kTrivial, {});
   // Freeing R_0 frees the gauge: the probe frame's orientation.
   joint.problem.SetParameterBlockVariable(joint.rotations[0].data());
   Eigen::MatrixXd ceres_covariance, schur;

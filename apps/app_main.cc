@@ -3,9 +3,14 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "core/error.h"
+#include "core/text_reader.h"
 
 DECLARE_bool(help);
 DECLARE_bool(helpshort);
@@ -50,12 +55,32 @@ int AppMain(int argc, char** argv, const std::string& usage,
 }
 
 int RunReportingInputErrors(const std::function<int()>& body) {
+  int status = 1;
   try {
-    return body();
+    status = body();
   } catch (const InputError& error) {
     std::cerr << "error: " << error.what() << "\n";
     return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory; the input is too large for this "
+                 "machine (use fewer frames)\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& error) {
+    std::cerr << "error: " << PathForMessage(error.path1().string()) << ": "
+              << error.code().message() << "\n";
+    return 1;
   }
+  // A full disk or a closed pipe shows only when the buffered output is
+  // flushed: a report cut short must not exit 0 (`> /dev/full` used to).
+  std::cout.flush();
+  errno = 0;
+  if (!std::cout.good() || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::cerr << "error: cannot write the standard output"
+              << (errno != 0 ? std::string(": ") + std::strerror(errno) : "")
+              << "\n";
+    return 1;
+  }
+  return status;
 }
 
 }  // namespace ciscal

@@ -7,10 +7,13 @@
 #include <optional>
 #include <sstream>
 
+#include "core/json_util.h"
 #include "core/string_util.h"
+#include "core/text_reader.h"
 #include "solvers/pivot_consensus.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/pose_quality.h"
+#include "solvers/pose_spread.h"
 #include "solvers/recording_hygiene.h"
 #include "solvers/robust_loss.h"
 
@@ -19,40 +22,6 @@ namespace {
 
 std::string Triple(const Vec3& v) {
   return StringPrintf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
-}
-
-std::string JsonNumber(double value) {
-  if (!std::isfinite(value)) return "null";
-  return StringPrintf("%.10g", value);
-}
-
-std::string JsonArray(const Vec3& v) {
-  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " +
-         JsonNumber(v.z()) + "]";
-}
-
-template <typename Container>
-std::string JsonList(const Container& values) {
-  std::string out = "[";
-  for (size_t i = 0; i < values.size(); ++i) {
-    out += (i ? ", " : "") + JsonNumber(values[i]);
-  }
-  return out + "]";
-}
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += StringPrintf("\\u%04x", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 // The rejected frames as the user knows them: the source's frame ids when
@@ -171,7 +140,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
                             const PivotEstimate& estimate) {
   const PivotResult& pivot = estimate.pivot;
   std::ostringstream out;
-  out << input.label << " from " << input.source << "\n";
+  out << input.label << " from " << PathForMessage(input.source) << "\n";
   out << "method   " << PivotMethodLabel(*run.method, run.options) << ": "
       << DescribePivotMethod(*run.method, run.options) << "\n";
   if (estimate.robust.used) {
@@ -232,7 +201,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
       << RejectedList(RejectedIds(input, estimate))
       << StringPrintf("; rotation spread %.1f deg, translation spread %.1f mm",
                       pivot.rotation_spread_deg,
-                      MeasurePoseQuality(estimate.poses).translation_spread_mm)
+                      MaxTranslationDistanceMm(estimate.poses))
       << StringPrintf("; %s RMS %.4f mm, max %.4f mm",
                       estimate.residual == PivotResidual::kMarkerDistance
                           ? "marker"
@@ -332,21 +301,17 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                        : "tip_post"));
   field("rms_mm", JsonNumber(pivot.rms_mm));
   field("max_mm", JsonNumber(pivot.max_mm));
-  field("frame_residuals_mm", JsonList(pivot.frame_residuals_mm));
+  field("frame_residuals_mm", JsonArray(pivot.frame_residuals_mm));
   field("noise_sigma_mm", JsonNumber(estimate.noise_sigma_mm));
   field("noise_estimated", estimate.noise_estimated ? "true" : "false");
   field("rotation_spread_deg", JsonNumber(pivot.rotation_spread_deg));
   field("translation_spread_mm",
-        JsonNumber(MeasurePoseQuality(estimate.poses).translation_spread_mm));
-  field("rejected_frames", JsonList(estimate.rejected_frames));
-  std::string ids = "[";
-  for (const std::string& id : RejectedIds(input, estimate)) {
-    ids += (ids.size() > 1 ? ", " : "") + JsonString(id);
-  }
-  field("rejected_frame_ids", ids + "]");
+        JsonNumber(MaxTranslationDistanceMm(estimate.poses)));
+  field("rejected_frames", JsonArray(estimate.rejected_frames));
+  field("rejected_frame_ids", JsonArray(RejectedIds(input, estimate)));
   if (const auto hygiene = Hygiene(input, estimate)) {
-    field("static_frames", JsonList(hygiene->static_frames));
-    field("transit_frames", JsonList(hygiene->transit_frames));
+    field("static_frames", JsonArray(hygiene->static_frames));
+    field("transit_frames", JsonArray(hygiene->transit_frames));
   }
   std::string notes = "[";
   for (size_t i = 0; i < input.notes.size(); ++i) {

@@ -12,6 +12,7 @@
 
 #include "apps/app_main.h"
 #include "core/error.h"
+#include "core/output_files.h"
 #include "core/pose_io.h"
 #include "sim/synthetic.h"
 #include "solvers/pivot_algebraic.h"
@@ -34,10 +35,18 @@ int Run(const std::vector<std::string>& args) {
   if (!args.empty() || FLAGS_out_dir.empty()) {
     throw InputError("usage: synth_poses_app --out_dir=DIR [flags]");
   }
-  if (FLAGS_frames < 3 || FLAGS_missing < 0 ||
+  // It writes one file per frame into a folder, and the matrices file of
+  // 10^6 frames is about 170 MB, near the 256 MiB the readers take: more is
+  // refused before anything is generated (2*10^9 frames ran to 7.8 GB).
+  constexpr int kMaxFrames = 1000000;
+  if (FLAGS_frames < 3 || FLAGS_frames > kMaxFrames || FLAGS_missing < 0 ||
       FLAGS_missing > FLAGS_frames - 3) {
-    throw InputError("--frames must be >= 3 and --missing in [0, frames - 3]");
+    throw InputError("--frames must be between 3 and " +
+                     std::to_string(kMaxFrames) + " (got " +
+                     std::to_string(FLAGS_frames) +
+                     ") and --missing in [0, frames - 3]");
   }
+  CreateFolders(FLAGS_out_dir);
   Rng rng(FLAGS_seed);
   PivotScenario scenario;
   scenario.num_frames = FLAGS_frames;
@@ -68,7 +77,7 @@ int Run(const std::vector<std::string>& args) {
     recording.tracking_error_mm.push_back(fit.rms);
   }
   const std::string root = FLAGS_out_dir + "/pivot";
-  std::filesystem::create_directories(root + "-matrices");
+  CreateFolders(root + "-matrices");
   WritePoseMatrices(root + "-matrices.txt", recording);
   for (size_t i = 0; i < recording.poses.size(); ++i) {
     char name[32];

@@ -53,3 +53,11 @@ target_link_libraries(scenarios PRIVATE ciscal_bench ciscal_app_main
 add_executable(robust_choice robust_choice.cc)
 target_link_libraries(robust_choice PRIVATE ciscal_solvers ciscal_sim gflags
                       ciscal_warnings)
+
+# Hardening II (issue 15): cost per frame of the apps at 10^3 ... 10^6 frames.
+add_executable(scale_bench scale_bench.cc)
+target_link_libraries(scale_bench PRIVATE ciscal_solvers ciscal_sim gflags
+                      ciscal_warnings)
+target_compile_definitions(scale_bench PRIVATE
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>")
+add_dependencies(scale_bench pivot_app)

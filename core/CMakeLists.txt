@@ -1,7 +1,9 @@
 add_library(ciscal_core
   calibration_writers.cc
   file_util.cc
+  json_util.cc
   ndi_tooltracker_csv.cc
+  output_files.cc
   pa1_io.cc
   point_cloud.cc
   pose_io.cc

@@ -5,9 +5,10 @@
 
 namespace ciscal {
 
-// Writes `content` to `path` through a temporary file in the same folder and
-// a rename, so that no partial file is ever left behind. Throws InputError
-// when the file cannot be created or written.
+// Writes `content` to `path` whole or not at all (WriteFileWhole,
+// core/output_files.h: a short temporary name in the same folder and a
+// rename; the temporary is removed on failure and on SIGINT, SIGTERM, SIGHUP,
+// SIGQUIT). Throws InputError when the file cannot be created or written.
 void WriteFileAtomically(const std::string& path, const std::string& content);
 
 // The last path component ("dir/pa1-debug-a" -> "pa1-debug-a").

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/file_util.h"
+#include "core/output_files.h"
 #include "core/text_reader.h"
 
 namespace ciscal {
@@ -28,6 +29,18 @@ void AppendPoints(const PointCloud& cloud, std::string* out) {
 
 std::string Header(const std::vector<long long>& counts,
                    const std::string& path) {
+  // The reader splits the header on commas and reads it as one line: a name
+  // it would refuse is refused before anything is written.
+  const std::string name = BaseName(path);
+  for (const char c : name) {
+    if (c == ',' || static_cast<unsigned char>(c) < 0x20) {
+      throw InputError(
+          PathForMessage(path) +
+          ": a data file's name may not hold a comma or a "
+          "control character (it is written into the file's "
+          "header \"N, ..., NAME\", which could not be read back)");
+    }
+  }
   std::string header;
   for (long long count : counts) header += std::to_string(count) + ", ";
   return header + BaseName(path) + "\n";

@@ -36,19 +36,28 @@ constexpr char kCsvPoseColumns[][3] = {"Tx", "Ty", "Tz", "Q0",
                                        "Qx", "Qy", "Qz"};
 
 // Parses the white-space separated numbers of `text` into *values; returns
-// an error message (empty on success) naming `what`.
+// an error message (empty on success) naming `what`. A matrix has at most 16
+// numbers on a line: beyond that they are counted, not kept, so that a line
+// of a hundred million numbers costs no more than the line.
 std::string ParseNumbers(const std::string& text, const std::string& what,
                          std::vector<double>* values) {
+  constexpr size_t kMaxNumbers = 16;
   values->clear();
   std::istringstream tokens(text);
   std::string token;
+  size_t count = 0;
   while (tokens >> token) {
+    if (++count > kMaxNumbers) continue;
     double value = 0.0;
     if (!ParseFiniteDouble(token, &value)) {
       return "expected a finite number (" + what + "), found " +
              QuoteForMessage(token, 40);
     }
     values->push_back(value);
+  }
+  if (count > kMaxNumbers) {
+    return "expected at most 16 numbers (" + what + "), found " +
+           std::to_string(count);
   }
   return "";
 }
@@ -209,6 +218,9 @@ std::vector<TransformStep> ChooseTransform(
 }
 
 // ---- CSV ------------------------------------------------------------------
+
+// More header columns than this is no tracker export.
+constexpr size_t kMaxCsvColumns = 10000;
 
 // Column positions the CSV reader uses; -1 when absent.
 struct CsvColumns {
@@ -622,7 +634,13 @@ PoseRecording ReadPoseCsv(const std::string& path, const std::string& tool) {
         "expected a header row naming Tx, Ty, Tz, Q0, Qx, Qy, Qz, found " +
         (line.empty() ? std::string("nothing") : QuoteForMessage(line)));
   }
-  const std::vector<std::string> header = SplitCsv(line);
+  const size_t num_columns = std::count(line.begin(), line.end(), ',') + 1;
+  if (num_columns > kMaxCsvColumns) {
+    reader.Fail("expected a header row of at most " +
+                std::to_string(kMaxCsvColumns) + " columns, found " +
+                std::to_string(num_columns));
+  }
+  const std::vector<std::string> header = SplitCsv(line, kMaxCsvColumns);
   if (IsNdiToolTrackerHeader(header)) {
     return ParseNdiToolTrackerCsv(header, tool, &reader);
   }
@@ -638,7 +656,7 @@ PoseRecording ReadPoseCsv(const std::string& path, const std::string& tool) {
   int row = 0;
   while (reader.NextLine(&line)) {
     if (IsBlankLine(line)) continue;
-    const std::vector<std::string> fields = SplitCsv(line);
+    const std::vector<std::string> fields = SplitCsv(line, columns.needed);
     const CsvRow parsed = ParseCsvRow(fields, header, columns, reader);
     const std::string id = columns.frame >= 0 && !fields[columns.frame].empty()
                                ? fields[columns.frame]

@@ -33,8 +33,8 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields = SplitAndTrim(line, ',');
+std::vector<std::string> SplitCsv(const std::string& line, size_t max_fields) {
+  std::vector<std::string> fields = SplitAndTrim(line, ',', max_fields);
   for (std::string& field : fields) field = Unquote(field);
   return fields;
 }

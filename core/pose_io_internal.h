@@ -5,6 +5,7 @@
 // transform_repository.cc); not part of the library's interface.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,11 @@ namespace pose_io_internal {
 std::string Lower(std::string text);
 bool EndsWith(const std::string& text, const std::string& suffix);
 
-// CSV fields of one line, trimmed, surrounding double quotes removed.
-std::vector<std::string> SplitCsv(const std::string& line);
+// CSV fields of one line, trimmed, surrounding double quotes removed; only
+// the first `max_fields` are split (a line of a hundred million commas took
+// gigabytes).
+std::vector<std::string> SplitCsv(const std::string& line,
+                                  size_t max_fields = SIZE_MAX);
 
 // Checks that `m` is a rigid transform within kRigidTolerance; returns the
 // problem (empty when rigid) and sets *pose to it with its rotation made

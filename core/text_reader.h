@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ class TextReader {
   // Reads the whole file; throws when it is missing, a folder, unreadable,
   // too large, binary or UTF-16. An empty file is refused by ReadHeader.
   explicit TextReader(const std::string& path);
+  // Reads only the file's first `max_bytes` (e.g. to look at its header).
+  TextReader(const std::string& path, long long max_bytes);
 
   const std::string& path() const { return path_; }
 
@@ -68,7 +71,18 @@ class TextReader {
   long long current_line_ = 0;  // 1-based number of the line read last
 };
 
-// Parses a decimal number that must be finite; returns false otherwise.
+// The counts of `path`'s header, as TextReader::ReadHeader parses them, from
+// its first 64 KiB only: the counts of a data set's files can then be
+// compared before any of them is parsed (180 MB of input used to take 20 s
+// and 1.9 GB before a count mismatch was found). Nothing when the first line
+// does not end within those bytes; ReadHeader then reports it.
+std::optional<std::vector<long long>> PeekHeader(const std::string& path,
+                                                 int num_counts,
+                                                 const std::string& format);
+
+// Parses a decimal number ([+-] digits [. digits] [e [+-] digits]) that must
+// be finite; returns false otherwise, also for what strtod alone would take
+// but the formats do not define: hex floats, inf, nan, leading white space.
 // Values too small for a double read as their rounded value (0).
 bool ParseFiniteDouble(const std::string& token, double* value);
 
@@ -76,17 +90,25 @@ bool ParseFiniteDouble(const std::string& token, double* value);
 // that fits 64 bits; returns false otherwise.
 bool ParseUnsignedInteger(const std::string& token, uint64_t* value);
 
-// Splits `text` on `separator` and trims white space (and CR) from each part.
-std::vector<std::string> SplitAndTrim(const std::string& text, char separator);
+// Splits `text` on `separator` and trims white space (and CR) from each part;
+// only the first `max_parts` parts are kept (the rest is not split).
+std::vector<std::string> SplitAndTrim(const std::string& text, char separator,
+                                      size_t max_parts = SIZE_MAX);
 
 // `text` trimmed, cut to `max_chars` and quoted, with bytes outside printable
 // ASCII shown as \xNN, for one-line error messages.
 std::string QuoteForMessage(const std::string& text, size_t max_chars = 60);
 
+// `path` as it is when it is printable ASCII, else quoted with the other
+// bytes shown as \xNN: a file name's newline or terminal escape must not
+// reach the terminal raw.
+std::string PathForMessage(const std::string& path);
+
 // The raw bytes of `path`: all of them, refusing a file over `max_bytes`, or
 // with `keep_first` only its first `max_bytes` (a header followed by binary
-// data). Throws InputError for a missing file, a folder (`expected` names
-// what was wanted, e.g. "a data file") or a read error.
+// data). Throws InputError for a missing file, a folder or anything else
+// that is not a regular file (a FIFO would block open() forever; `expected`
+// names what was wanted, e.g. "a data file") or a read error.
 std::string ReadFileBytes(const std::string& path, const std::string& expected,
                           long long max_bytes, bool keep_first = false);
 

@@ -5,6 +5,7 @@ add_library(ciscal_solvers
   distortion_fit.cc
   horn_registration.cc
   loss_scale.cc
+  marker_conditioning.cc
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc
   pivot_consensus.cc
@@ -22,6 +23,7 @@ add_library(ciscal_solvers
   pivot_types.cc
   point_uncertainty.cc
   pose_quality.cc
+  pose_spread.cc
   probe_geometry_average.cc
   probe_poses.cc
   recording_hygiene.cc
@@ -32,6 +34,7 @@ add_library(ciscal_solvers
   registration_input.cc
   registration_refine.cc
   robust_loss.cc
+  schur_covariance.cc
   split_consistency.cc
   svd_registration.cc
   tool_frame.cc

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/string_util.h"
 #include "solvers/pivot_normal_equations.h"
+#include "solvers/pose_spread.h"
 
 namespace ciscal {
 namespace {
@@ -25,18 +26,7 @@ constexpr double kMinAxisRatio = 0.05;
 }  // namespace
 
 double RotationSpreadDeg(const std::vector<Rigid3>& poses) {
-  // angle = acos((trace(Ri^T Rj) - 1) / 2); the largest angle has the
-  // smallest trace.
-  double min_trace = 3.0;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    for (size_t j = i + 1; j < poses.size(); ++j) {
-      const double trace =
-          (poses[i].linear().cwiseProduct(poses[j].linear())).sum();
-      min_trace = std::min(min_trace, trace);
-    }
-  }
-  const double c = std::clamp((min_trace - 1.0) / 2.0, -1.0, 1.0);
-  return std::acos(c) * 180.0 / M_PI;
+  return MaxRotationAngleDeg(poses);
 }
 
 double CheckPivotPoses(const std::vector<Rigid3>& poses,

@@ -12,6 +12,7 @@
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_error_terms.h"
 #include "solvers/refine_epilogue.h"
+#include "solvers/schur_covariance.h"
 
 namespace ciscal {
 namespace {
@@ -133,11 +134,14 @@ void JointCovariance(const RefineOptions& options, const JointParameters& p,
   std::vector<const double*> blocks;
   for (const Vec3& h : p.relative) blocks.push_back(h.data());
   blocks.push_back(p.post.data());
+  // The Schur complement of the per-frame rotations: linear in the frames,
+  // where ceres::Covariance's dense SVD over every rotation was cubic.
   Eigen::MatrixXd covariance;
-  if (!ScaledCovariance(options, blocks, estimate->noise_sigma_mm, problem,
-                        &covariance)) {
+  if (!options.compute_covariance ||
+      !SchurMarginalCovariance(problem, blocks, &covariance)) {
     return;
   }
+  covariance *= estimate->noise_sigma_mm * estimate->noise_sigma_mm;
   Eigen::MatrixXd tip_jacobian = Eigen::MatrixXd::Zero(3, 3 * n + 3);
   for (int j = 0; j < n; ++j) {
     tip_jacobian.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;

@@ -26,7 +26,7 @@ namespace ciscal {
 // are the tracker's axes in the first frame, as in PA1). The probe origin is
 // then put at the markers' centroid, again as in PA1: tip = -mean_j h_j and
 // g_j = h_j + tip. The post does not depend on the gauge. So J^T J is
-// regular and ceres::Covariance needs no pseudo-inverse.
+// regular and its inverse needs no pseudo-inverse.
 //
 // The robust loss acts per frame on the frame's mean squared marker residual
 // (built with scale c sqrt(n_markers), see ScaledLossOptions), so
@@ -34,9 +34,12 @@ namespace ciscal {
 // to be down-weighted. sigma^2, when estimated, is the sum of squared
 // residuals of the frames not rejected over 3 n K' - 3 K' - 3 n.
 //
-// The covariances of tip and post come from ceres::Covariance over h_j and
+// The covariances of tip and post are the marginal covariance of h_j and
 // post at the solution (robust weights included; the rotations of rejected
-// frames, which carry no information, are held fixed), scaled by sigma^2.
+// frames, which carry no information, are held fixed), scaled by sigma^2,
+// computed by the Schur complement of the per-frame rotations
+// (SchurMarginalCovariance: linear in frames; it equals ceres::Covariance's
+// dense SVD, which took 2.2 GB and 180 s at 1000 frames).
 //
 // Starts from `initial_poses` (EstimateProbePoses) and `initial` (the
 // algebraic pivot on those poses). Throws InputError on bad loss options,

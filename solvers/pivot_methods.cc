@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/string_util.h"
+#include "solvers/marker_conditioning.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_honest_uncertainty.h"
@@ -139,6 +140,11 @@ PivotEstimate EstimatePivot(const PivotMethodInfo& method,
   options.Validate();
   PivotData data;
   data.probe = EstimateProbePoses(frames, options.registration);
+  // The pose-level methods need each frame's pose fit to be well determined;
+  // the marker-level ones fix each rotation by the pivot instead.
+  if (method.needs == PivotInputKind::kPoses) {
+    CheckPoseMethodConditioning(MeasureMarkerConditioning(frames, data.probe));
+  }
   data.frames = frames;
   return Run(method, data, options);
 }

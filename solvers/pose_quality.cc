@@ -6,30 +6,16 @@
 #include <string>
 
 #include "core/error.h"
-#include "solvers/pivot_algebraic.h"
+#include "solvers/pose_spread.h"
 
 namespace ciscal {
-namespace {
-
-double TranslationSpreadMm(const std::vector<Rigid3>& poses) {
-  double max_squared = 0.0;
-  for (size_t i = 0; i < poses.size(); ++i) {
-    for (size_t j = i + 1; j < poses.size(); ++j) {
-      max_squared = std::max(
-          max_squared,
-          (poses[i].translation() - poses[j].translation()).squaredNorm());
-    }
-  }
-  return std::sqrt(max_squared);
-}
-
-}  // namespace
 
 PoseQuality MeasurePoseQuality(const std::vector<Rigid3>& poses) {
   PoseQuality quality;
   quality.num_frames = static_cast<int>(poses.size());
-  quality.rotation_spread_deg = RotationSpreadDeg(poses);
-  quality.translation_spread_mm = TranslationSpreadMm(poses);
+  const PoseSpread spread = MeasurePoseSpread(poses);
+  quality.rotation_spread_deg = spread.rotation_deg;
+  quality.translation_spread_mm = spread.translation_mm;
   return quality;
 }
 

@@ -34,6 +34,15 @@ function(ciscal_test_label test out)
   endforeach()
   set(${out} ${label} PARENT_SCOPE)
 endfunction()
+# Hardening II (issue 15).
+set(CISCAL_HARDENING_TESTS
+    pose_spread_test
+    schur_covariance_test
+    marker_conditioning_test
+    json_util_test
+    output_files_test
+    pa1_input_test
+    hardening_app_test)
 
 foreach(test
     ${ciscal_exports_tests}
@@ -64,7 +73,8 @@ foreach(test
     synthetic_distortion_test
     bad_input_catalogue_test
     degenerate_geometry_test
-    determinism_test)
+    determinism_test
+    ${CISCAL_HARDENING_TESTS})
   add_executable(${test} ${test}.cc)
   target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
                         ciscal_warnings)
@@ -88,7 +98,8 @@ foreach(test
     pivot_app_test
     bad_input_catalogue_test
     degenerate_geometry_test
-    determinism_test)
+    determinism_test
+    hardening_app_test)
   target_compile_definitions(${test} PRIVATE
     CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>"
     CISCAL_SYNTH_APP="$<TARGET_FILE:synth_app>"
@@ -100,6 +111,10 @@ foreach(test
 endforeach()
 target_compile_definitions(pose_io_test PRIVATE
   CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+# Hardening II: the app tests also run synth_poses_app.
+target_compile_definitions(hardening_app_test PRIVATE
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>")
+add_dependencies(hardening_app_test synth_poses_app)
 
 # A consumer built without the sanitizer flags cannot link instrumented
 # libraries, so the sanitizer build leaves this test out.

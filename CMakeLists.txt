@@ -52,6 +52,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(solvers)
+add_subdirectory(pa2)
 add_subdirectory(apps)
 # The accuracy harness always (tests use it); speed_bench with
 # CISCAL_BUILD_BENCH.
@@ -67,13 +68,13 @@ endif()
 
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
-install(TARGETS ciscal_core ciscal_solvers
+install(TARGETS ciscal_core ciscal_solvers ciscal_pa2
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core solvers
+install(DIRECTORY core solvers pa2
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT ciscalTargets NAMESPACE ciscal::

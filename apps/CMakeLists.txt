@@ -1,4 +1,4 @@
-add_library(ciscal_app_main STATIC app_main.cc)
+add_library(ciscal_app_main STATIC app_main.cc course_report.cc report_text.cc)
 target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
   PRIVATE ciscal_warnings)
@@ -21,3 +21,9 @@ foreach(app pivot_app compare_app)
   target_link_libraries(${app} PRIVATE ciscal_pivot_cli ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+# PA2 (issue 14).
+add_executable(pa2_app pa2_app.cc pa2_report.cc)
+target_link_libraries(pa2_app PRIVATE ciscal_pivot_cli ciscal_pa2
+                      ciscal_warnings)
+install(TARGETS pa2_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

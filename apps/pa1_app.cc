@@ -2,13 +2,13 @@
 // optical pivot calibration), written in the course's output1 format.
 
 #include <gflags/gflags.h>
-#include <sys/stat.h>
 
 #include <cstdio>
 #include <ctime>
 #include <iostream>
 
 #include "apps/app_main.h"
+#include "apps/course_report.h"
 #include "core/error.h"
 #include "core/pa1_io.h"
 #include "solvers/distortion_correction.h"
@@ -36,56 +36,12 @@ DEFINE_int32(distortion_max_degree, 5,
 namespace ciscal {
 namespace {
 
-// Exists at all: an optional file that exists but cannot be read is an error.
-bool FileExists(const std::string& path) {
-  struct stat info;
-  return stat(path.c_str(), &info) == 0;
-}
-
-void MakeDirectory(const std::string& dir) {
-  struct stat info;
-  if (stat(dir.c_str(), &info) == 0) {
-    if (!S_ISDIR(info.st_mode)) {
-      throw InputError(dir + ": exists and is not a folder");
-    }
-    return;
-  }
-  if (mkdir(dir.c_str(), 0755) != 0) {
-    throw InputError(dir + ": cannot create the output folder");
-  }
-}
-
 void PrintPost(const char* label, const Vec3& post, const PivotResult& pivot) {
   std::printf(
       "%-13s post %9.3f %9.3f %9.3f   residual RMS %.3f mm, "
       "rotation spread %.1f deg\n",
       label, post.x(), post.y(), post.z(), pivot.rms_mm,
       pivot.rotation_spread_deg);
-}
-
-// Error report against the course's expected output1.
-void PrintReport(const Output1& ours, const Output1& expected) {
-  std::printf("Against %s:\n", "the expected output1");
-  std::printf("  EM post       error %.4f mm\n",
-              (ours.em_post - expected.em_post).norm());
-  std::printf("  optical post  error %.4f mm\n",
-              (ours.opt_post - expected.opt_post).norm());
-  if (ours.c_expected.size() != expected.c_expected.size() ||
-      ours.c_expected[0].size() != expected.c_expected[0].size()) {
-    std::printf("  C_expected    sizes differ, not compared\n");
-    return;
-  }
-  double max_error = 0.0, sum_squares = 0.0;
-  int count = 0;
-  for (size_t k = 0; k < ours.c_expected.size(); ++k) {
-    const PointErrors e = ComparePoints(ours.c_expected[k].points(),
-                                        expected.c_expected[k].points());
-    max_error = std::max(max_error, e.max);
-    sum_squares += e.rms * e.rms * ours.c_expected[k].size();
-    count += ours.c_expected[k].size();
-  }
-  std::printf("  C_expected    max %.4f mm, RMS %.4f mm over %d points\n",
-              max_error, std::sqrt(sum_squares / count), count);
 }
 
 int Run(const std::vector<std::string>& args) {
@@ -153,7 +109,7 @@ int Run(const std::vector<std::string>& args) {
         "%.1f mm\n",
         corrected.num_outside, corrected.num_points, corrected.max_outside_mm);
   }
-  if (has_expected) PrintReport(result.output, expected);
+  if (has_expected) PrintOutput1Comparison(result.output, expected);
   if (truth.em_post_actual) {
     std::printf("  EM post       vs true post %.4f mm\n",
                 (uncorrected_em_post - *truth.em_post_actual).norm());

@@ -1,26 +1,15 @@
 #include "apps/pivot_report.h"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 
+#include "apps/report_text.h"
 #include "solvers/pose_quality.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
 namespace {
-
-std::string Printf(const char* format, ...)
-    __attribute__((format(printf, 1, 2)));
-std::string Printf(const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof(buffer), format, args);
-  va_end(args);
-  return buffer;
-}
 
 std::string Triple(const Vec3& v) {
   return Printf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
@@ -38,40 +27,6 @@ std::string ModelDescription(const PivotRun& run) {
              run.refine.loss.name;
   }
   return "";
-}
-
-std::string JsonNumber(double value) {
-  if (!std::isfinite(value)) return "null";
-  return Printf("%.10g", value);
-}
-
-std::string JsonArray(const Vec3& v) {
-  return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " +
-         JsonNumber(v.z()) + "]";
-}
-
-template <typename Container>
-std::string JsonList(const Container& values) {
-  std::string out = "[";
-  for (size_t i = 0; i < values.size(); ++i) {
-    out += (i ? ", " : "") + JsonNumber(values[i]);
-  }
-  return out + "]";
-}
-
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      out += Printf("\\u%04x", c);
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 std::string RejectedList(const std::vector<int>& frames) {

@@ -1,9 +1,12 @@
 add_library(ciscal_core
+  course_io.cc
   pa1_io.cc
+  pa2_io.cc
   pose_io.cc
   point_cloud.cc
   synthetic.cc
   synthetic_distortion.cc
+  synthetic_pa2.cc
   text_reader.cc
 )
 add_library(ciscal::core ALIAS ciscal_core)

@@ -1,14 +1,10 @@
 #include "core/pa1_io.h"
 
 #include <glog/logging.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
+#include "core/course_io.h"
 #include "core/error.h"
 #include "core/text_reader.h"
 
@@ -17,33 +13,6 @@ namespace {
 
 // Counts are bounded by TextReader::kMaxCount, so they fit an int.
 int ToInt(long long count) { return static_cast<int>(count); }
-
-std::string FormatPoint(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof(buffer), "%8.2f, %8.2f, %8.2f\n", p.x(), p.y(),
-                p.z());
-  return buffer;
-}
-
-void AppendPoints(const PointCloud& cloud, std::string* out) {
-  for (int i = 0; i < cloud.size(); ++i) *out += FormatPoint(cloud.point(i));
-}
-
-std::string Header(const std::vector<long long>& counts,
-                   const std::string& path) {
-  std::string header;
-  for (long long count : counts) header += std::to_string(count) + ", ";
-  return header + BaseName(path) + "\n";
-}
-
-// Checks that every frame holds the same number of markers as the first.
-template <typename Frame, typename Getter>
-int CommonSize(const std::vector<Frame>& frames, Getter getter) {
-  if (frames.empty()) return 0;
-  const int size = getter(frames[0]).size();
-  for (const Frame& frame : frames) CHECK_EQ(getter(frame).size(), size);
-  return size;
-}
 
 // The post that "<EM|Optical> pivot post <actual|est> position" names, or
 // nullptr when `label` is anything else. Plain word matching, not std::regex,
@@ -69,11 +38,6 @@ std::optional<Vec3>* PostSlot(const std::string& label, Auxiliary* auxiliary) {
 }
 
 }  // namespace
-
-std::string BaseName(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
 
 CalBody ReadCalBody(const std::string& path) {
   TextReader reader(path);
@@ -103,16 +67,8 @@ std::vector<CalFrame> ReadCalReadings(const std::string& path) {
 }
 
 EmPivot ReadEmPivot(const std::string& path) {
-  TextReader reader(path);
-  const auto n = reader.ReadHeader(2, "N_G, N_frames, NAME");
-  reader.ExpectPoints(n[0] * n[1], "N_G * N_frames");
-  EmPivot pivot;
-  pivot.frames.resize(n[1]);
-  for (PointCloud& frame : pivot.frames) {
-    frame = reader.ReadPoints(ToInt(n[0]), "G_j");
-  }
-  reader.ExpectEnd("the last frame");
-  return pivot;
+  return {
+      ReadPointFrames(path, {"N_G, N_frames, NAME", "N_G * N_frames", "G_j"})};
 }
 
 std::vector<OptFrame> ReadOptPivot(const std::string& path) {
@@ -166,27 +122,11 @@ Auxiliary ReadAuxiliary(const std::string& path) {
   return auxiliary;
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content) {
-  std::string temp = path + ".tmp.XXXXXX";
-  const int fd = mkstemp(temp.data());
-  if (fd < 0) throw InputError(path + ": cannot create file");
-  // mkstemp creates the file 0600; give it the mode a plain create would.
-  const mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-  const bool written = write(fd, content.data(), content.size()) ==
-                       static_cast<ssize_t>(content.size());
-  const bool closed = close(fd) == 0;
-  if (!written || !closed || std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    throw InputError(path + ": cannot write file");
-  }
-}
-
 void WriteCalBody(const std::string& path, const CalBody& body) {
-  std::string out = Header({body.em_base_optical.size(),
-                            body.object_optical.size(), body.object_em.size()},
-                           path);
+  std::string out =
+      CountsHeader({body.em_base_optical.size(), body.object_optical.size(),
+                    body.object_em.size()},
+                   path);
   AppendPoints(body.em_base_optical, &out);
   AppendPoints(body.object_optical, &out);
   AppendPoints(body.object_em, &out);
@@ -204,10 +144,10 @@ void WriteCalReadings(const std::string& path,
   const auto c = [](const CalFrame& f) -> const PointCloud& {
     return f.object_em;
   };
-  std::string out =
-      Header({CommonSize(frames, d), CommonSize(frames, a),
-              CommonSize(frames, c), static_cast<long long>(frames.size())},
-             path);
+  std::string out = CountsHeader(
+      {CommonSize(frames, d), CommonSize(frames, a), CommonSize(frames, c),
+       static_cast<long long>(frames.size())},
+      path);
   for (const CalFrame& frame : frames) {
     AppendPoints(frame.em_base_optical, &out);
     AppendPoints(frame.object_optical, &out);
@@ -217,12 +157,7 @@ void WriteCalReadings(const std::string& path,
 }
 
 void WriteEmPivot(const std::string& path, const EmPivot& pivot) {
-  const auto g = [](const PointCloud& f) -> const PointCloud& { return f; };
-  std::string out = Header({CommonSize(pivot.frames, g),
-                            static_cast<long long>(pivot.frames.size())},
-                           path);
-  for (const PointCloud& frame : pivot.frames) AppendPoints(frame, &out);
-  WriteFileAtomically(path, out);
+  WritePointFrames(path, pivot.frames);
 }
 
 void WriteOptPivot(const std::string& path,
@@ -233,9 +168,9 @@ void WriteOptPivot(const std::string& path,
   const auto h = [](const OptFrame& f) -> const PointCloud& {
     return f.probe_optical;
   };
-  std::string out = Header({CommonSize(frames, d), CommonSize(frames, h),
-                            static_cast<long long>(frames.size())},
-                           path);
+  std::string out = CountsHeader({CommonSize(frames, d), CommonSize(frames, h),
+                                  static_cast<long long>(frames.size())},
+                                 path);
   for (const OptFrame& frame : frames) {
     AppendPoints(frame.em_base_optical, &out);
     AppendPoints(frame.probe_optical, &out);
@@ -243,15 +178,20 @@ void WriteOptPivot(const std::string& path,
   WriteFileAtomically(path, out);
 }
 
-void WriteOutput1(const std::string& path, const Output1& output) {
+std::string Output1Text(const std::string& path, const Output1& output) {
   const auto c = [](const PointCloud& f) -> const PointCloud& { return f; };
-  std::string out = Header({CommonSize(output.c_expected, c),
-                            static_cast<long long>(output.c_expected.size())},
-                           path);
+  std::string out =
+      CountsHeader({CommonSize(output.c_expected, c),
+                    static_cast<long long>(output.c_expected.size())},
+                   path);
   out += FormatPoint(output.em_post);
   out += FormatPoint(output.opt_post);
   for (const PointCloud& frame : output.c_expected) AppendPoints(frame, &out);
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteOutput1(const std::string& path, const Output1& output) {
+  WriteFileAtomically(path, Output1Text(path, output));
 }
 
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {

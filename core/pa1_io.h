@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/course_io.h"
 #include "core/point_cloud.h"
 
 namespace ciscal {
@@ -68,14 +69,9 @@ void WriteEmPivot(const std::string& path, const EmPivot& pivot);
 void WriteOptPivot(const std::string& path,
                    const std::vector<OptFrame>& frames);
 void WriteOutput1(const std::string& path, const Output1& output);
+// What WriteOutput1 writes (for WriteFilesTogether).
+std::string Output1Text(const std::string& path, const Output1& output);
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary);
-
-// Writes `content` to `path` through a temporary file in the same folder and
-// a rename, so that no partial file is ever left behind.
-void WriteFileAtomically(const std::string& path, const std::string& content);
-
-// The last path component ("dir/pa1-debug-a" -> "pa1-debug-a").
-std::string BaseName(const std::string& path);
 
 }  // namespace ciscal
 

@@ -205,6 +205,12 @@ std::vector<long long> TextReader::ReadHeader(int num_counts,
     char* end = nullptr;
     const long long count = std::strtoll(field.c_str(), &end, 10);
     if (field.empty() || end != field.c_str() + field.size()) {
+      // Without commas a one-count header reads as one field: say what the
+      // header should look like rather than which field is wrong.
+      if (line.find(',') == std::string::npos) {
+        Fail("expected a header \"" + format + "\", found " +
+             QuoteForMessage(line));
+      }
       Fail("header field " + std::to_string(i + 1) + " of \"" + format +
            "\" must be a whole number, found " + QuoteForMessage(field));
     }

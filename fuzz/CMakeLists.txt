@@ -1,6 +1,7 @@
-# One libFuzzer target per PA1 reader, all built from reader_fuzzer.cc, and
-# one for the whole PA1 computation.
-foreach(kind CalBody CalReadings EmPivot OptPivot Output1 Auxiliary)
+# One libFuzzer target per course reader (PA1, PA2), all built from
+# reader_fuzzer.cc, and one for the whole PA1 computation.
+foreach(kind CalBody CalReadings EmPivot OptPivot Output1 Auxiliary
+        CtFiducials EmFiducials EmNav Output2 Auxiliary2)
   string(TOLOWER ${kind} name)
   add_executable(fuzz_${name} reader_fuzzer.cc)
   target_compile_definitions(fuzz_${name} PRIVATE CISCAL_FUZZ_KIND=${kind})

@@ -1,6 +1,7 @@
-// libFuzzer target for one PA1 reader, chosen at compile time by
+// libFuzzer target for one course reader, chosen at compile time by
 // CISCAL_FUZZ_KIND (CalBody, CalReadings, EmPivot, OptPivot, Output1 or
-// Auxiliary: the Read<KIND>/Write<KIND> pair of core/pa1_io.h).
+// Auxiliary: the Read<KIND>/Write<KIND> pair of core/pa1_io.h; CtFiducials,
+// EmFiducials, EmNav, Output2 or Auxiliary2: those of core/pa2_io.h).
 //
 // Every input must either be refused with InputError or be read into finite
 // values that the matching writer writes and the reader reads back to the
@@ -17,6 +18,7 @@
 
 #include "core/error.h"
 #include "core/pa1_io.h"
+#include "core/pa2_io.h"
 #include "fuzz/work_dir.h"
 
 #define CISCAL_CONCAT_INNER(a, b) a##b
@@ -81,6 +83,36 @@ std::vector<double> Values(const Auxiliary& auxiliary) {
   Append(auxiliary.em_post_estimated, &out);
   Append(auxiliary.opt_post_actual, &out);
   Append(auxiliary.opt_post_estimated, &out);
+  return out;
+}
+
+std::vector<double> Values(const PointCloud& points) {
+  std::vector<double> out;
+  Append(points, &out);
+  return out;
+}
+std::vector<double> Values(const std::vector<PointCloud>& frames) {
+  std::vector<double> out;
+  for (const PointCloud& frame : frames) Append(frame, &out);
+  return out;
+}
+void Append(const std::optional<Rigid3>& transform, std::vector<double>* out) {
+  if (transform) {
+    out->insert(out->end(), transform->matrix().data(),
+                transform->matrix().data() + 16);
+  } else {
+    out->push_back(-1e300);
+  }
+}
+std::vector<double> Values(const Auxiliary2& auxiliary) {
+  std::vector<double> out;
+  Append(auxiliary.course_ct_to_em, &out);
+  Append(auxiliary.course_registration_error, &out);
+  for (const NavTruth& nav : auxiliary.nav) {
+    out.insert(out.end(), nav.tip_in_em.data(), nav.tip_in_em.data() + 3);
+    out.insert(out.end(), nav.tip_in_ct.data(), nav.tip_in_ct.data() + 3);
+    Append(nav.course_tip_in_ct, &out);
+  }
   return out;
 }
 

@@ -11,7 +11,8 @@ seconds=${1:-30}
 shift || true
 targets=("$@")
 ((${#targets[@]})) ||
-  targets=(calbody calreadings empivot optpivot output1 auxiliary pipeline)
+  targets=(calbody calreadings empivot optpivot output1 auxiliary
+           ctfiducials emfiducials emnav output2 auxiliary2 pipeline)
 
 CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
   -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
@@ -20,9 +21,12 @@ CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
 # Seeds: the project's synthetic set and, when present, the course data.
 # Generated here, never committed: the course files stay in shared/.
 data_dir=${CISCAL_DATA_DIR:-../shared/data/pa1}
+pa2_dir=${CISCAL_PA2_DATA_DIR:-$data_dir/../pa2}
 declare -A suffix=([calbody]=calbody [calreadings]=calreadings
                    [empivot]=empivot [optpivot]=optpivot [output1]=output1
-                   [auxiliary]=auxilliary1)
+                   [auxiliary]=auxilliary1 [ctfiducials]=ct-fiducials
+                   [emfiducials]=em-fiducialss [emnav]=EM-nav
+                   [output2]=output2 [auxiliary2]=auxilliary2)
 mkdir -p build-fuzz/artifacts
 for t in "${targets[@]}"; do
   corpus=build-fuzz/corpus/$t
@@ -35,7 +39,8 @@ for t in "${targets[@]}"; do
       i=$((i + 1))
     done
   else
-    for f in data/*-"${suffix[$t]}".txt "$data_dir"/*-"${suffix[$t]}".txt; do
+    for f in data/*-"${suffix[$t]}".txt "$data_dir"/*-"${suffix[$t]}".txt \
+      "$pa2_dir"/*-"${suffix[$t]}".txt; do
       if [ -f "$f" ]; then cp -f "$f" "$corpus/seed-$(basename "$f")"; fi
     done
   fi

@@ -61,12 +61,37 @@ Eigen::MatrixXd BernsteinDesignMatrix(const Box3& box, int degree,
   return design;
 }
 
+const char* DistortionDirectionName(DistortionDirection direction) {
+  return direction == DistortionDirection::kField ? "field" : "correction";
+}
+
+Eigen::Matrix3Xd BernsteinDistortion::Displacement(
+    const Eigen::Matrix3Xd& points) const {
+  return (BernsteinDesignMatrix(box, degree, points) * coefficients)
+      .transpose();
+}
+
 Eigen::Matrix3Xd BernsteinDistortion::Correct(
     const Eigen::Matrix3Xd& measured) const {
   if (coefficients.size() == 0) return measured;
-  return measured +
-         (BernsteinDesignMatrix(box, degree, measured) * coefficients)
-             .transpose();
+  if (direction == DistortionDirection::kCorrection) {
+    return measured + Displacement(measured);
+  }
+  // x <- measured - d(x): the error shrinks by |grad d| per step, so a few
+  // percent of distortion reaches 1e-9 mm in a handful of steps.
+  constexpr int kMaxIterations = 100;
+  constexpr double kToleranceMm = 1e-9;
+  Eigen::Matrix3Xd x = measured;
+  for (int i = 0; i < kMaxIterations; ++i) {
+    const Eigen::Matrix3Xd next = measured - Displacement(x);
+    const double change = (next - x).cwiseAbs().maxCoeff();
+    x = next;
+    if (change < kToleranceMm) return x;
+  }
+  // Not converged: |grad d| >= 1 somewhere, the field folds space and has
+  // no inverse there. The last iterate is returned; such a model corrects
+  // held-out frames badly, so cross-validation does not choose it.
+  return x;
 }
 
 DistortionNormalEquations& DistortionNormalEquations::operator+=(

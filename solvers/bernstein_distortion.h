@@ -29,14 +29,33 @@ double DistanceOutside(const Box3& box, const Vec3& p);
 // surveyed in V. Kindratenko, "A survey of electromagnetic position tracker
 // calibration techniques", Virtual Reality 5, 2000. Outside the box the
 // polynomial is extrapolated.
+//
+// The polynomial can model either map:
+// - kCorrection: true = x + d(x) at the measured x, the box that of the
+//   measured points (the course's way);
+// - kField: measured = x + d(x) at the true x, the box that of the true
+//   points: the field itself, as it distorts. A field that is a polynomial
+//   has an inverse that is not one (to second order it is
+//   x - d(x) + (grad d) d(x)), so the correction model cannot fit it
+//   exactly at any degree. Correcting then solves x + d(x) = measured by
+//   the fixed-point iteration x <- measured - d(x), which converges while
+//   |grad d| < 1 (EM fields distort by a few percent).
+enum class DistortionDirection { kCorrection, kField };
+
+// "correction" or "field".
+const char* DistortionDirectionName(DistortionDirection direction);
+
 struct BernsteinDistortion {
   Box3 box;
   int degree = 0;
   // One row per basis function (index (i*(n+1)+j)*(n+1)+k), one column per
   // coordinate (mm). Empty: no correction.
   Eigen::MatrixX3d coefficients;
+  DistortionDirection direction = DistortionDirection::kCorrection;
 
   int NumCoefficients() const { return static_cast<int>(coefficients.size()); }
+  // d(x) at the points (3 x N).
+  Eigen::Matrix3Xd Displacement(const Eigen::Matrix3Xd& points) const;
   // The corrected (true) positions of measured points.
   Eigen::Matrix3Xd Correct(const Eigen::Matrix3Xd& measured) const;
 };

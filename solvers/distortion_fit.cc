@@ -18,7 +18,7 @@ double SquaredError(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
   return (a - b).squaredNorm();
 }
 
-// Leave-one-frame-out statistics from the per-frame mean squared errors.
+// Cross-validation statistics from the per-fold squared errors.
 DistortionCandidate MakeCandidate(int degree, double ridge,
                                   const std::vector<double>& sum_squares,
                                   const std::vector<int>& counts) {
@@ -35,7 +35,12 @@ DistortionCandidate MakeCandidate(int degree, double ridge,
     const double d = sum_squares[f] / counts[f] - mean_of_means;
     variance += d * d / (k - 1);
   }
-  return {degree, ridge, std::sqrt(total / points), std::sqrt(variance / k)};
+  DistortionCandidate candidate;
+  candidate.degree = degree;
+  candidate.ridge = ridge;
+  candidate.cv_rms_mm = std::sqrt(total / points);
+  candidate.cv_standard_error_mm2 = std::sqrt(variance / k);
+  return candidate;
 }
 
 void CheckInput(const std::vector<PointCloud>& measured,
@@ -44,7 +49,9 @@ void CheckInput(const std::vector<PointCloud>& measured,
   CHECK_GE(options.min_degree, 1);
   CHECK_GE(options.max_degree, options.min_degree);
   CHECK(!options.ridges.empty());
+  CHECK(!options.directions.empty());
   CHECK_GE(options.min_frames, 2);
+  CHECK_GE(options.max_folds, 2);
   CHECK_EQ(measured.size(), expected.size());
   const int frames = static_cast<int>(measured.size());
   if (frames < options.min_frames) {
@@ -102,46 +109,70 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
     counts[f] = measured[f].size();
     fit.num_points += counts[f];
   }
-  fit.candidates.push_back(MakeCandidate(0, 0.0, identity_errors, counts));
-  fit.uncorrected_rms_mm = fit.candidates[0].cv_rms_mm;
-
   // Strongest ridge first, so that candidates go from simple to flexible.
   std::vector<double> ridges = options.ridges;
   std::sort(ridges.begin(), ridges.end(), std::greater<double>());
-  // Per degree: each frame's normal equations once; a fold is the total
-  // minus the held-out frame.
-  std::vector<DistortionNormalEquations> totals;
+  // Frames are dealt round-robin into at most `max_folds` folds (one frame
+  // per fold when there are few, leave-one-frame-out). Per degree: each
+  // fold's normal equations once; a fit without the fold is the total minus
+  // it.
+  const int folds = std::min(frames, options.max_folds);
+  std::vector<double> fold_identity(folds, 0.0);
+  std::vector<int> fold_counts(folds, 0);
+  for (int f = 0; f < frames; ++f) {
+    fold_identity[f % folds] += identity_errors[f];
+    fold_counts[f % folds] += counts[f];
+  }
+  fit.candidates.push_back(MakeCandidate(0, 0.0, fold_identity, fold_counts));
+  fit.uncorrected_rms_mm = fit.candidates[0].cv_rms_mm;
+  // Candidates from simple to flexible: by degree, then direction, then
+  // from the strongest ridge to the weakest.
+  const Box3 expected_box = BoundingBox(expected);
+  std::vector<DistortionNormalEquations> totals;  // one per candidate model
+  std::vector<Box3> boxes;
   for (int degree = options.min_degree; degree <= options.max_degree;
        ++degree) {
-    std::vector<DistortionNormalEquations> per_frame;
-    per_frame.reserve(frames);
-    DistortionNormalEquations total;
-    for (int f = 0; f < frames; ++f) {
-      per_frame.push_back(BernsteinNormalEquations(
-          box, degree, measured[f].points(), expected[f].points()));
-      total += per_frame.back();
-    }
-    // held_out[r][f]: squared error on frame f fitted without it, ridge r.
-    std::vector<std::vector<double>> held_out(ridges.size(),
-                                              std::vector<double>(frames));
-    DistortionNormalEquations fold;  // one buffer for every fold
-    BernsteinDistortion model{box, degree, {}};
-    for (int f = 0; f < frames; ++f) {
-      fold = total;
-      fold -= per_frame[f];
-      const std::vector<Eigen::MatrixX3d> solutions =
-          SolveBernsteinDistortion(fold, ridges);
-      for (size_t r = 0; r < ridges.size(); ++r) {
-        model.coefficients = solutions[r];
-        held_out[r][f] = SquaredError(model.Correct(measured[f].points()),
-                                      expected[f].points());
+    for (DistortionDirection direction : options.directions) {
+      const bool field = direction == DistortionDirection::kField;
+      // The field maps true onto measured points, the correction back.
+      const std::vector<PointCloud>& from = field ? expected : measured;
+      const std::vector<PointCloud>& to = field ? measured : expected;
+      const Box3& model_box = field ? expected_box : box;
+      std::vector<DistortionNormalEquations> per_fold(folds);
+      DistortionNormalEquations total;
+      for (int f = 0; f < frames; ++f) {
+        const DistortionNormalEquations frame = BernsteinNormalEquations(
+            model_box, degree, from[f].points(), to[f].points());
+        per_fold[f % folds] += frame;
+        total += frame;
       }
+      // held_out[r][i]: squared error on fold i fitted without it, ridge r.
+      std::vector<std::vector<double>> held_out(
+          ridges.size(), std::vector<double>(folds, 0.0));
+      DistortionNormalEquations fit_without;  // one buffer for every fold
+      BernsteinDistortion model{model_box, degree, {}, direction};
+      for (int i = 0; i < folds; ++i) {
+        fit_without = total;
+        fit_without -= per_fold[i];
+        const std::vector<Eigen::MatrixX3d> solutions =
+            SolveBernsteinDistortion(fit_without, ridges);
+        for (size_t r = 0; r < ridges.size(); ++r) {
+          model.coefficients = solutions[r];
+          for (int f = i; f < frames; f += folds) {
+            held_out[r][i] += SquaredError(model.Correct(measured[f].points()),
+                                           expected[f].points());
+          }
+        }
+      }
+      for (size_t r = 0; r < ridges.size(); ++r) {
+        fit.candidates.push_back(
+            MakeCandidate(degree, ridges[r], held_out[r], fold_counts));
+        fit.candidates.back().direction = direction;
+        fit.candidates.back().model_index = static_cast<int>(totals.size());
+      }
+      totals.push_back(std::move(total));
+      boxes.push_back(model_box);
     }
-    for (size_t r = 0; r < ridges.size(); ++r) {
-      fit.candidates.push_back(
-          MakeCandidate(degree, ridges[r], held_out[r], counts));
-    }
-    totals.push_back(std::move(total));
   }
 
   const DistortionCandidate* best = &fit.candidates[0];
@@ -164,9 +195,11 @@ DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
   fit.cv_rms_mm = chosen->cv_rms_mm;
   fit.model.box = box;
   fit.model.degree = chosen->degree;
+  fit.model.direction = chosen->direction;
   if (chosen->degree > 0) {
+    fit.model.box = boxes[chosen->model_index];
     fit.model.coefficients = SolveBernsteinDistortion(
-        totals[chosen->degree - options.min_degree], {chosen->ridge})[0];
+        totals[chosen->model_index], {chosen->ridge})[0];
   }
   fit.num_coefficients = fit.model.NumCoefficients();
   double sum_squares = 0.0;
@@ -202,8 +235,9 @@ std::string DescribeDistortionFit(const DistortionFit& fit) {
         "than the cross-validation's standard error)\n";
   } else {
     std::snprintf(buffer, sizeof(buffer),
-                  "degree %d, ridge %.0e, %d coefficients\n", fit.degree,
-                  fit.ridge, fit.num_coefficients);
+                  "degree %d %s, ridge %.0e, %d coefficients\n", fit.degree,
+                  DistortionDirectionName(fit.model.direction), fit.ridge,
+                  fit.num_coefficients);
     text += buffer;
   }
   std::snprintf(buffer, sizeof(buffer),

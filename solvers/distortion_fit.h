@@ -22,16 +22,27 @@ struct DistortionOptions {
   // rule", Hastie, Tibshirani, Friedman, "The Elements of Statistical
   // Learning", 2009, sec. 7.10); 0 takes the minimum.
   double standard_errors = 1.0;
+  // The maps tried at every degree (BernsteinDistortion): the correction
+  // (the course's model) and, when listed, the field itself, inverted.
+  std::vector<DistortionDirection> directions = {
+      DistortionDirection::kCorrection};
   int min_frames = 3;  // leave-one-frame-out needs several frames
+  // Cross-validation holds out one frame at a time up to this many frames,
+  // and beyond them deals the frames round-robin into this many folds (PA2
+  // has 125 calibration frames: 125 refits per candidate would cost 12x
+  // more for the same choice).
+  int max_folds = 10;
 };
 
-// One (degree, ridge) pair and its leave-one-frame-out residual. The
+// One (degree, ridge) pair and its cross-validated residual. The
 // identity map (no correction) is the candidate of degree 0.
 struct DistortionCandidate {
   int degree = 0;
+  DistortionDirection direction = DistortionDirection::kCorrection;
   double ridge = 0.0;
   double cv_rms_mm = 0.0;
   double cv_standard_error_mm2 = 0.0;  // of the mean squared error
+  int model_index = -1;                // FitDistortion's own bookkeeping
 };
 
 struct DistortionFit {
@@ -44,14 +55,16 @@ struct DistortionFit {
   double uncorrected_rms_mm = 0.0;  // |measured - expected| RMS
   double cv_rms_mm = 0.0;           // chosen candidate, held-out frames
   double fit_rms_mm = 0.0;          // |model(measured) - expected| RMS
-  // Every candidate, simplest first: the identity, then by degree and, within
-  // a degree, from the strongest ridge to the weakest.
+  // Every candidate, simplest first: the identity, then by degree, within a
+  // degree by direction (as listed in the options), then from the strongest
+  // ridge to the weakest.
   std::vector<DistortionCandidate> candidates;
 };
 
 // Fits a BernsteinDistortion (on the bounding box of `measured`) to the pairs
 // (measured[k], expected[k]) of every frame k, choosing degree and ridge by
-// leave-one-frame-out cross-validation with the one-standard-error rule, so
+// cross-validation over frames (one frame, or one fold of frames, held out
+// at a time; see max_folds) with the one-standard-error rule, so
 // that pure noise yields the identity. Throws InputError when the frames are
 // too few, disagree in size, have fewer points than the lowest degree's
 // coefficients, or span a flat box.

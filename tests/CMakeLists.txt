@@ -90,3 +90,19 @@ if(CISCAL_BUILD_BENCH)
     CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>")
   add_dependencies(accuracy_app_test accuracy)
 endif()
+
+# PA2 (issue 14): readers, pipeline and error budget on the course's sets,
+# and pa2_app as a user runs it.
+foreach(test pa2_io_test pa2_course_data_test pa2_app_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_pa2
+                        GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()
+target_compile_definitions(pa2_app_test PRIVATE
+  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")
+add_dependencies(pa2_app_test pa2_app)
+# The bad-input catalogue covers pa2_app and the PA2 readers.
+target_compile_definitions(bad_input_catalogue_test PRIVATE
+  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")
+add_dependencies(bad_input_catalogue_test pa2_app)

@@ -10,12 +10,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <optional>
 
 #include "core/error.h"
 #include "core/synthetic.h"
+#include "core/synthetic_pa2.h"
 #include "tests/input_catalogue.h"
 #include "tests/test_support.h"
 
@@ -25,7 +27,7 @@ namespace {
 using testing::HasSubstr;
 using testing::StartsWith;
 
-// A good data set (all six kinds), written once.
+// A good data set (every kind the readers know), written once.
 class GoodSet {
  public:
   static const GoodSet& Get() {
@@ -45,13 +47,10 @@ class GoodSet {
     std::filesystem::create_directories(dir_.path() + "/good set");
     root_ = dir_.path() + "/good set/s";
     Rng rng(606);
-    const Pa1Dataset data = GeneratePa1Dataset(Pa1Scenario{}, &rng);
-    WriteCalBody(Path("calbody"), data.calbody);
-    WriteCalReadings(Path("calreadings"), data.calreadings);
-    WriteEmPivot(Path("empivot"), data.empivot);
-    WriteOptPivot(Path("optpivot"), data.optpivot);
-    WriteOutput1(Path("output1"), data.truth);
-    WriteAuxiliary(Path("auxilliary1"), data.auxiliary);
+    const Pa2Dataset data = GeneratePa2Dataset(Pa2Scenario{}, &rng);
+    WritePa2Dataset(root_, data);
+    WriteOutput1(Path("output1"), data.pa1.truth);
+    WriteAuxiliary(Path("auxilliary1"), data.pa1.auxiliary);
     for (const CatalogueReader& reader : CatalogueReaders()) {
       texts_[reader.name] = ReadFileToString(Path(reader.name));
     }
@@ -60,6 +59,14 @@ class GoodSet {
   std::string root_;
   std::map<std::string, std::string> texts_;
 };
+
+// GoogleTest names allow letters, digits and '_' only ("ct-fiducials").
+std::string TestName(std::string name) {
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return name;
+}
 
 const CatalogueReader& ReaderNamed(const std::string& name) {
   const std::vector<CatalogueReader>& readers = CatalogueReaders();
@@ -83,7 +90,9 @@ std::optional<Expectation> ExpectationFor(const BadInput& bad_input,
   const auto& expect =
       reader.counted_header ? bad_input.counted : bad_input.free_text;
   if (!expect) return std::nullopt;
-  return expect(bad_text);
+  Expectation expectation = expect(bad_text);
+  if (expectation.says == kNoDataLines) expectation.says = reader.none_found;
+  return expectation;
 }
 
 // One printable line naming `path` (and the line), saying `expected.says`.
@@ -155,8 +164,8 @@ std::vector<ReaderCase> AllReaderCases() {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputReaderTest,
                          testing::ValuesIn(AllReaderCases()),
                          [](const auto& info) {
-                           return info.param.reader->name + "_" +
-                                  info.param.bad_input->name;
+                           return TestName(info.param.reader->name + "_" +
+                                           info.param.bad_input->name);
                          });
 
 struct VariantCase {
@@ -193,8 +202,8 @@ std::vector<VariantCase> AllVariantCases() {
 INSTANTIATE_TEST_SUITE_P(Catalogue, GoodVariantReaderTest,
                          testing::ValuesIn(AllVariantCases()),
                          [](const auto& info) {
-                           return info.param.reader->name + "_" +
-                                  info.param.variant->name;
+                           return TestName(info.param.reader->name + "_" +
+                                           info.param.variant->name);
                          });
 
 // A copy of the good set in "<dir>/my data/s", with file `kind` replaced by
@@ -264,9 +273,9 @@ std::vector<AppCase> AllAppCases() {
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputAppTest,
                          testing::ValuesIn(AllAppCases()),
                          [](const auto& info) {
-                           return info.param.app->name + "_" +
-                                  info.param.input + "_" +
-                                  info.param.bad_input->name;
+                           return TestName(info.param.app->name + "_" +
+                                           info.param.input + "_" +
+                                           info.param.bad_input->name);
                          });
 
 struct AppVariantCase {
@@ -334,8 +343,8 @@ std::vector<AppVariantCase> AllAppVariantCases() {
 INSTANTIATE_TEST_SUITE_P(Catalogue, GoodVariantAppTest,
                          testing::ValuesIn(AllAppVariantCases()),
                          [](const auto& info) {
-                           return info.param.app->name + "_" +
-                                  info.param.variant->name;
+                           return TestName(info.param.app->name + "_" +
+                                           info.param.variant->name);
                          });
 
 // Bad command lines: exit status 1, one line, nothing written.

@@ -1,6 +1,7 @@
 #include "tests/input_catalogue.h"
 
 #include "core/pa1_io.h"
+#include "core/pa2_io.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -87,9 +88,6 @@ std::function<Expectation(const std::string&)> AtEnd(const std::string& says) {
 const std::string kNotANumber = "expected a finite number";
 const std::string kNotThreeNumbers = "expected 3 numbers \"x, y, z\"";
 const std::string kBadCount = "must be between 1 and 10000000";
-const std::string kNoPost =
-    "expected a line \"EM|Optical pivot post actual|est position = x, y, z\", "
-    "found none";
 
 }  // namespace
 
@@ -101,7 +99,18 @@ const std::vector<CatalogueReader>& CatalogueReaders() {
       {"optpivot", Rewriter(ReadOptPivot, WriteOptPivot)},
       {"output1", Rewriter(ReadOutput1, WriteOutput1)},
       {"auxilliary1", Rewriter(ReadAuxiliary, WriteAuxiliary),
-       /*counted_header=*/false},
+       /*counted_header=*/false,
+       "expected a line \"EM|Optical pivot post actual|est position = x, y, "
+       "z\", found none"},
+      // PA2 (issue 14).
+      {"ct-fiducials", Rewriter(ReadCtFiducials, WriteCtFiducials)},
+      {"em-fiducialss", Rewriter(ReadEmFiducials, WriteEmFiducials)},
+      {"EM-nav", Rewriter(ReadEmNav, WriteEmNav)},
+      {"output2", Rewriter(ReadOutput2, WriteOutput2)},
+      {"auxilliary2", Rewriter(ReadAuxiliary2, WriteAuxiliary2),
+       /*counted_header=*/false,
+       "expected lines \"k WRT world: x, y, z\" and \"k WRT CT: x, y, z\" "
+       "for navigation frames k = 0, 1, ..., found none"},
   };
   return readers;
 }
@@ -113,10 +122,10 @@ const std::vector<BadInput>& BadInputs() {
        At(0, "cannot open file: No such file or directory"),
        At(0, "cannot open file: No such file or directory")},
       {"empty", [](const std::string&) -> Text { return ""; },
-       At(1, "the file is empty; expected a header \""), At(1, kNoPost)},
+       At(1, "the file is empty; expected a header \""), At(1, kNoDataLines)},
       {"header_only",
        [](const std::string& good) -> Text { return Lines(good)[0] + "\n"; },
-       At(1, "but the file has only 0 (truncated"), At(1, kNoPost)},
+       At(1, "but the file has only 0 (truncated"), At(1, kNoDataLines)},
       // Cut inside a line, as a full disk leaves it.
       {"truncated",
        [](const std::string& good) -> Text {
@@ -128,7 +137,7 @@ const std::vector<BadInput>& BadInputs() {
                 lines[middle].substr(0, lines[middle].find(',') + 1);
        },
        AtEnd("(truncated, or a wrong count in the header)"),
-       At(2, kNotThreeNumbers)},
+       AtEnd(kNotThreeNumbers)},
       {"too_few_lines",
        [](const std::string& good) -> Text {
          std::vector<std::string> lines = Lines(good);
@@ -225,7 +234,7 @@ const std::vector<BadInput>& BadInputs() {
            bytes += static_cast<char>(0x80 + i % 120);
          return bytes;
        },
-       At(1, "expected a header \""), At(1, kNoPost)},
+       At(1, "expected a header \""), At(1, kNoDataLines)},
       {"utf16",
        [](const std::string& good) -> Text {
          std::string wide = "\xFF\xFE";
@@ -336,6 +345,16 @@ const std::vector<CatalogueApp>& CatalogueApps() {
                 "' --timing_runs=1 --losses=trivial";
        },
        CatalogueOutput::kExitCode},
+      // PA2 (issue 14); few trials, the budget is not what is checked here.
+      {"pa2_app",
+       CISCAL_PA2_APP,
+       {"calbody", "calreadings", "empivot", "optpivot", "ct-fiducials",
+        "em-fiducialss", "EM-nav"},
+       {"output1", "output2", "auxilliary2"},
+       [](const std::string& root, const std::string& out_dir) {
+         return std::string(CISCAL_PA2_APP) + " '" + root +
+                "' --budget_trials=20 --output_dir='" + out_dir + "'";
+       }},
   };
   return apps;
 }

@@ -22,10 +22,15 @@ struct CatalogueReader {
   // False for free-text files (no header counts): the cases about counts do
   // not apply, and a file without any data line is refused at its end.
   bool counted_header = true;
+  // A free-text reader's refusal of a file without any of its data lines.
+  std::string none_found;
 };
 
-// Every reader of core/pa1_io.h.
+// Every reader of core/pa1_io.h and core/pa2_io.h.
 const std::vector<CatalogueReader>& CatalogueReaders();
+
+// In a free-text expectation: the reader's own none_found message.
+inline constexpr char kNoDataLines[] = "<the reader's none_found>";
 
 // Where a refusal must point and what it must say.
 struct Expectation {

@@ -58,4 +58,13 @@ std::string CourseDataDir() {
   return PathExists(dir) ? dir : "";
 }
 
+std::string Pa2DataDir() {
+  const char* env = std::getenv("CISCAL_PA2_DATA_DIR");
+  if (env != nullptr) return PathExists(env) ? env : "";
+  const std::string pa1 = CourseDataDir();
+  const std::string dir =
+      (pa1.empty() ? std::string(CISCAL_DATA_DIR_DEFAULT) : pa1) + "/../pa2";
+  return PathExists(dir) ? dir : "";
+}
+
 }  // namespace ciscal

@@ -37,6 +37,10 @@ bool PathExists(const std::string& path);
 // beside the project. Empty when it does not exist.
 std::string CourseDataDir();
 
+// The course's PA2 data folder: $CISCAL_PA2_DATA_DIR, or the pa2 folder
+// beside CourseDataDir(). Empty when it does not exist.
+std::string Pa2DataDir();
+
 }  // namespace ciscal
 
 #endif  // CISCAL_TESTS_TEST_SUPPORT_H_

@@ -1,0 +1,55 @@
+#include "apps/course_report.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+
+namespace ciscal {
+
+bool FileExists(const std::string& path) {
+  struct stat info;
+  return stat(path.c_str(), &info) == 0;
+}
+
+void MakeDirectory(const std::string& dir) {
+  struct stat info;
+  if (stat(dir.c_str(), &info) == 0) {
+    if (!S_ISDIR(info.st_mode)) {
+      throw InputError(dir + ": exists and is not a folder");
+    }
+    return;
+  }
+  if (mkdir(dir.c_str(), 0755) != 0) {
+    throw InputError(dir + ": cannot create the output folder");
+  }
+}
+
+void PrintOutput1Comparison(const Output1& ours, const Output1& expected) {
+  std::printf("Against %s:\n", "the expected output1");
+  std::printf("  EM post       error %.4f mm\n",
+              (ours.em_post - expected.em_post).norm());
+  std::printf("  optical post  error %.4f mm\n",
+              (ours.opt_post - expected.opt_post).norm());
+  if (ours.c_expected.size() != expected.c_expected.size() ||
+      ours.c_expected[0].size() != expected.c_expected[0].size()) {
+    std::printf("  C_expected    sizes differ, not compared\n");
+    return;
+  }
+  double max_error = 0.0, sum_squares = 0.0;
+  int count = 0;
+  for (size_t k = 0; k < ours.c_expected.size(); ++k) {
+    const PointErrors e = ComparePoints(ours.c_expected[k].points(),
+                                        expected.c_expected[k].points());
+    max_error = std::max(max_error, e.max);
+    sum_squares += e.rms * e.rms * ours.c_expected[k].size();
+    count += ours.c_expected[k].size();
+  }
+  std::printf("  C_expected    max %.4f mm, RMS %.4f mm over %d points\n",
+              max_error, std::sqrt(sum_squares / count), count);
+}
+
+}  // namespace ciscal

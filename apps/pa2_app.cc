@@ -1,0 +1,122 @@
+// pa2_app: the PA2 pipeline on one data set (distortion correction on the
+// calibration frames, EM pivot, EM -> CT registration through the fiducials,
+// navigation in CT) with the error budget of every navigation point.
+
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <ctime>
+
+#include "apps/app_main.h"
+#include "apps/course_report.h"
+#include "apps/pa2_report.h"
+#include "apps/pivot_input.h"
+#include "core/error.h"
+#include "core/pa2_io.h"
+#include "pa2/pa2_error_budget.h"
+#include "pa2/pa2_pipeline.h"
+
+DEFINE_string(output_dir, "OUTPUT",
+              "Folder for <name>-output1.txt, <name>-output2.txt and "
+              "<name>-report.json; created if missing.");
+DEFINE_string(pivot_method, "markers",
+              "EM pivot calibration on the corrected markers: algebraic "
+              "(closed form), pose (Ceres, per-frame poses) or markers (Ceres "
+              "joint marker model: maximum likelihood, the probe's marker "
+              "geometry estimated from all pivot frames).");
+DEFINE_bool(correct_distortion, true,
+            "Fit an EM distortion correction (Bernstein polynomial, degree "
+            "and ridge by cross-validation over the calibration frames) and "
+            "correct every EM measurement with it.");
+DEFINE_int32(distortion_max_degree, 6,
+             "Highest polynomial degree (1..8) the cross-validation tries.");
+DEFINE_int32(budget_trials, 200,
+             "Monte Carlo trials per error source for the error budget.");
+DEFINE_uint64(seed, 1, "Seed of the error budget's Monte Carlo.");
+
+namespace ciscal {
+namespace {
+
+int Run(const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    throw InputError(
+        "expected one file root, e.g. pa2_app ../shared/data/pa2/pa2-debug-a "
+        "(see --help)");
+  }
+  Pa2Options options;
+  options.registration = RegistrationFromFlags();
+  options.pivot_method = ParsePivotMethod(FLAGS_pivot_method);
+  options.refine = RefineOptionsFromFlags();
+  options.pivot = PivotOptionsFromFlags();
+  if (FLAGS_correct_distortion) {
+    options.distortion->max_degree = FLAGS_distortion_max_degree;
+  } else {
+    options.distortion.reset();
+  }
+  options.Validate();
+  ErrorBudgetOptions budget_options;
+  budget_options.trials = FLAGS_budget_trials;
+  budget_options.seed = FLAGS_seed;
+  budget_options.Validate();
+
+  const std::clock_t start = std::clock();
+  const std::string& root = args[0];
+  // Every input, the optional ones too, is read before anything is written.
+  const Pa2Input input = ReadPa2Input(root);
+  Pa2References references;
+  if (FileExists(root + "-output1.txt")) {
+    references.output1 = ReadOutput1(root + "-output1.txt");
+  }
+  if (FileExists(root + "-output2.txt")) {
+    references.output2 = ReadOutput2(root + "-output2.txt");
+  }
+  if (FileExists(root + "-auxilliary2.txt")) {
+    references.truth = ReadAuxiliary2(root + "-auxilliary2.txt");
+  }
+  CheckReferences(input, references, root);
+
+  const Pa2Result result = RunPa2(input, options);
+  const ErrorBudget budget =
+      PredictNavigationError(input, options, result, budget_options);
+
+  MakeDirectory(FLAGS_output_dir);
+  const std::string out_root = FLAGS_output_dir + "/" + BaseName(root);
+  const std::string output1_path = out_root + "-output1.txt";
+  const std::string output2_path = out_root + "-output2.txt";
+  const std::string report_path = out_root + "-report.json";
+  const Pa2Run run{root, options, budget_options};
+  WriteFilesTogether(
+      {{output1_path, Output1Text(output1_path, result.output1)},
+       {output2_path, Output2Text(output2_path, result.navigation.tips_in_ct)},
+       {report_path, Pa2ReportJson(run, result, budget, references)}});
+  const double cpu_ms = 1000.0 * (std::clock() - start) / CLOCKS_PER_SEC;
+
+  std::printf("%s -> %s, %s, %s (%.0f ms CPU)\n", root.c_str(),
+              output1_path.c_str(), output2_path.c_str(), report_path.c_str(),
+              cpu_ms);
+  std::fputs(Pa2ReportText(run, result, budget, references).c_str(), stdout);
+  if (references.output1) {
+    PrintOutput1Comparison(result.output1, *references.output1);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace ciscal
+
+int main(int argc, char** argv) {
+  return ciscal::AppMain(
+      argc, argv,
+      "Runs the PA2 pipeline on one data set.\n"
+      "Usage: pa2_app <fileroot> [--output_dir=DIR] [--registration=horn|svd] "
+      "[--pivot_method=markers|pose|algebraic] [--loss=NAME] "
+      "[--correct_distortion=true|false] [--distortion_max_degree=6] "
+      "[--budget_trials=200] [--seed=1]\n"
+      "Reads <fileroot>-calbody.txt, -calreadings.txt, -empivot.txt, "
+      "-optpivot.txt, -ct-fiducials.txt, -em-fiducialss.txt and -EM-nav.txt; "
+      "writes DIR/<name>-output1.txt, DIR/<name>-output2.txt (the probe tip "
+      "in CT per navigation frame) and DIR/<name>-report.json (the error "
+      "budget), all or none. Where <fileroot>-output1.txt, -output2.txt and "
+      "-auxilliary2.txt exist it prints the errors against them.",
+      ciscal::Run);
+}

@@ -1,0 +1,47 @@
+#ifndef CISCAL_APPS_PA2_REPORT_H_
+#define CISCAL_APPS_PA2_REPORT_H_
+
+#include <optional>
+#include <string>
+
+#include "core/pa1_io.h"
+#include "core/pa2_io.h"
+#include "pa2/pa2_error_budget.h"
+#include "pa2/pa2_pipeline.h"
+
+namespace ciscal {
+
+// What a PA2 run is compared with, where the files exist.
+struct Pa2References {
+  std::optional<Output1> output1;     // <root>-output1.txt
+  std::optional<PointCloud> output2;  // <root>-output2.txt
+  std::optional<Auxiliary2> truth;    // <root>-auxilliary2.txt
+};
+
+// Throws InputError (file:1) when a reference holds another number of
+// navigation frames than the EM-nav file.
+void CheckReferences(const Pa2Input& input, const Pa2References& references,
+                     const std::string& root);
+
+// The run's settings, for the report.
+struct Pa2Run {
+  std::string root;
+  Pa2Options options;
+  ErrorBudgetOptions budget;
+};
+
+// For people: the distortion model chosen and its residuals, the EM probe,
+// the registration's FRE, and per navigation point the tip in CT, its 95%
+// radius per error source and the errors against the references.
+std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
+                          const ErrorBudget& budget,
+                          const Pa2References& references);
+
+// The same as one JSON object.
+std::string Pa2ReportJson(const Pa2Run& run, const Pa2Result& result,
+                          const ErrorBudget& budget,
+                          const Pa2References& references);
+
+}  // namespace ciscal
+
+#endif  // CISCAL_APPS_PA2_REPORT_H_

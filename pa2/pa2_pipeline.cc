@@ -1,0 +1,202 @@
+#include "pa2/pa2_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "core/error.h"
+#include "core/pa2_io.h"
+
+namespace ciscal {
+namespace {
+
+// `file`'s count `field` must equal the one `other` gives.
+void CheckCount(const std::string& file, const std::string& field,
+                const std::string& other, int expected, int found) {
+  if (expected != found) {
+    throw InputError(file + ":1: inconsistent data set: " + field + " is " +
+                     std::to_string(found) + " but " + other + " has " +
+                     std::to_string(expected) + "; they must agree");
+  }
+}
+
+// Counts the markers of `frames` outside `box`.
+void CountOutside(const Box3& box, const std::vector<PointCloud>& frames,
+                  Pa2Result* result) {
+  for (const PointCloud& frame : frames) {
+    for (int i = 0; i < frame.size(); ++i) {
+      const double outside = DistanceOutside(box, frame.point(i));
+      result->markers_outside += outside > 0.0;
+      result->max_outside_mm = std::max(result->max_outside_mm, outside);
+    }
+    result->markers_total += frame.size();
+  }
+}
+
+}  // namespace
+
+Pa2Input ReadPa2Input(const std::string& file_root) {
+  Pa2Input input;
+  input.pa1 = ReadPa1Input(file_root);
+  input.ct_fiducials = ReadCtFiducials(file_root + "-ct-fiducials.txt");
+  const std::string fiducials_path = file_root + "-em-fiducialss.txt";
+  input.em_fiducials = ReadEmFiducials(fiducials_path);
+  const std::string nav_path = file_root + "-EM-nav.txt";
+  input.em_nav = ReadEmNav(nav_path);
+  const int markers = input.pa1.empivot.frames.front().size();
+  const std::string empivot = "the empivot";
+  CheckCount(fiducials_path, "N_G", empivot, markers,
+             input.em_fiducials.front().size());
+  CheckCount(fiducials_path, "N_B", "the ct-fiducials",
+             input.ct_fiducials.size(), input.em_fiducials.size());
+  CheckCount(nav_path, "N_G", empivot, markers, input.em_nav.front().size());
+  return input;
+}
+
+DistortionOptions DefaultPa2Distortion() {
+  DistortionOptions options;
+  options.max_degree = 6;
+  options.directions = {DistortionDirection::kCorrection,
+                        DistortionDirection::kField};
+  return options;
+}
+
+void Pa2Options::Validate() const {
+  if (!(pivot.min_rotation_deg >= 0.0 && pivot.min_rotation_deg <= 180.0)) {
+    throw InputError("min_rotation_deg must be between 0 and 180, got " +
+                     std::to_string(pivot.min_rotation_deg));
+  }
+  if (distortion && (distortion->min_degree < 1 ||
+                     distortion->max_degree < distortion->min_degree ||
+                     distortion->max_degree > 8)) {
+    throw InputError(
+        "distortion degrees must satisfy 1 <= min <= max <= 8, "
+        "got " +
+        std::to_string(distortion->min_degree) + ".." +
+        std::to_string(distortion->max_degree));
+  }
+  if (pivot_method != PivotMethod::kAlgebraic) MakeLoss(refine.loss);
+  if (min_pivot_frames_inside < pivot.min_frames) {
+    throw InputError(
+        "min_pivot_frames_inside must be at least the pivot's "
+        "min_frames (" +
+        std::to_string(pivot.min_frames) + "), got " +
+        std::to_string(min_pivot_frames_inside));
+  }
+}
+
+double MaxOutside(const BernsteinDistortion& model, const PointCloud& frame) {
+  double outside = 0.0;
+  for (int i = 0; i < frame.size(); ++i) {
+    outside = std::max(outside, DistanceOutside(model.box, frame.point(i)));
+  }
+  return outside;
+}
+
+std::vector<PointCloud> CorrectFrames(const BernsteinDistortion& model,
+                                      const std::vector<PointCloud>& frames) {
+  std::vector<PointCloud> corrected;
+  corrected.reserve(frames.size());
+  for (const PointCloud& frame : frames) {
+    corrected.emplace_back(model.Correct(frame.points()));
+  }
+  return corrected;
+}
+
+Vec3 ProbeTipInTracker(const PointCloud& geometry, const Vec3& tip,
+                       const PointCloud& markers, RegistrationMethod method) {
+  return Register(method, geometry, markers) * tip;
+}
+
+Pa2Navigation NavigateWithProbe(const BernsteinDistortion& model,
+                                const PivotEstimate& em_pivot,
+                                const std::vector<PointCloud>& fiducial_frames,
+                                const PointCloud& ct_fiducials,
+                                const std::vector<PointCloud>& nav_frames,
+                                RegistrationMethod method) {
+  Pa2Navigation result;
+  result.em_pivot = em_pivot;
+  const auto tips = [&](const std::vector<PointCloud>& frames,
+                        const std::string& what) {
+    const std::vector<PointCloud> corrected = CorrectFrames(model, frames);
+    Eigen::Matrix3Xd points(3, corrected.size());
+    for (size_t k = 0; k < corrected.size(); ++k) {
+      points.col(k) = WithContext(
+          what + " " + std::to_string(k + 1) + " (probe onto it)", [&] {
+            return ProbeTipInTracker(em_pivot.geometry, em_pivot.pivot.tip,
+                                     corrected[k], method);
+          });
+    }
+    return PointCloud(std::move(points));
+  };
+  result.fiducials_in_em = tips(fiducial_frames, "EM fiducial frame");
+  result.em_to_ct = WithContext("F_reg (EM fiducials onto CT fiducials)", [&] {
+    return Register(method, result.fiducials_in_em, ct_fiducials);
+  });
+  result.fre_rms_mm =
+      ComparePoints(
+          result.fiducials_in_em.Transformed(result.em_to_ct).points(),
+          ct_fiducials.points())
+          .rms;
+  result.tips_in_em = tips(nav_frames, "navigation frame");
+  result.tips_in_ct = result.tips_in_em.Transformed(result.em_to_ct);
+  return result;
+}
+
+Pa2Navigation NavigateInCt(const BernsteinDistortion& model,
+                           const std::vector<PointCloud>& pivot_frames,
+                           const std::vector<PointCloud>& fiducial_frames,
+                           const PointCloud& ct_fiducials,
+                           const std::vector<PointCloud>& nav_frames,
+                           const Pa2Options& options) {
+  const PivotEstimate em_pivot =
+      WithContext("EM pivot (distortion-corrected)", [&] {
+        return EstimatePivot(CorrectFrames(model, pivot_frames),
+                             options.pivot_method, options.refine,
+                             options.pivot, options.registration);
+      });
+  return NavigateWithProbe(model, em_pivot, fiducial_frames, ct_fiducials,
+                           nav_frames, options.registration);
+}
+
+Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options) {
+  options.Validate();
+  const Pa1Input& pa1 = input.pa1;
+  Pa2Result result;
+  const Pa1Result pa1_result = RunPa1(pa1, options.registration, options.pivot);
+  result.output1 = pa1_result.output;
+  result.opt_pivot = pa1_result.opt_pivot;
+  if (options.distortion) {
+    result.distortion =
+        FitDistortionFromCalibration(pa1.calbody, pa1.calreadings,
+                                     options.registration, *options.distortion);
+  }
+  const BernsteinDistortion& model = result.distortion.model;
+  const std::vector<PointCloud>& pivot_frames = pa1.empivot.frames;
+  std::vector<PointCloud> inside_frames;
+  for (size_t k = 0; k < pivot_frames.size(); ++k) {
+    if (model.NumCoefficients() == 0 ||
+        MaxOutside(model, pivot_frames[k]) == 0.0) {
+      result.pivot_frames.push_back(static_cast<int>(k));
+      inside_frames.push_back(pivot_frames[k]);
+    }
+  }
+  if (static_cast<int>(inside_frames.size()) <
+      options.min_pivot_frames_inside) {
+    result.pivot_frames.resize(pivot_frames.size());
+    std::iota(result.pivot_frames.begin(), result.pivot_frames.end(), 0);
+    inside_frames = pivot_frames;
+  }
+  const std::vector<PointCloud>& inside = inside_frames;
+  if (model.NumCoefficients() > 0) {
+    for (const std::vector<PointCloud>* frames :
+         {&inside, &input.em_fiducials, &input.em_nav}) {
+      CountOutside(model.box, *frames, &result);
+    }
+  }
+  result.navigation = NavigateInCt(model, inside, input.em_fiducials,
+                                   input.ct_fiducials, input.em_nav, options);
+  return result;
+}
+
+}  // namespace ciscal

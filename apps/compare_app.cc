@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include "apps/app_main.h"
+#include "apps/course_report.h"
+#include "apps/pa2_compare.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
 #include "core/error.h"
@@ -95,13 +97,23 @@ int Run(const std::vector<std::string>& args) {
   }
   if (FLAGS_timing_runs < 1) throw InputError("--timing_runs must be >= 1");
   const RegistrationMethod registration = RegistrationFromFlags();
-  const std::vector<PivotInput> inputs =
-      args.empty() ? std::vector<PivotInput>{PivotInputFromFlags(registration)}
-                   : PivotInputsFromFileRoot(args[0], registration);
   std::vector<std::string> losses;
   for (const std::string& loss : SplitAndTrim(FLAGS_losses, ',')) {
     losses.push_back(loss);
   }
+  // A PA2 set: the whole navigation pipeline per method, against the truth.
+  if (!args.empty() && FileExists(args[0] + "-ct-fiducials.txt")) {
+    Pa2Options base;
+    base.registration = registration;
+    base.refine = RefineOptionsFromFlags();
+    base.pivot = PivotOptionsFromFlags();
+    base.Validate();
+    ComparePa2(args[0], Pa2Variants(base, losses));
+    return 0;
+  }
+  const std::vector<PivotInput> inputs =
+      args.empty() ? std::vector<PivotInput>{PivotInputFromFlags(registration)}
+                   : PivotInputsFromFileRoot(args[0], registration);
   const RefineOptions base = RefineOptionsFromFlags();
   std::printf(
       "post sd: sqrt(trace) of the post covariance; post r95: its 95%% "
@@ -138,7 +150,9 @@ int main(int argc, char** argv) {
       "table: post, tip, residual RMS, post standard deviation, run time, "
       "and the error against the true post when an auxiliary file gives "
       "it.\n"
-      "Usage: compare_app <fileroot>   (both probes of a PA1 data set)\n"
+      "Usage: compare_app <fileroot>   (both probes of a PA1 data set; of a "
+      "PA2 set, with <fileroot>-ct-fiducials.txt, the navigation in CT per "
+      "method against the truth)\n"
       "       compare_app --empivot=FILE [--calreadings=FILE --calbody=FILE]\n"
       "                 | --optpivot=FILE --calbody=FILE | --poses=PATH",
       ciscal::Run);

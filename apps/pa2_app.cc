@@ -30,6 +30,10 @@ DEFINE_bool(correct_distortion, true,
             "correct every EM measurement with it.");
 DEFINE_int32(distortion_max_degree, 6,
              "Highest polynomial degree (1..8) the cross-validation tries.");
+DEFINE_string(distortion_model, "both",
+              "Which distortion model the cross-validation may choose: "
+              "correction (true = x + d(x), the course's), field (measured = "
+              "x + d(x), inverted) or both.");
 DEFINE_int32(budget_trials, 200,
              "Monte Carlo trials per error source for the error budget.");
 DEFINE_uint64(seed, 1, "Seed of the error budget's Monte Carlo.");
@@ -50,6 +54,16 @@ int Run(const std::vector<std::string>& args) {
   options.pivot = PivotOptionsFromFlags();
   if (FLAGS_correct_distortion) {
     options.distortion->max_degree = FLAGS_distortion_max_degree;
+    if (FLAGS_distortion_model == "correction") {
+      options.distortion->directions = {DistortionDirection::kCorrection};
+    } else if (FLAGS_distortion_model == "field") {
+      options.distortion->directions = {DistortionDirection::kField};
+    } else if (FLAGS_distortion_model != "both") {
+      throw InputError(
+          "--distortion_model must be correction, field or "
+          "both, got '" +
+          FLAGS_distortion_model + "'");
+    }
   } else {
     options.distortion.reset();
   }
@@ -84,7 +98,8 @@ int Run(const std::vector<std::string>& args) {
   const std::string output1_path = out_root + "-output1.txt";
   const std::string output2_path = out_root + "-output2.txt";
   const std::string report_path = out_root + "-report.json";
-  const Pa2Run run{root, options, budget_options};
+  const Pa2Run run{root, input.pa1.empivot.frames.size(), options,
+                   budget_options};
   WriteFilesTogether(
       {{output1_path, Output1Text(output1_path, result.output1)},
        {output2_path, Output2Text(output2_path, result.navigation.tips_in_ct)},
@@ -111,6 +126,7 @@ int main(int argc, char** argv) {
       "Usage: pa2_app <fileroot> [--output_dir=DIR] [--registration=horn|svd] "
       "[--pivot_method=markers|pose|algebraic] [--loss=NAME] "
       "[--correct_distortion=true|false] [--distortion_max_degree=6] "
+      "[--distortion_model=both|correction|field] "
       "[--budget_trials=200] [--seed=1]\n"
       "Reads <fileroot>-calbody.txt, -calreadings.txt, -empivot.txt, "
       "-optpivot.txt, -ct-fiducials.txt, -em-fiducialss.txt and -EM-nav.txt; "

@@ -17,6 +17,8 @@ std::vector<double> Distances(const PointCloud& a, const PointCloud& b) {
   return distances;
 }
 
+}  // namespace
+
 PointCloud TrueTipsInCt(const Auxiliary2& truth) {
   Eigen::Matrix3Xd points(3, truth.nav.size());
   for (size_t k = 0; k < truth.nav.size(); ++k) {
@@ -24,6 +26,8 @@ PointCloud TrueTipsInCt(const Auxiliary2& truth) {
   }
   return PointCloud(std::move(points));
 }
+
+namespace {
 
 // The course's own estimates, when every frame has one.
 std::optional<PointCloud> CourseTipsInCt(const Auxiliary2& truth) {
@@ -45,13 +49,15 @@ double Rms(const std::vector<double>& values) {
   return values.empty() ? 0.0 : std::sqrt(sum / values.size());
 }
 
-std::string DistortionModel(const DistortionFit& fit) {
-  if (fit.num_frames == 0) return "not corrected (--correct_distortion=false)";
-  if (fit.degree == 0) return "identity (no correction chosen)";
-  return Printf("degree %d, ridge %.0e", fit.degree, fit.ridge);
-}
-
 }  // namespace
+
+std::string DistortionModelName(const DistortionFit& fit) {
+  if (fit.num_frames == 0) return "not corrected";
+  if (fit.degree == 0) return "identity (none chosen)";
+  return Printf("%s degree %d, ridge %.0e",
+                DistortionDirectionName(fit.model.direction), fit.degree,
+                fit.ridge);
+}
 
 void CheckReferences(const Pa2Input& input, const Pa2References& references,
                      const std::string& root) {
@@ -80,8 +86,10 @@ std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
   if (fit.num_frames > 0) {
     out += DescribeDistortionFit(fit);
     out += Printf(
-        "  probe markers outside the calibration volume: %d of %d, up to "
+        "  EM pivot on %zu of %zu frames (all, or those with every marker "
+        "inside the model's box); probe markers outside it: %d of %d, up to "
         "%.1f mm\n",
+        result.pivot_frames.size(), run.num_pivot_frames,
         result.markers_outside, result.markers_total, result.max_outside_mm);
   } else {
     out += "Distortion: not corrected\n";
@@ -182,13 +190,14 @@ std::string Pa2ReportJson(const Pa2Run& run, const Pa2Result& result,
         JsonString(RegistrationMethodName(run.options.registration)));
   field("pivot_method", JsonString(PivotMethodName(run.options.pivot_method)));
   field("loss", JsonString(run.options.refine.loss.name));
-  field("distortion_model", JsonString(DistortionModel(fit)));
+  field("distortion_model", JsonString(DistortionModelName(fit)));
   field("distortion_degree", std::to_string(fit.degree));
   field("distortion_ridge", JsonNumber(fit.ridge));
   field("distortion_frames", std::to_string(fit.num_frames));
   field("distortion_uncorrected_rms_mm", JsonNumber(fit.uncorrected_rms_mm));
   field("distortion_fit_rms_mm", JsonNumber(fit.fit_rms_mm));
   field("distortion_cv_rms_mm", JsonNumber(fit.cv_rms_mm));
+  field("pivot_frames_used", JsonList(result.pivot_frames));
   field("markers_outside_calibration_volume",
         std::to_string(result.markers_outside));
   field("max_outside_mm", JsonNumber(result.max_outside_mm));

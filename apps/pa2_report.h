@@ -23,9 +23,16 @@ struct Pa2References {
 void CheckReferences(const Pa2Input& input, const Pa2References& references,
                      const std::string& root);
 
+// The true tips in CT of every navigation frame.
+PointCloud TrueTipsInCt(const Auxiliary2& truth);
+
+// e.g. "field degree 5, ridge 1e-09", "identity (none chosen)".
+std::string DistortionModelName(const DistortionFit& fit);
+
 // The run's settings, for the report.
 struct Pa2Run {
   std::string root;
+  size_t num_pivot_frames = 0;  // in the empivot file
   Pa2Options options;
   ErrorBudgetOptions budget;
 };

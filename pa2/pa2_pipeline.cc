@@ -163,14 +163,13 @@ Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options) {
   options.Validate();
   const Pa1Input& pa1 = input.pa1;
   Pa2Result result;
-  const Pa1Result pa1_result = RunPa1(pa1, options.registration, options.pivot);
+  // PA1 on these inputs: C_expected, both posts and, with a correction, the
+  // distortion fit (the one PA2 uses throughout).
+  const Pa1Result pa1_result = RunPa1(
+      pa1, Pa1Options{options.registration, options.pivot, options.distortion});
   result.output1 = pa1_result.output;
   result.opt_pivot = pa1_result.opt_pivot;
-  if (options.distortion) {
-    result.distortion =
-        FitDistortionFromCalibration(pa1.calbody, pa1.calreadings,
-                                     options.registration, *options.distortion);
-  }
+  if (pa1_result.distortion) result.distortion = pa1_result.distortion->fit;
   const BernsteinDistortion& model = result.distortion.model;
   const std::vector<PointCloud>& pivot_frames = pa1.empivot.frames;
   std::vector<PointCloud> inside_frames;
@@ -196,6 +195,8 @@ Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options) {
   }
   result.navigation = NavigateInCt(model, inside, input.em_fiducials,
                                    input.ct_fiducials, input.em_nav, options);
+  // output1's EM post is the one the navigation's tip comes with.
+  result.output1.em_post = result.navigation.em_pivot.pivot.post;
   return result;
 }
 

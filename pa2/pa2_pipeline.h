@@ -6,8 +6,9 @@
 #include <vector>
 
 #include "core/pa1_io.h"
+#include "pa1/pa1_input.h"
+#include "pa1/pa1_pipeline.h"
 #include "solvers/distortion_fit.h"
-#include "solvers/pa1_pipeline.h"
 #include "solvers/pivot_estimate.h"
 #include "solvers/registration.h"
 
@@ -82,7 +83,9 @@ Pa2Navigation NavigateInCt(const BernsteinDistortion& model,
 
 // Everything RunPa2 computed.
 struct Pa2Result {
-  Output1 output1;           // C_expected and both posts, as PA1 computes
+  // C_expected and the optical post as PA1 computes them; the EM post is
+  // the distortion-corrected one of the navigation's pivot.
+  Output1 output1;
   PivotResult opt_pivot;     // EM base coordinates
   DistortionFit distortion;  // degree 0: no correction
   Pa2Navigation navigation;
@@ -96,9 +99,9 @@ struct Pa2Result {
   double max_outside_mm = 0.0;
 };
 
-// The PA2 computation: output1 as PA1, the distortion fit on every
-// calibration frame (degree and ridge by cross-validation), then
-// NavigateInCt with it.
+// The PA2 computation: RunPa1 with the distortion correction (fitted on
+// every calibration frame, model chosen by cross-validation), then
+// NavigateInCt with that correction.
 Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options = {});
 
 // The tip, tracker coordinates, of one (corrected) probe frame:

@@ -5,7 +5,7 @@ set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
 add_library(ciscal_test_support STATIC test_support.cc)
 target_link_libraries(ciscal_test_support
-  PUBLIC ciscal_solvers GTest::gtest GTest::gmock
+  PUBLIC ciscal_pa1 GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")
@@ -100,8 +100,9 @@ foreach(test pa2_io_test pa2_course_data_test pa2_app_test)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
 target_compile_definitions(pa2_app_test PRIVATE
-  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")
-add_dependencies(pa2_app_test pa2_app)
+  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>"
+  CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>")
+add_dependencies(pa2_app_test pa2_app compare_app)
 # The bad-input catalogue covers pa2_app and the PA2 readers.
 target_compile_definitions(bad_input_catalogue_test PRIVATE
   CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")

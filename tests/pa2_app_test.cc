@@ -110,6 +110,21 @@ TEST_F(Pa2AppTest, BadOptionsAreRefused) {
   }
 }
 
+// compare_app on a PA2 set: every variant's row, errors against the truth.
+TEST_F(Pa2AppTest, CompareAppTakesPa2Sets) {
+  const CommandResult run =
+      RunCommand(std::string(CISCAL_COMPARE_APP) + " '" + root_ +
+                 "' --losses=trivial,cauchy --loss_scale=2");
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  for (const char* row :
+       {"course recipe (correction<=5, algebraic)", "algebraic", "pose trivial",
+        "pose cauchy", "markers trivial", "markers cauchy",
+        "the course's output2"}) {
+    EXPECT_THAT(run.out, HasSubstr(row));
+  }
+  EXPECT_THAT(run.out, HasSubstr("vs truth"));
+}
+
 // Done-when: the unknown sets g-j run and write both outputs.
 TEST(Pa2AppCourseTest, UnknownSetsWriteBothOutputs) {
   const std::string data = Pa2DataDir();

@@ -128,20 +128,34 @@ TEST_F(Pa2CourseTest, PredictedRadiiCoverTheTruthWithoutInflation) {
   EXPECT_LE(Median(radii), 3.0 * Median(errors));
 }
 
-// The distortion model: none on the undistorted sets, a polynomial on the
-// distorted one whose cross-validated residual is far below the identity's.
+// The distortion model: none on the undistorted sets; on the distorted one
+// the field model (measured = true + d(true), inverted), whose
+// cross-validated residual is at the files' rounding, where the best
+// correction model (the course's direction, any degree up to 6) stays
+// several times above it: the inverse of a polynomial field is no
+// polynomial.
 TEST_F(Pa2CourseTest, DistortionModelChoice) {
   for (const std::string set : {"a", "b", "d"}) {
     const Pa2Input input = ReadPa2Input(Root(set));
     const DistortionFit fit = FitDistortionFromCalibration(
-        input.pa1.calbody, input.pa1.calreadings, RegistrationMethod::kHorn);
+        input.pa1.calbody, input.pa1.calreadings, RegistrationMethod::kHorn,
+        DefaultPa2Distortion());
     EXPECT_EQ(fit.degree, 0) << set;
   }
   const Pa2Input input = ReadPa2Input(Root("c"));
   const DistortionFit fit = FitDistortionFromCalibration(
-      input.pa1.calbody, input.pa1.calreadings, RegistrationMethod::kHorn);
-  EXPECT_GE(fit.degree, 3);
-  EXPECT_LT(fit.cv_rms_mm, 0.1 * fit.uncorrected_rms_mm);
+      input.pa1.calbody, input.pa1.calreadings, RegistrationMethod::kHorn,
+      DefaultPa2Distortion());
+  EXPECT_EQ(fit.model.direction, DistortionDirection::kField);
+  EXPECT_EQ(fit.degree, 5);
+  EXPECT_LT(fit.cv_rms_mm, 0.01);
+  double best_correction = 1e9;
+  for (const DistortionCandidate& c : fit.candidates) {
+    if (c.degree > 0 && c.direction == DistortionDirection::kCorrection) {
+      best_correction = std::min(best_correction, c.cv_rms_mm);
+    }
+  }
+  EXPECT_GT(best_correction, 5.0 * fit.cv_rms_mm);
 }
 
 }  // namespace

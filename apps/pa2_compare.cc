@@ -1,0 +1,93 @@
+#include "apps/pa2_compare.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "apps/course_report.h"
+#include "apps/pa2_report.h"
+#include "apps/report_text.h"
+#include "core/error.h"
+
+namespace ciscal {
+
+std::vector<Pa2Variant> Pa2Variants(const Pa2Options& base,
+                                    const std::vector<std::string>& losses) {
+  std::vector<Pa2Variant> variants;
+  Pa2Options course = base;
+  course.pivot_method = PivotMethod::kAlgebraic;
+  course.distortion->max_degree = 5;
+  course.distortion->directions = {DistortionDirection::kCorrection};
+  course.min_pivot_frames_inside = 1000000;  // every frame
+  variants.push_back({"course recipe (correction<=5, algebraic)", course});
+  Pa2Options algebraic = base;
+  algebraic.pivot_method = PivotMethod::kAlgebraic;
+  variants.push_back({"algebraic", algebraic});
+  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
+    for (const std::string& loss : losses) {
+      Pa2Options options = base;
+      options.pivot_method = method;
+      options.refine.loss.name = loss;
+      variants.push_back(
+          {std::string(PivotMethodName(method)) + " " + loss, options});
+    }
+  }
+  return variants;
+}
+
+void ComparePa2(const std::string& root,
+                const std::vector<Pa2Variant>& variants) {
+  const Pa2Input input = ReadPa2Input(root);
+  Pa2References references;
+  if (FileExists(root + "-output2.txt")) {
+    references.output2 = ReadOutput2(root + "-output2.txt");
+  }
+  if (FileExists(root + "-auxilliary2.txt")) {
+    references.truth = ReadAuxiliary2(root + "-auxilliary2.txt");
+  }
+  CheckReferences(input, references, root);
+  const std::optional<PointCloud> truth =
+      references.truth
+          ? std::optional<PointCloud>(TrueTipsInCt(*references.truth))
+          : std::nullopt;
+  std::printf("\nPA2 %s (%zu navigation frames)\n", root.c_str(),
+              input.em_nav.size());
+  std::printf("%-42s %-24s %8s %9s %9s %9s %9s %8s\n", "variant",
+              "distortion model", "FRE", "vs out2", "RMS", "vs truth", "RMS",
+              "time ms");
+  for (const Pa2Variant& variant : variants) {
+    const auto start = std::chrono::steady_clock::now();
+    Pa2Result result;
+    try {
+      result = RunPa2(input, variant.options);
+    } catch (const InputError& error) {
+      std::printf("%-42s refused: %s\n", variant.name.c_str(), error.what());
+      continue;
+    }
+    const double ms = std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - start)
+                          .count();
+    const PointCloud& tips = result.navigation.tips_in_ct;
+    std::string row = Printf("%-42s %-24s %8.4f", variant.name.c_str(),
+                             DistortionModelName(result.distortion).c_str(),
+                             result.navigation.fre_rms_mm);
+    const std::optional<PointCloud>& output2 = references.output2;
+    for (const std::optional<PointCloud>* reference : {&output2, &truth}) {
+      if (*reference) {
+        const PointErrors e =
+            ComparePoints(tips.points(), (*reference)->points());
+        row += Printf(" %9.4f %9.4f", e.max, e.rms);
+      } else {
+        row += Printf(" %9s %9s", "-", "-");
+      }
+    }
+    std::printf("%s %8.1f\n", row.c_str(), ms);
+  }
+  if (truth && references.output2) {
+    const PointErrors e =
+        ComparePoints(references.output2->points(), truth->points());
+    std::printf("%-42s %-24s %8s %9s %9s %9.4f %9.4f\n", "the course's output2",
+                "", "", "", "", e.max, e.rms);
+  }
+}
+
+}  // namespace ciscal

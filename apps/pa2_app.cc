@@ -20,10 +20,10 @@ DEFINE_string(output_dir, "OUTPUT",
               "Folder for <name>-output1.txt, <name>-output2.txt and "
               "<name>-report.json; created if missing.");
 DEFINE_string(pivot_method, "markers",
-              "EM pivot calibration on the corrected markers: algebraic "
-              "(closed form), pose (Ceres, per-frame poses) or markers (Ceres "
-              "joint marker model: maximum likelihood, the probe's marker "
-              "geometry estimated from all pivot frames).");
+              "EM pivot calibration on the corrected markers, a method of the "
+              "registry (algebraic, averaged, sphere, pose, markers, ...); "
+              "markers, the Ceres joint marker model, also estimates the "
+              "probe's marker geometry from all pivot frames.");
 DEFINE_bool(correct_distortion, true,
             "Fit an EM distortion correction (Bernstein polynomial, degree "
             "and ridge by cross-validation over the calibration frames) and "
@@ -48,10 +48,8 @@ int Run(const std::vector<std::string>& args) {
         "(see --help)");
   }
   Pa2Options options;
-  options.registration = RegistrationFromFlags();
-  options.pivot_method = ParsePivotMethod(FLAGS_pivot_method);
-  options.refine = RefineOptionsFromFlags();
-  options.pivot = PivotOptionsFromFlags();
+  options.calibration = CalibrationOptionsFromFlags();
+  options.pivot_method = FLAGS_pivot_method;
   if (FLAGS_correct_distortion) {
     options.distortion->max_degree = FLAGS_distortion_max_degree;
     if (FLAGS_distortion_model == "correction") {
@@ -77,17 +75,7 @@ int Run(const std::vector<std::string>& args) {
   const std::string& root = args[0];
   // Every input, the optional ones too, is read before anything is written.
   const Pa2Input input = ReadPa2Input(root);
-  Pa2References references;
-  if (FileExists(root + "-output1.txt")) {
-    references.output1 = ReadOutput1(root + "-output1.txt");
-  }
-  if (FileExists(root + "-output2.txt")) {
-    references.output2 = ReadOutput2(root + "-output2.txt");
-  }
-  if (FileExists(root + "-auxilliary2.txt")) {
-    references.truth = ReadAuxiliary2(root + "-auxilliary2.txt");
-  }
-  CheckReferences(input, references, root);
+  const Pa2References references = ReadPa2References(input, root);
 
   const Pa2Result result = RunPa2(input, options);
   const ErrorBudget budget =
@@ -124,7 +112,7 @@ int main(int argc, char** argv) {
       argc, argv,
       "Runs the PA2 pipeline on one data set.\n"
       "Usage: pa2_app <fileroot> [--output_dir=DIR] [--registration=horn|svd] "
-      "[--pivot_method=markers|pose|algebraic] [--loss=NAME] "
+      "[--pivot_method=ID] [--loss=NAME] "
       "[--correct_distortion=true|false] [--distortion_max_degree=6] "
       "[--distortion_model=both|correction|field] "
       "[--budget_trials=200] [--seed=1]\n"

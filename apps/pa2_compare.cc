@@ -10,25 +10,23 @@
 
 namespace ciscal {
 
-std::vector<Pa2Variant> Pa2Variants(const Pa2Options& base,
-                                    const std::vector<std::string>& losses) {
+std::vector<Pa2Variant> Pa2Variants(
+    const Pa2Options& base, const std::vector<const PivotMethodInfo*>& methods,
+    const std::vector<LossType>& losses) {
   std::vector<Pa2Variant> variants;
   Pa2Options course = base;
-  course.pivot_method = PivotMethod::kAlgebraic;
+  course.pivot_method = "algebraic";
   course.distortion->max_degree = 5;
   course.distortion->directions = {DistortionDirection::kCorrection};
   course.min_pivot_frames_inside = 1000000;  // every frame
   variants.push_back({"course recipe (correction<=5, algebraic)", course});
-  Pa2Options algebraic = base;
-  algebraic.pivot_method = PivotMethod::kAlgebraic;
-  variants.push_back({"algebraic", algebraic});
-  for (PivotMethod method : {PivotMethod::kPose, PivotMethod::kMarkers}) {
-    for (const std::string& loss : losses) {
+  for (const PivotMethodInfo* method : methods) {
+    for (size_t i = 0; i < (method->takes_loss ? losses.size() : 1); ++i) {
       Pa2Options options = base;
-      options.pivot_method = method;
-      options.refine.loss.name = loss;
+      options.pivot_method = method->id;
+      if (method->takes_loss) options.calibration.refine.loss.type = losses[i];
       variants.push_back(
-          {std::string(PivotMethodName(method)) + " " + loss, options});
+          {PivotMethodRowName(*method, options.calibration), options});
     }
   }
   return variants;
@@ -37,14 +35,7 @@ std::vector<Pa2Variant> Pa2Variants(const Pa2Options& base,
 void ComparePa2(const std::string& root,
                 const std::vector<Pa2Variant>& variants) {
   const Pa2Input input = ReadPa2Input(root);
-  Pa2References references;
-  if (FileExists(root + "-output2.txt")) {
-    references.output2 = ReadOutput2(root + "-output2.txt");
-  }
-  if (FileExists(root + "-auxilliary2.txt")) {
-    references.truth = ReadAuxiliary2(root + "-auxilliary2.txt");
-  }
-  CheckReferences(input, references, root);
+  const Pa2References references = ReadPa2References(input, root);
   const std::optional<PointCloud> truth =
       references.truth
           ? std::optional<PointCloud>(TrueTipsInCt(*references.truth))

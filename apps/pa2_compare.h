@@ -15,12 +15,14 @@ struct Pa2Variant {
   Pa2Options options;
 };
 
-// The variants compare_app runs on a PA2 set: every pivot method (the Ceres
-// ones with each of `losses`) with the distortion model chosen from both
-// directions, and the course's recipe (correction model up to degree 5, the
-// closed-form pivot on every frame) beside them.
-std::vector<Pa2Variant> Pa2Variants(const Pa2Options& base,
-                                    const std::vector<std::string>& losses);
+// The variants compare_app runs on a PA2 set: each of `methods` from the
+// registry (those that take a loss with each of `losses`) with the
+// distortion model chosen from both directions, and the course's recipe
+// (correction model up to degree 5, the closed-form pivot on every frame)
+// first.
+std::vector<Pa2Variant> Pa2Variants(
+    const Pa2Options& base, const std::vector<const PivotMethodInfo*>& methods,
+    const std::vector<LossType>& losses);
 
 // Runs every variant on the set at `root` and prints one row each: FRE, the
 // distortion model, and output2's worst and RMS error against the expected

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "apps/course_report.h"
 #include "apps/report_text.h"
 #include "core/error.h"
 
@@ -59,8 +60,18 @@ std::string DistortionModelName(const DistortionFit& fit) {
                 fit.ridge);
 }
 
-void CheckReferences(const Pa2Input& input, const Pa2References& references,
-                     const std::string& root) {
+Pa2References ReadPa2References(const Pa2Input& input,
+                                const std::string& root) {
+  Pa2References references;
+  if (FileExists(root + "-output1.txt")) {
+    references.output1 = ReadOutput1(root + "-output1.txt");
+  }
+  if (FileExists(root + "-output2.txt")) {
+    references.output2 = ReadOutput2(root + "-output2.txt");
+  }
+  if (FileExists(root + "-auxilliary2.txt")) {
+    references.truth = ReadAuxiliary2(root + "-auxilliary2.txt");
+  }
   const int frames = static_cast<int>(input.em_nav.size());
   const auto check = [&](const char* kind, int found) {
     if (found != frames) {
@@ -75,6 +86,7 @@ void CheckReferences(const Pa2Input& input, const Pa2References& references,
   if (references.truth) {
     check("auxilliary2", static_cast<int>(references.truth->nav.size()));
   }
+  return references;
 }
 
 std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
@@ -98,10 +110,10 @@ std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
   out += Printf(
       "EM probe (%s pivot, registration %s): tip %.3f %.3f %.3f mm (probe "
       "frame), post %.3f %.3f %.3f mm, residual RMS %.4f mm\n",
-      PivotMethodName(run.options.pivot_method),
-      RegistrationMethodName(run.options.registration), pivot.tip.x(),
-      pivot.tip.y(), pivot.tip.z(), pivot.post.x(), pivot.post.y(),
-      pivot.post.z(), pivot.rms_mm);
+      run.options.pivot_method.c_str(),
+      RegistrationMethodName(run.options.calibration.registration),
+      pivot.tip.x(), pivot.tip.y(), pivot.tip.z(), pivot.post.x(),
+      pivot.post.y(), pivot.post.z(), pivot.rms_mm);
   out += Printf("Registration EM -> CT: FRE RMS %.4f mm over %d fiducials\n",
                 nav.fre_rms_mm, nav.fiducials_in_em.size());
   out += Printf(
@@ -186,10 +198,12 @@ std::string Pa2ReportJson(const Pa2Run& run, const Pa2Result& result,
     out += "  " + JsonString(name) + ": " + value + (last ? "\n" : ",\n");
   };
   field("data_set", JsonString(BaseName(run.root)));
-  field("registration",
-        JsonString(RegistrationMethodName(run.options.registration)));
-  field("pivot_method", JsonString(PivotMethodName(run.options.pivot_method)));
-  field("loss", JsonString(run.options.refine.loss.name));
+  field(
+      "registration",
+      JsonString(RegistrationMethodName(run.options.calibration.registration)));
+  field("pivot_method", JsonString(run.options.pivot_method.c_str()));
+  field("loss",
+        JsonString(LossTypeToString(run.options.calibration.refine.loss.type)));
   field("distortion_model", JsonString(DistortionModelName(fit)));
   field("distortion_degree", std::to_string(fit.degree));
   field("distortion_ridge", JsonNumber(fit.ridge));

@@ -18,10 +18,10 @@ struct Pa2References {
   std::optional<Auxiliary2> truth;    // <root>-auxilliary2.txt
 };
 
-// Throws InputError (file:1) when a reference holds another number of
+// Reads those of <root>-output1.txt, -output2.txt, -auxilliary2.txt that
+// exist; throws InputError (file:1) when one holds another number of
 // navigation frames than the EM-nav file.
-void CheckReferences(const Pa2Input& input, const Pa2References& references,
-                     const std::string& root);
+Pa2References ReadPa2References(const Pa2Input& input, const std::string& root);
 
 // The true tips in CT of every navigation frame.
 PointCloud TrueTipsInCt(const Auxiliary2& truth);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <map>
 
+#include "apps/app_main.h"
 #include "core/synthetic.h"
 #include "pa1/pa1_pipeline.h"
 #include "solvers/horn_registration.h"
@@ -179,4 +180,13 @@ BENCHMARK(BM_Pa1PipelineWithFiles);
 }  // namespace
 }  // namespace ciscal
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, with a bad input reported as every program does.
+int main(int argc, char** argv) {
+  return ciscal::RunReportingInputErrors([&] {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+  });
+}

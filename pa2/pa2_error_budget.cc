@@ -97,9 +97,11 @@ NoiseEstimate EstimateOpticalSigma(const Pa2Input& input,
   double sum_squares = 0.0, dof = 0.0;
   for (const CalFrame& frame : input.pa1.calreadings) {
     AddRegistrationResiduals(body.em_base_optical, frame.em_base_optical,
-                             options.registration, &sum_squares, &dof);
+                             options.calibration.registration, &sum_squares,
+                             &dof);
     AddRegistrationResiduals(body.object_optical, frame.object_optical,
-                             options.registration, &sum_squares, &dof);
+                             options.calibration.registration, &sum_squares,
+                             &dof);
   }
   return MakeNoiseEstimate(sum_squares, dof);
 }
@@ -199,10 +201,12 @@ ErrorBudget PredictNavigationError(const Pa2Input& input,
         out->given ? given_sigma : UpperBound(estimate, budget.confidence);
   };
   level(given,
-        EstimateProbeSigma(nominal, pivot_frames, options.registration, true),
+        EstimateProbeSigma(nominal, pivot_frames,
+                           options.calibration.registration, true),
         &budget.em_pivot);
   level(given,
-        EstimateProbeSigma(nominal, probe_frames, options.registration, false),
+        EstimateProbeSigma(nominal, probe_frames,
+                           options.calibration.registration, false),
         &budget.em_probe);
   level(given, EstimateCalibrationSigma(nominal.distortion),
         &budget.em_calibration);
@@ -233,7 +237,8 @@ ErrorBudget PredictNavigationError(const Pa2Input& input,
     std::vector<PointCloud> measured;
     for (const CalFrame& frame : frames) measured.push_back(frame.object_em);
     const Eigen::Matrix3Xd d =
-        Stack(ComputeCExpected(pa1.calbody, frames, options.registration)) -
+        Stack(ComputeCExpected(pa1.calbody, frames,
+                               options.calibration.registration)) -
         Stack(measured);
     return field ? Eigen::Matrix3Xd(-d) : d;
   };
@@ -246,11 +251,11 @@ ErrorBudget PredictNavigationError(const Pa2Input& input,
     }
     perturbation.emplace(
         fit, field ? Stack(ComputeCExpected(pa1.calbody, pa1.calreadings,
-                                            options.registration))
+                                            options.calibration.registration))
                    : Stack(from));
   }
   Pa2Options trial_options = options;
-  trial_options.refine.compute_covariance = false;
+  trial_options.calibration.refine.compute_covariance = false;
   const double em = budget.em_probe.used_mm;
   for (int s = 0; s < kNumErrorSources; ++s) {
     const ErrorSource source = static_cast<ErrorSource>(s);
@@ -291,14 +296,15 @@ ErrorBudget PredictNavigationError(const Pa2Input& input,
       const bool new_pivot =
           on(ErrorSource::kPivot) || on(ErrorSource::kDistortionFit);
       const Pa2Navigation trial =
-          new_pivot ? NavigateInCt(model,
-                                   on(ErrorSource::kPivot)
-                                       ? Noisy(pivot_frames,
-                                               budget.em_pivot.used_mm, &rng)
-                                       : pivot_frames,
-                                   fiducials, ct, nav_frames, trial_options)
-                    : NavigateWithProbe(model, nav.em_pivot, fiducials, ct,
-                                        nav_frames, options.registration);
+          new_pivot
+              ? NavigateInCt(
+                    model,
+                    on(ErrorSource::kPivot)
+                        ? Noisy(pivot_frames, budget.em_pivot.used_mm, &rng)
+                        : pivot_frames,
+                    fiducials, ct, nav_frames, trial_options)
+              : NavigateWithProbe(model, nav.em_pivot, fiducials, ct,
+                                  nav_frames, options.calibration.registration);
       for (int k = 0; k < num_points; ++k) {
         const Vec3 move = trial.tips_in_ct.point(k) - nav.tips_in_ct.point(k);
         second_moment[k] += move * move.transpose() / budget.trials;

@@ -62,10 +62,8 @@ DistortionOptions DefaultPa2Distortion() {
 }
 
 void Pa2Options::Validate() const {
-  if (!(pivot.min_rotation_deg >= 0.0 && pivot.min_rotation_deg <= 180.0)) {
-    throw InputError("min_rotation_deg must be between 0 and 180, got " +
-                     std::to_string(pivot.min_rotation_deg));
-  }
+  calibration.Validate();
+  FindPivotMethod(pivot_method);
   if (distortion && (distortion->min_degree < 1 ||
                      distortion->max_degree < distortion->min_degree ||
                      distortion->max_degree > 8)) {
@@ -75,12 +73,11 @@ void Pa2Options::Validate() const {
         std::to_string(distortion->min_degree) + ".." +
         std::to_string(distortion->max_degree));
   }
-  if (pivot_method != PivotMethod::kAlgebraic) MakeLoss(refine.loss);
-  if (min_pivot_frames_inside < pivot.min_frames) {
+  if (min_pivot_frames_inside < calibration.pivot.min_frames) {
     throw InputError(
         "min_pivot_frames_inside must be at least the pivot's "
         "min_frames (" +
-        std::to_string(pivot.min_frames) + "), got " +
+        std::to_string(calibration.pivot.min_frames) + "), got " +
         std::to_string(min_pivot_frames_inside));
   }
 }
@@ -151,12 +148,12 @@ Pa2Navigation NavigateInCt(const BernsteinDistortion& model,
                            const Pa2Options& options) {
   const PivotEstimate em_pivot =
       WithContext("EM pivot (distortion-corrected)", [&] {
-        return EstimatePivot(CorrectFrames(model, pivot_frames),
-                             options.pivot_method, options.refine,
-                             options.pivot, options.registration);
+        return EstimatePivot(FindPivotMethod(options.pivot_method),
+                             CorrectFrames(model, pivot_frames),
+                             options.calibration);
       });
   return NavigateWithProbe(model, em_pivot, fiducial_frames, ct_fiducials,
-                           nav_frames, options.registration);
+                           nav_frames, options.calibration.registration);
 }
 
 Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options) {
@@ -165,8 +162,9 @@ Pa2Result RunPa2(const Pa2Input& input, const Pa2Options& options) {
   Pa2Result result;
   // PA1 on these inputs: C_expected, both posts and, with a correction, the
   // distortion fit (the one PA2 uses throughout).
-  const Pa1Result pa1_result = RunPa1(
-      pa1, Pa1Options{options.registration, options.pivot, options.distortion});
+  const Pa1Result pa1_result =
+      RunPa1(pa1, Pa1Options{options.calibration.registration,
+                             options.calibration.pivot, options.distortion});
   result.output1 = pa1_result.output;
   result.opt_pivot = pa1_result.opt_pivot;
   if (pa1_result.distortion) result.distortion = pa1_result.distortion->fit;

@@ -9,7 +9,7 @@
 #include "pa1/pa1_input.h"
 #include "pa1/pa1_pipeline.h"
 #include "solvers/distortion_fit.h"
-#include "solvers/pivot_estimate.h"
+#include "solvers/pivot_methods.h"
 #include "solvers/registration.h"
 
 namespace ciscal {
@@ -32,13 +32,14 @@ Pa2Input ReadPa2Input(const std::string& file_root);
 DistortionOptions DefaultPa2Distortion();
 
 struct Pa2Options {
-  RegistrationMethod registration = RegistrationMethod::kHorn;
-  // The EM probe's pivot calibration on the corrected pivot markers. The
-  // joint marker model also gives the probe's marker geometry estimated from
-  // every pivot frame, which registers the fiducial and navigation frames.
-  PivotMethod pivot_method = PivotMethod::kMarkers;
-  RefineOptions refine;
-  PivotOptions pivot;
+  // Registration, pivot checks and the refinement's loss, as every pivot
+  // method takes them.
+  PivotCalibrationOptions calibration;
+  // The EM pivot calibration on the corrected pivot markers: a registry id
+  // (solvers/pivot_methods.h). The joint marker model ("markers") also
+  // estimates the probe's marker geometry from every pivot frame, which
+  // then registers the fiducial and navigation frames.
+  std::string pivot_method = "markers";
   // The distortion model's candidates; nullopt: no correction (the identity).
   // Both directions are tried (see BernsteinDistortion), degrees 1 to 6.
   std::optional<DistortionOptions> distortion = DefaultPa2Distortion();

@@ -107,3 +107,11 @@ add_dependencies(pa2_app_test pa2_app compare_app)
 target_compile_definitions(bad_input_catalogue_test PRIVATE
   CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")
 add_dependencies(bad_input_catalogue_test pa2_app)
+
+# structure-b (issue 10): every bench program goes through AppMain; the app
+# test checks pivot_accuracy's exit status too.
+if(CISCAL_BUILD_BENCH)
+  target_compile_definitions(accuracy_app_test PRIVATE
+    CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>")
+  add_dependencies(accuracy_app_test pivot_accuracy)
+endif()

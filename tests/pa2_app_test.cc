@@ -100,7 +100,7 @@ TEST_F(Pa2AppTest, AnOutputThatCannotBeWrittenLeavesNeither) {
 TEST_F(Pa2AppTest, BadOptionsAreRefused) {
   for (const auto& [flags, says] :
        std::vector<std::pair<std::string, std::string>>{
-           {"--pivot_method=sphere", "unknown pivot method 'sphere'"},
+           {"--pivot_method=nope", "unknown pivot method 'nope'"},
            {"--distortion_max_degree=9", "distortion degrees must satisfy"},
            {"--budget_trials=3", "error budget trials must be between 20"},
            {"--loss=nope", "nope"}}) {

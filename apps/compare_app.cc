@@ -22,6 +22,9 @@ DEFINE_string(methods, "all",
               "pose recording.");
 DEFINE_string(losses, "trivial,huber,softl1,cauchy,arctan,tolerant,tukey",
               "Comma-separated robust losses to run with each Ceres model.");
+DEFINE_bool(pa2, false,
+            "The file root is a PA2 set: run the navigation in CT per "
+            "method and compare it with the truth.");
 DEFINE_int32(timing_runs, 5,
              "Each method runs this many times; the median time is shown.");
 
@@ -126,7 +129,8 @@ int Run(const std::vector<std::string>& args) {
     losses.push_back(ParseLossType(loss));
   }
   // A PA2 set: the whole navigation pipeline per method, against the truth.
-  if (!args.empty() && FileExists(args[0] + "-ct-fiducials.txt")) {
+  if (FLAGS_pa2) {
+    if (args.size() != 1) throw InputError("--pa2 needs one file root");
     Pa2Options pa2;
     pa2.calibration = base;
     ComparePa2(args[0], Pa2Variants(pa2, methods, losses));

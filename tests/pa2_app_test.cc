@@ -114,7 +114,7 @@ TEST_F(Pa2AppTest, BadOptionsAreRefused) {
 TEST_F(Pa2AppTest, CompareAppTakesPa2Sets) {
   const CommandResult run =
       RunCommand(std::string(CISCAL_COMPARE_APP) + " '" + root_ +
-                 "' --losses=trivial,cauchy --loss_scale=2");
+                 "' --pa2 --losses=trivial,cauchy --loss_scale=2");
   ASSERT_EQ(run.exit_code, 0) << run.output();
   for (const char* row :
        {"course recipe (correction<=5, algebraic)", "algebraic", "pose trivial",

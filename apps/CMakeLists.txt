@@ -1,4 +1,4 @@
-add_library(ciscal_app_main STATIC app_main.cc)
+add_library(ciscal_app_main STATIC app_main.cc course_report.cc)
 target_link_libraries(ciscal_app_main
   PUBLIC ciscal_core gflags
   PRIVATE glog::glog ciscal_warnings)
@@ -31,3 +31,15 @@ endforeach()
 
 # Exports (issue 12): pivot_app's --output writers.
 target_sources(pivot_app PRIVATE pivot_export.cc)
+
+# PA2 (issue 14): pa2_app, and compare_app takes PA2 sets too.
+add_library(ciscal_pa2_cli STATIC pa2_compare.cc pa2_report.cc)
+target_link_libraries(ciscal_pa2_cli
+  PUBLIC ciscal_app_main ciscal_pa2
+  PRIVATE ciscal_warnings)
+target_link_libraries(compare_app PRIVATE ciscal_pa2_cli)
+
+add_executable(pa2_app pa2_app.cc)
+target_link_libraries(pa2_app PRIVATE ciscal_pivot_cli ciscal_pa2_cli
+                      ciscal_warnings)
+install(TARGETS pa2_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,10 +1,12 @@
 add_library(ciscal_core
   calibration_writers.cc
+  course_io.cc
   file_util.cc
   json_util.cc
   ndi_tooltracker_csv.cc
   output_files.cc
   pa1_io.cc
+  pa2_io.cc
   point_cloud.cc
   pose_io.cc
   pose_io_internal.cc

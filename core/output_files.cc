@@ -202,6 +202,15 @@ void OutputFiles::AddFolder(
 }
 
 void OutputFiles::Commit() {
+  // A folder where a file goes would fail its rename after others were in
+  // place: refuse before renaming any.
+  for (const Staged& staged : staged_) {
+    struct stat info;
+    if (!staged.folder && stat(staged.target.c_str(), &info) == 0 &&
+        S_ISDIR(info.st_mode)) {
+      Fail(staged.target, "cannot write file", EISDIR);
+    }
+  }
   for (Staged& staged : staged_) {
     struct stat info;
     if (staged.folder && stat(staged.target.c_str(), &info) == 0 &&

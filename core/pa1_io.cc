@@ -2,9 +2,9 @@
 
 #include <glog/logging.h>
 
-#include <cstdio>
 #include <sstream>
 
+#include "core/course_io.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/output_files.h"
@@ -15,45 +15,6 @@ namespace {
 
 // Counts are bounded by TextReader::kMaxCount, so they fit an int.
 int ToInt(long long count) { return static_cast<int>(count); }
-
-std::string FormatPoint(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof(buffer), "%8.2f, %8.2f, %8.2f\n", p.x(), p.y(),
-                p.z());
-  return buffer;
-}
-
-void AppendPoints(const PointCloud& cloud, std::string* out) {
-  for (int i = 0; i < cloud.size(); ++i) *out += FormatPoint(cloud.point(i));
-}
-
-std::string Header(const std::vector<long long>& counts,
-                   const std::string& path) {
-  // The reader splits the header on commas and reads it as one line: a name
-  // it would refuse is refused before anything is written.
-  const std::string name = BaseName(path);
-  for (const char c : name) {
-    if (c == ',' || static_cast<unsigned char>(c) < 0x20) {
-      throw InputError(
-          PathForMessage(path) +
-          ": a data file's name may not hold a comma or a "
-          "control character (it is written into the file's "
-          "header \"N, ..., NAME\", which could not be read back)");
-    }
-  }
-  std::string header;
-  for (long long count : counts) header += std::to_string(count) + ", ";
-  return header + BaseName(path) + "\n";
-}
-
-// Checks that every frame holds the same number of markers as the first.
-template <typename Frame, typename Getter>
-int CommonSize(const std::vector<Frame>& frames, Getter getter) {
-  if (frames.empty()) return 0;
-  const int size = getter(frames[0]).size();
-  for (const Frame& frame : frames) CHECK_EQ(getter(frame).size(), size);
-  return size;
-}
 
 // The post that "<EM|Optical> pivot post <actual|est> position" names, or
 // nullptr when `label` is anything else. Plain word matching, not std::regex,
@@ -108,16 +69,8 @@ std::vector<CalFrame> ReadCalReadings(const std::string& path) {
 }
 
 EmPivot ReadEmPivot(const std::string& path) {
-  TextReader reader(path);
-  const auto n = reader.ReadHeader(2, "N_G, N_frames, NAME");
-  reader.ExpectPoints(n[0] * n[1], "N_G * N_frames");
-  EmPivot pivot;
-  pivot.frames.resize(n[1]);
-  for (PointCloud& frame : pivot.frames) {
-    frame = reader.ReadPoints(ToInt(n[0]), "G_j");
-  }
-  reader.ExpectEnd("the last frame");
-  return pivot;
+  return {
+      ReadPointFrames(path, {"N_G, N_frames, NAME", "N_G * N_frames", "G_j"})};
 }
 
 std::vector<OptFrame> ReadOptPivot(const std::string& path) {
@@ -172,9 +125,10 @@ Auxiliary ReadAuxiliary(const std::string& path) {
 }
 
 void WriteCalBody(const std::string& path, const CalBody& body) {
-  std::string out = Header({body.em_base_optical.size(),
-                            body.object_optical.size(), body.object_em.size()},
-                           path);
+  std::string out =
+      CountsHeader({body.em_base_optical.size(), body.object_optical.size(),
+                    body.object_em.size()},
+                   path);
   AppendPoints(body.em_base_optical, &out);
   AppendPoints(body.object_optical, &out);
   AppendPoints(body.object_em, &out);
@@ -192,10 +146,10 @@ void WriteCalReadings(const std::string& path,
   const auto c = [](const CalFrame& f) -> const PointCloud& {
     return f.object_em;
   };
-  std::string out =
-      Header({CommonSize(frames, d), CommonSize(frames, a),
-              CommonSize(frames, c), static_cast<long long>(frames.size())},
-             path);
+  std::string out = CountsHeader(
+      {CommonSize(frames, d), CommonSize(frames, a), CommonSize(frames, c),
+       static_cast<long long>(frames.size())},
+      path);
   for (const CalFrame& frame : frames) {
     AppendPoints(frame.em_base_optical, &out);
     AppendPoints(frame.object_optical, &out);
@@ -205,12 +159,7 @@ void WriteCalReadings(const std::string& path,
 }
 
 void WriteEmPivot(const std::string& path, const EmPivot& pivot) {
-  const auto g = [](const PointCloud& f) -> const PointCloud& { return f; };
-  std::string out = Header({CommonSize(pivot.frames, g),
-                            static_cast<long long>(pivot.frames.size())},
-                           path);
-  for (const PointCloud& frame : pivot.frames) AppendPoints(frame, &out);
-  WriteFileAtomically(path, out);
+  WritePointFrames(path, pivot.frames);
 }
 
 void WriteOptPivot(const std::string& path,
@@ -221,9 +170,9 @@ void WriteOptPivot(const std::string& path,
   const auto h = [](const OptFrame& f) -> const PointCloud& {
     return f.probe_optical;
   };
-  std::string out = Header({CommonSize(frames, d), CommonSize(frames, h),
-                            static_cast<long long>(frames.size())},
-                           path);
+  std::string out = CountsHeader({CommonSize(frames, d), CommonSize(frames, h),
+                                  static_cast<long long>(frames.size())},
+                                 path);
   for (const OptFrame& frame : frames) {
     AppendPoints(frame.em_base_optical, &out);
     AppendPoints(frame.probe_optical, &out);
@@ -231,15 +180,20 @@ void WriteOptPivot(const std::string& path,
   WriteFileAtomically(path, out);
 }
 
-void WriteOutput1(const std::string& path, const Output1& output) {
+std::string Output1Text(const std::string& path, const Output1& output) {
   const auto c = [](const PointCloud& f) -> const PointCloud& { return f; };
-  std::string out = Header({CommonSize(output.c_expected, c),
-                            static_cast<long long>(output.c_expected.size())},
-                           path);
+  std::string out =
+      CountsHeader({CommonSize(output.c_expected, c),
+                    static_cast<long long>(output.c_expected.size())},
+                   path);
   out += FormatPoint(output.em_post);
   out += FormatPoint(output.opt_post);
   for (const PointCloud& frame : output.c_expected) AppendPoints(frame, &out);
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteOutput1(const std::string& path, const Output1& output) {
+  WriteFileAtomically(path, Output1Text(path, output));
 }
 
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {

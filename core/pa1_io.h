@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/course_io.h"
 #include "core/point_cloud.h"
 
 namespace ciscal {
@@ -69,6 +70,8 @@ void WriteEmPivot(const std::string& path, const EmPivot& pivot);
 void WriteOptPivot(const std::string& path,
                    const std::vector<OptFrame>& frames);
 void WriteOutput1(const std::string& path, const Output1& output);
+// What WriteOutput1 writes (for WriteFilesTogether).
+std::string Output1Text(const std::string& path, const Output1& output);
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary);
 
 }  // namespace ciscal

@@ -4,6 +4,7 @@ add_library(ciscal_sim
   random.cc
   smooth_error_field.cc
   synthetic.cc
+  synthetic_pa2.cc
   synthetic_realistic.cc
 )
 add_library(ciscal::sim ALIAS ciscal_sim)

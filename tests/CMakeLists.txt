@@ -156,6 +156,23 @@ endforeach()
 target_compile_definitions(real_recording_test PRIVATE
   CISCAL_REAL_RECORDING_DEFAULT="${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151")
 
+# PA2 (issue 14): readers, pipeline and error budget on the course's sets,
+# and pa2_app as a user runs it.
+foreach(test pa2_io_test pa2_course_data_test pa2_app_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_pa2
+                        GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
+endforeach()
+target_compile_definitions(pa2_app_test PRIVATE
+  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>"
+  CISCAL_COMPARE_APP="$<TARGET_FILE:compare_app>")
+add_dependencies(pa2_app_test pa2_app compare_app)
+# The bad-input catalogue covers pa2_app and the PA2 readers.
+target_compile_definitions(bad_input_catalogue_test PRIVATE
+  CISCAL_PA2_APP="$<TARGET_FILE:pa2_app>")
+add_dependencies(bad_input_catalogue_test pa2_app)
+
 # structure-b (issue 10): every bench program goes through AppMain; the app
 # test checks pivot_accuracy's exit status too.
 if(CISCAL_BUILD_BENCH)

@@ -41,6 +41,10 @@ std::string CourseDataDir();
 // CourseDataDir()/../real/sksurgery-pivot-1151. Empty when it does not exist.
 std::string RealPivotRecordingDir();
 
+// The course's PA2 data folder: $CISCAL_PA2_DATA_DIR, or the pa2 folder
+// beside CourseDataDir(). Empty when it does not exist.
+std::string Pa2DataDir();
+
 }  // namespace ciscal
 
 #endif  // CISCAL_TESTS_TEST_SUPPORT_H_

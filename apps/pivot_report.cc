@@ -88,20 +88,21 @@ std::string DescribeScale(const RobustReport& robust) {
       scale.refinements == 1 ? "" : "s");
 }
 
-// "55: 420-421, 489-523" when the ids are frame numbers, else the count and
-// the ids; "0" when empty.
-std::string RejectedList(const std::vector<std::string>& frames) {
+// "55: 420-421, 489-523": the rejected frames by the user's ids when those
+// are frame numbers, else by their numbers in the recording (the JSON's
+// rejected_frame_ids names them then).
+std::string RejectedList(const PivotInput& input,
+                         const PivotEstimate& estimate) {
   std::vector<int> numbers;
-  for (const std::string& id : frames) {
+  for (const std::string& id : RejectedIds(input, estimate)) {
     char* end = nullptr;
     const long n = std::strtol(id.c_str(), &end, 10);
-    if (id.empty() || *end != '\0' || n < 0 || n > 1000000000) {
-      return std::to_string(frames.size()) + ": " + Join(frames, " ");
+    if (id.empty() || *end != '\0' || n < 0 || n > 1000000000 ||
+        (!numbers.empty() && n <= numbers.back())) {
+      return FormatFrameRanges(SourceFrames(input, estimate.rejected_frames)) +
+             " (frame numbers; rejected_frame_ids in the JSON names them)";
     }
     numbers.push_back(static_cast<int>(n));
-  }
-  if (!std::is_sorted(numbers.begin(), numbers.end())) {
-    return std::to_string(frames.size()) + ": " + Join(frames, " ");
   }
   return FormatFrameRanges(numbers);
 }
@@ -198,7 +199,7 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
   const int num_frames = static_cast<int>(pivot.frame_residuals_mm.size());
   const int rejected = static_cast<int>(estimate.rejected_frames.size());
   out << "quality  " << num_frames - rejected << " frames used, rejected "
-      << RejectedList(RejectedIds(input, estimate))
+      << RejectedList(input, estimate)
       << StringPrintf("; rotation spread %.1f deg, translation spread %.1f mm",
                       pivot.rotation_spread_deg,
                       MaxTranslationDistanceMm(estimate.poses))

@@ -17,7 +17,7 @@ targets=("$@")
 
 CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
   -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
-  -DCISCAL_BUILD_TESTS=OFF -DCISCAL_BUILD_BENCH=OFF
+  -DCISCAL_BUILD_TESTS=OFF -DCISCAL_BUILD_BENCH=OFF -DCISCAL_BUILD_APPS=OFF
 
 # Seeds: the project's synthetic set and, when present, the course data.
 # Generated here, never committed: the course files stay in shared/.

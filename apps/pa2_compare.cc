@@ -5,9 +5,9 @@
 
 #include "apps/course_report.h"
 #include "apps/pa2_report.h"
+#include "core/error.h"
 #include "core/json_util.h"
 #include "core/string_util.h"
-#include "core/error.h"
 
 namespace ciscal {
 
@@ -59,9 +59,10 @@ void ComparePa2(const std::string& root,
                           std::chrono::steady_clock::now() - start)
                           .count();
     const PointCloud& tips = result.navigation.tips_in_ct;
-    std::string row = StringPrintf("%-42s %-24s %8.4f", variant.name.c_str(),
-                             DistortionModelName(result.distortion).c_str(),
-                             result.navigation.fre_rms_mm);
+    std::string row =
+        StringPrintf("%-42s %-24s %8.4f", variant.name.c_str(),
+                     DistortionModelName(result.distortion).c_str(),
+                     result.navigation.fre_rms_mm);
     const std::optional<PointCloud>& output2 = references.output2;
     for (const std::optional<PointCloud>* reference : {&output2, &truth}) {
       if (*reference) {

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "apps/course_report.h"
+#include "core/error.h"
 #include "core/json_util.h"
 #include "core/string_util.h"
-#include "core/error.h"
 
 namespace ciscal {
 namespace {
@@ -57,8 +57,8 @@ std::string DistortionModelName(const DistortionFit& fit) {
   if (fit.num_frames == 0) return "not corrected";
   if (fit.degree == 0) return "identity (none chosen)";
   return StringPrintf("%s degree %d, ridge %.0e",
-                DistortionDirectionName(fit.model.direction), fit.degree,
-                fit.ridge);
+                      DistortionDirectionName(fit.model.direction), fit.degree,
+                      fit.ridge);
 }
 
 Pa2References ReadPa2References(const Pa2Input& input,
@@ -115,26 +115,28 @@ std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
       RegistrationMethodName(run.options.calibration.registration),
       pivot.tip.x(), pivot.tip.y(), pivot.tip.z(), pivot.post.x(),
       pivot.post.y(), pivot.post.z(), pivot.rms_mm);
-  out += StringPrintf("Registration EM -> CT: FRE RMS %.4f mm over %d fiducials\n",
-                nav.fre_rms_mm, nav.fiducials_in_em.size());
+  out +=
+      StringPrintf("Registration EM -> CT: FRE RMS %.4f mm over %d fiducials\n",
+                   nav.fre_rms_mm, nav.fiducials_in_em.size());
   out += StringPrintf(
       "Error budget: %d Monte Carlo trials per source, seed %llu; "
       "noise sigma per coordinate (estimate, dof -> used%s):\n",
       budget.trials, static_cast<unsigned long long>(budget.seed),
       budget.confidence > 0.0
-          ? StringPrintf(", the %.0f%% upper bound", 100 * budget.confidence).c_str()
+          ? StringPrintf(", the %.0f%% upper bound", 100 * budget.confidence)
+                .c_str()
           : "");
   const auto level = [&out](const char* name, const NoiseLevel& level) {
     out += StringPrintf("  %-34s %.4f mm, %6.0f -> %.4f mm%s\n", name,
-                  level.estimate.sigma_mm, level.estimate.dof, level.used_mm,
-                  level.given ? " (given)" : "");
+                        level.estimate.sigma_mm, level.estimate.dof,
+                        level.used_mm, level.given ? " (given)" : "");
   };
   level("EM pivot frames", budget.em_pivot);
   level("EM fiducial and navigation frames", budget.em_probe);
   level("EM calibration C", budget.em_calibration);
   level("optical markers", budget.optical);
   out += StringPrintf("  %-34s %.4f mm (the files' rounding)\n", "CT fiducials",
-                budget.ct_sigma_mm);
+                      budget.ct_sigma_mm);
   std::vector<double> vs_expected, vs_truth, course_vs_truth;
   std::optional<PointCloud> course;
   if (references.output2) {
@@ -163,14 +165,16 @@ std::string Pa2ReportText(const Pa2Run& run, const Pa2Result& result,
         k + 1, p.x(), p.y(), p.z(), b.radius_95_mm[0], b.radius_95_mm[1],
         b.radius_95_mm[2], b.radius_95_mm[3], b.radius_95_mm[4],
         b.fitzpatrick_tre_rms_mm);
-    out += vs_expected.empty() ? "        -" : StringPrintf("%9.4f", vs_expected[k]);
+    out += vs_expected.empty() ? "        -"
+                               : StringPrintf("%9.4f", vs_expected[k]);
     out += vs_truth.empty() ? "        -" : StringPrintf("%9.4f", vs_truth[k]);
     out += "\n";
     if (!vs_truth.empty()) covered += vs_truth[k] <= b.radius_95_mm[4];
   }
   if (!vs_expected.empty()) {
-    out += StringPrintf("Against the expected output2: max %.4f mm, RMS %.4f mm\n",
-                  Max(vs_expected), Rms(vs_expected));
+    out +=
+        StringPrintf("Against the expected output2: max %.4f mm, RMS %.4f mm\n",
+                     Max(vs_expected), Rms(vs_expected));
   }
   if (!vs_truth.empty()) {
     out += StringPrintf(

@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
       "       | --optpivot=FILE --calbody=FILE\n"
       "       | --poses=FILE_OR_DIR [--pose_format=auto|matrices|plus|csv]\n"
       "         [--transform=NAME]\n"
-      "       [--method=robust|horn|ceres|ID] [--model=pose|markers] [--loss=NAME]\n"
+      "       [--method=robust|horn|ceres|ID] [--model=pose|markers] "
+      "[--loss=NAME]\n"
       "       [--loss_scale=auto|MM] [--format=text|json] [--tool=NAME]\n"
       "       [--output=FILE [--output_format=plus-xml|itk-tfm|matrix|json]\n"
       "        [--from_frame=StylusTip --to_frame=Stylus]]",

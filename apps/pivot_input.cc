@@ -54,9 +54,10 @@ DEFINE_string(loss_scale, "auto",
               "frame's RMS marker distance); auto chooses it from the data "
               "(the loss then rejects residuals outside the 99.9% radius of "
               "the inlier noise, estimated robustly).");
-DEFINE_uint64(seed, 1,
-              "Seed of the robust method's consensus over frames and of pa2_app's "
-              "error budget (printed).");
+DEFINE_uint64(
+    seed, 1,
+    "Seed of the robust method's consensus over frames and of pa2_app's "
+    "error budget (printed).");
 DEFINE_double(loss_scale2, 1.0, "Second scale (mm) of the tolerant loss.");
 DEFINE_double(noise_sigma, 0.0,
               "Noise standard deviation in mm used for the uncertainty; 0 "

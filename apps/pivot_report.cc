@@ -1,9 +1,9 @@
 #include "apps/pivot_report.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 
@@ -149,12 +149,12 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
     out << "loss     " << LossTypeToString(robust.loss.type) << ", "
         << DescribeScale(robust)
         << StringPrintf("; inliers %.1f%% of %zu frames",
-                  100 * robust.scale.inlier_fraction,
-                  pivot.frame_residuals_mm.size());
+                        100 * robust.scale.inlier_fraction,
+                        pivot.frame_residuals_mm.size());
     if (robust.consensus) {
       out << StringPrintf("; consensus seed %llu, %d samples",
-                    static_cast<unsigned long long>(robust.seed),
-                    robust.consensus_samples);
+                          static_cast<unsigned long long>(robust.seed),
+                          robust.consensus_samples);
     }
     out << "\n";
   }
@@ -165,10 +165,10 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
     out << "  sigma  " << Triple(post.sigma_mm)
         << "  mm; 95% ellipsoid semi-axes "
         << StringPrintf("%.4f %.4f %.4f mm", post.semi_axes_95_mm.x(),
-                  post.semi_axes_95_mm.y(), post.semi_axes_95_mm.z())
+                        post.semi_axes_95_mm.y(), post.semi_axes_95_mm.z())
         << (honest.valid ? StringPrintf(" (total: within-recording + tracker "
-                                  "%.2f mm RMS)",
-                                  honest.tracker_accuracy_mm)
+                                        "%.2f mm RMS)",
+                                        honest.tracker_accuracy_mm)
                          : std::string())
         << "\n";
   }
@@ -176,12 +176,13 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
     out << "  within " << Triple(honest.within.post.sigma_mm)
         << "  mm; independent-noise sigma "
         << StringPrintf("%.4f %.4f %.4f mm", estimate.post.sigma_mm.x(),
-                  estimate.post.sigma_mm.y(), estimate.post.sigma_mm.z())
-        << StringPrintf("; %.1f effective frames (lag-1 autocorrelation %.2f, "
-                  "bandwidth %d)",
-                  honest.within.effective_frames,
-                  honest.within.lag1_autocorrelation,
-                  honest.within.bandwidth_frames)
+                        estimate.post.sigma_mm.y(), estimate.post.sigma_mm.z())
+        << StringPrintf(
+               "; %.1f effective frames (lag-1 autocorrelation %.2f, "
+               "bandwidth %d)",
+               honest.within.effective_frames,
+               honest.within.lag1_autocorrelation,
+               honest.within.bandwidth_frames)
         << "\n";
   }
   out << "tip      " << Triple(pivot.tip)
@@ -209,25 +210,27 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
                           : "tip-post",
                       pivot.rms_mm, pivot.max_mm)
       << (estimate.post.valid
-              ? StringPrintf("; post 95%% radius %.4f mm", PostRadius95(estimate))
+              ? StringPrintf("; post 95%% radius %.4f mm",
+                             PostRadius95(estimate))
               : std::string("; post 95% radius not available (singular "
                             "covariance)"))
       << StringPrintf("; noise sigma %.4f mm (%s)", estimate.noise_sigma_mm,
-                estimate.noise_estimated ? "estimated" : "given")
+                      estimate.noise_estimated ? "estimated" : "given")
       << "\n";
   if (const auto hygiene = Hygiene(input, estimate)) {
     out << "hygiene  static " << FormatFrameRanges(hygiene->static_frames)
         << "; transit " << FormatFrameRanges(hygiene->transit_frames)
         << StringPrintf(" (motion gate %.3f mm, the noise at the tip)",
-                  hygiene->gate_mm)
+                        hygiene->gate_mm)
         << "\n";
   }
   for (const std::string& note : input.notes)
     out << "note     " << note << "\n";
   if (run.method->takes_loss) {
-    out << StringPrintf("solver   %d iterations, cost %.6g -> %.6g, %s\n",
-                  estimate.solver.iterations, estimate.solver.initial_cost,
-                  estimate.solver.final_cost, UsableText(estimate).c_str());
+    out << StringPrintf(
+        "solver   %d iterations, cost %.6g -> %.6g, %s\n",
+        estimate.solver.iterations, estimate.solver.initial_cost,
+        estimate.solver.final_cost, UsableText(estimate).c_str());
   }
   return out.str();
 }
@@ -290,8 +293,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
   uncertainty("_iid", estimate.tip, estimate.post);
   field("effective_frames", JsonNumber(honest.within.effective_frames));
   field("bandwidth_frames", std::to_string(honest.within.bandwidth_frames));
-  field("lag1_autocorrelation",
-        JsonNumber(honest.within.lag1_autocorrelation));
+  field("lag1_autocorrelation", JsonNumber(honest.within.lag1_autocorrelation));
   field("quantile_95", JsonNumber(honest.total.quantile_95));
   field("tracker_accuracy_mm", JsonNumber(honest.tracker_accuracy_mm));
   // What rms_mm, max_mm and frame_residuals_mm measure: |F_k tip - post|,

@@ -19,8 +19,8 @@
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
 #include "solvers/pivot_robust.h"
+#include "solvers/pivot_types.h"
 #include "solvers/split_consistency.h"
 #include "solvers/tracker_error_model.h"
 
@@ -65,9 +65,9 @@ const std::vector<Method>& Methods() {
        [](const std::vector<Rigid3>& poses) {
          RefineOptions refine;
          refine.loss = {LossType::kCauchy, 1.0, 1.0};
-         return std::make_pair(
-             EstimatePivotFromPoses(FindPivotMethod("pose"), poses, {{}, refine}),
-             refine.loss);
+         return std::make_pair(EstimatePivotFromPoses(FindPivotMethod("pose"),
+                                                      poses, {{}, refine}),
+                               refine.loss);
        }},
   };
   return methods;

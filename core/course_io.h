@@ -52,7 +52,6 @@ int CommonSize(const std::vector<Frame>& frames, Getter getter) {
   return size;
 }
 
-
 // Writes several files all or none: every one to a temporary file first,
 // then all renamed; on a failure the temporary files and those already
 // renamed are removed (an older file of such a name is then gone too).
@@ -61,7 +60,6 @@ struct FileContent {
   std::string content;
 };
 void WriteFilesTogether(const std::vector<FileContent>& files);
-
 
 }  // namespace ciscal
 

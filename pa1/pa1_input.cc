@@ -10,7 +10,8 @@ namespace {
 void CheckCount(const std::string& file, const std::string& field,
                 long long expected, long long found) {
   if (expected != found) {
-    throw InputError(PathForMessage(file) + ":1: inconsistent data set: " + field + " is " +
+    throw InputError(PathForMessage(file) +
+                     ":1: inconsistent data set: " + field + " is " +
                      std::to_string(found) + " but the calbody's is " +
                      std::to_string(expected) + "; they must agree");
   }

@@ -26,9 +26,10 @@ void ComputePivotResiduals(const std::vector<Rigid3>& poses,
 //   [R_k  -I] [tip; post] = -p_k   for every k,
 // solved in the least-squares sense (the method of the PA1 report, PLUS,
 // IGSTK and scikit-surgery, which use an SVD of the stacked system; here its
-// 3x3 normal equations, PivotNormalEquations, the same optimum in O(K)). Refuses (InputError) too few frames, too
-// little rotation, or rotation about one axis only (rank-deficient system),
-// saying what was seen and what is needed.
+// 3x3 normal equations, PivotNormalEquations, the same optimum in O(K)).
+// Refuses (InputError) too few frames, too little rotation, or rotation about
+// one axis only (rank-deficient system), saying what was seen and what is
+// needed.
 PivotResult SolvePivotAlgebraic(const std::vector<Rigid3>& poses,
                                 const PivotOptions& options = {});
 

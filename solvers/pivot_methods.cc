@@ -94,8 +94,7 @@ PivotEstimate Run(const PivotMethodInfo& method, const PivotData& data,
   const bool markers = estimate.residual == PivotResidual::kMarkerDistance;
   estimate.honest = EstimateHonestUncertainty(
       estimate, markers, data.frames,
-      method.takes_loss ? options.refine.loss : LossOptions{},
-      options.tracker);
+      method.takes_loss ? options.refine.loss : LossOptions{}, options.tracker);
   return estimate;
 }
 

@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "core/point_cloud.h"
-#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/loss_scale.h"
+#include "solvers/pivot_uncertainty_types.h"
 #include "solvers/point_uncertainty.h"
 #include "solvers/refine_options.h"
 #include "solvers/registration.h"

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "core/point_cloud.h"
+#include "solvers/pivot_honest_uncertainty.h"
 #include "solvers/pivot_methods.h"
 #include "solvers/pivot_types.h"
-#include "solvers/pivot_honest_uncertainty.h"
 #include "solvers/robust_loss.h"
 #include "solvers/tracker_error_model.h"
 

@@ -12,8 +12,8 @@
 #include "core/pose_io.h"
 #include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
 #include "solvers/pivot_robust.h"
+#include "solvers/pivot_types.h"
 #include "solvers/split_consistency.h"
 #include "solvers/tracker_error_model.h"
 #include "tests/test_support.h"
@@ -50,7 +50,8 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
       {"closed form",
        [](const std::vector<Rigid3>& p) {
          return std::make_pair(
-             EstimatePivotFromPoses(FindPivotMethod("algebraic"), p), LossOptions{});
+             EstimatePivotFromPoses(FindPivotMethod("algebraic"), p),
+             LossOptions{});
        }},
       {"robust default",
        [](const std::vector<Rigid3>& p) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <sstream>
 
@@ -95,10 +94,9 @@ std::string RejectedList(const PivotInput& input,
                          const PivotEstimate& estimate) {
   std::vector<int> numbers;
   for (const std::string& id : RejectedIds(input, estimate)) {
-    char* end = nullptr;
-    const long n = std::strtol(id.c_str(), &end, 10);
-    if (id.empty() || *end != '\0' || n < 0 || n > 1000000000 ||
-        (!numbers.empty() && n <= numbers.back())) {
+    uint64_t n = 0;
+    if (!ParseUnsignedInteger(id, &n) || n > 1000000000 ||
+        (!numbers.empty() && static_cast<int>(n) <= numbers.back())) {
       return FormatFrameRanges(SourceFrames(input, estimate.rejected_frames)) +
              " (frame numbers; rejected_frame_ids in the JSON names them)";
     }

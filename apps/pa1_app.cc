@@ -75,11 +75,15 @@ int Run(const std::vector<std::string>& args) {
         "expected one file root, e.g. pa1_app data/synth-a "
         "(see --help)");
   }
-  const RegistrationMethod method = ParseRegistrationMethod(FLAGS_registration);
-  if (!(FLAGS_min_rotation_deg >= 0.0 && FLAGS_min_rotation_deg <= 180.0)) {
-    throw InputError("--min_rotation_deg must be between 0 and 180, got " +
-                     std::to_string(FLAGS_min_rotation_deg));
+  Pa1Options options;
+  options.registration = ParseRegistrationMethod(FLAGS_registration);
+  options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
+  if (FLAGS_correct_distortion) {
+    options.distortion.emplace();
+    options.distortion->max_degree = FLAGS_distortion_max_degree;
   }
+  // Before any file is read, so that a bad flag is reported first.
+  options.Validate();
   const std::clock_t start = std::clock();
   const std::string& root = args[0];
   // Every input, the optional ones too, is read before anything is written,
@@ -93,17 +97,6 @@ int Run(const std::vector<std::string>& args) {
   // Its posts are all optional: none when there is no file.
   const Auxiliary truth =
       FileExists(auxiliary_path) ? ReadAuxiliary(auxiliary_path) : Auxiliary{};
-  Pa1Options options;
-  options.registration = method;
-  options.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
-  if (FLAGS_correct_distortion) {
-    if (FLAGS_distortion_max_degree < 1 || FLAGS_distortion_max_degree > 8) {
-      throw InputError("--distortion_max_degree must be between 1 and 8, got " +
-                       std::to_string(FLAGS_distortion_max_degree));
-    }
-    options.distortion.emplace();
-    options.distortion->max_degree = FLAGS_distortion_max_degree;
-  }
   const std::string out_path =
       FLAGS_output_dir + "/" + BaseName(root) + "-output1.txt";
   CheckNotAnInput(out_path, root);

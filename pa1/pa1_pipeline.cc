@@ -86,7 +86,13 @@ EmCorrection CorrectEmPivot(const CalBody& calbody,
                             empivot_frames, options);
 }
 
+void Pa1Options::Validate() const {
+  pivot.Validate();
+  if (distortion) distortion->Validate();
+}
+
 Pa1Result RunPa1(const Pa1Input& input, const Pa1Options& options) {
+  options.Validate();
   const RegistrationMethod method = options.registration;
   Pa1Result result;
   result.output.c_expected =

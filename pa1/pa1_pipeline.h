@@ -63,6 +63,9 @@ struct Pa1Options {
   // Set: the EM pivot is calibrated again on markers corrected for field
   // distortion (CorrectEmPivot), and that post is the one output1 holds.
   std::optional<DistortionOptions> distortion;
+
+  // Throws InputError naming the bad option; RunPa1 calls it.
+  void Validate() const;
 };
 
 struct Pa1Result {

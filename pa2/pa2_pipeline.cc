@@ -64,15 +64,7 @@ DistortionOptions DefaultPa2Distortion() {
 void Pa2Options::Validate() const {
   calibration.Validate();
   FindPivotMethod(pivot_method);
-  if (distortion && (distortion->min_degree < 1 ||
-                     distortion->max_degree < distortion->min_degree ||
-                     distortion->max_degree > 8)) {
-    throw InputError(
-        "distortion degrees must satisfy 1 <= min <= max <= 8, "
-        "got " +
-        std::to_string(distortion->min_degree) + ".." +
-        std::to_string(distortion->max_degree));
-  }
+  if (distortion) distortion->Validate();
   if (min_pivot_frames_inside < calibration.pivot.min_frames) {
     throw InputError(
         "min_pivot_frames_inside must be at least the pivot's "

@@ -45,12 +45,7 @@ DistortionCandidate MakeCandidate(int degree, double ridge,
 void CheckInput(const std::vector<PointCloud>& measured,
                 const std::vector<PointCloud>& expected,
                 const DistortionOptions& options) {
-  CHECK_GE(options.min_degree, 1);
-  CHECK_GE(options.max_degree, options.min_degree);
-  CHECK(!options.ridges.empty());
-  CHECK(!options.directions.empty());
-  CHECK_GE(options.min_frames, 2);
-  CHECK_GE(options.max_folds, 2);
+  options.Validate();
   CHECK_EQ(measured.size(), expected.size());
   const int frames = static_cast<int>(measured.size());
   if (frames < options.min_frames) {
@@ -90,6 +85,31 @@ void CheckInput(const std::vector<PointCloud>& measured,
 }
 
 }  // namespace
+
+void DistortionOptions::Validate() const {
+  if (min_degree < 1 || max_degree < min_degree || max_degree > 8) {
+    throw InputError(
+        "distortion degrees must satisfy 1 <= min <= max <= 8, got " +
+        std::to_string(min_degree) + ".." + std::to_string(max_degree));
+  }
+  if (ridges.empty() || directions.empty()) {
+    throw InputError("distortion fit needs at least one ridge and direction");
+  }
+  for (double ridge : ridges) {
+    if (!(ridge >= 0.0 && std::isfinite(ridge))) {
+      throw InputError("distortion ridge weights must be finite and >= 0");
+    }
+  }
+  if (!(standard_errors >= 0.0 && std::isfinite(standard_errors))) {
+    throw InputError("distortion standard_errors must be finite and >= 0");
+  }
+  if (min_frames < 2 || max_folds < 2) {
+    throw InputError(
+        "distortion cross-validation needs min_frames >= 2 and "
+        "max_folds >= 2, got " +
+        std::to_string(min_frames) + " and " + std::to_string(max_folds));
+  }
+}
 
 DistortionFit FitDistortion(const std::vector<PointCloud>& measured,
                             const std::vector<PointCloud>& expected,

@@ -31,6 +31,9 @@ struct DistortionOptions {
   // has 125 calibration frames: 125 refits per candidate would cost 12x
   // more for the same choice).
   int max_folds = 10;
+
+  // Throws InputError naming the bad option; FitDistortion calls it.
+  void Validate() const;
 };
 
 // One (degree, ridge) pair and its cross-validated residual. The

@@ -413,7 +413,7 @@ const std::vector<BadCommand>& BadCommands() {
        "unknown registration method \"icp\"; valid: horn, svd"},
       {"pa1_negative_min_rotation",
        [](const std::string& dir) { return Pa1(dir, "--min_rotation_deg=-1"); },
-       "--min_rotation_deg must be between 0 and 180"},
+       "minimum rotation must be between 0 and 180 degrees, got -1"},
       {"pa1_root_is_a_folder",
        [](const std::string& dir) {
          return std::string(CISCAL_PA1_APP) + " '" + dir + "/my data/' " +

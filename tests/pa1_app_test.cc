@@ -110,7 +110,7 @@ TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewFramesAndBadDegree) {
   run = RunCommand(
       Pa1App("'" + root_ + "' --correct_distortion --distortion_max_degree=0"));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output(), HasSubstr("between 1 and 8, got 0"));
+  EXPECT_THAT(run.output(), HasSubstr("distortion degrees must satisfy 1 <= min <= max <= 8"));
   // Without the flag two frames are enough, as before.
   run = RunCommand(Pa1App(few + " --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 0) << run.output();

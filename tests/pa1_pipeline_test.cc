@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/error.h"
 #include "sim/synthetic.h"
 #include "tests/test_support.h"
@@ -30,6 +32,23 @@ TEST(Pa1Pipeline, NoiseFreeDataGivesTheTruth) {
                 1e-8);
     }
   }
+}
+
+TEST(Pa1Pipeline, RefusesInvalidOptionsBeforeAnyWork) {
+  Rng rng(42);
+  const Pa1Input input = InputOf(GeneratePa1Dataset(Pa1Scenario{}, &rng));
+  Pa1Options options;
+  options.pivot.min_rotation_deg = std::nan("");
+  EXPECT_THROW(RunPa1(input, options), InputError);
+  options.pivot.min_rotation_deg = 15.0;
+  options.distortion.emplace();
+  options.distortion->max_degree = 9;
+  EXPECT_THROW(RunPa1(input, options), InputError);
+  options.distortion->max_degree = 5;
+  options.distortion->ridges = {-1.0};
+  EXPECT_THROW(RunPa1(input, options), InputError);
+  options.distortion->ridges = {1e-6};
+  EXPECT_NO_THROW(options.Validate());
 }
 
 TEST(Pa1Pipeline, OpticalPostNeedsTheCalbodysEmBaseMarkers) {

@@ -65,12 +65,12 @@ add_subdirectory(sim)
 add_subdirectory(solvers)
 add_subdirectory(pa1)
 add_subdirectory(pa2)
-# The tests run the apps and the accuracy harness, so they bring them in;
-# speed_bench only with CISCAL_BUILD_BENCH.
+# The tests run the apps, so they bring them in; the harness's tests are
+# built only with CISCAL_BUILD_BENCH (the sanitizer build leaves both out).
 if(CISCAL_BUILD_APPS OR CISCAL_BUILD_TESTS OR CISCAL_BUILD_BENCH)
   add_subdirectory(apps)
 endif()
-if(CISCAL_BUILD_BENCH OR CISCAL_BUILD_TESTS)
+if(CISCAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(CISCAL_BUILD_FUZZ)
@@ -92,7 +92,8 @@ install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1 ciscal_pa2
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY core sim solvers pa1 pa2
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h"
+        PATTERN "*_internal.h" EXCLUDE)
 install(EXPORT ciscalTargets NAMESPACE ciscal::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ciscal)
 configure_package_config_file(cmake/ciscalConfig.cmake.in

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/course_io_internal.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/output_files.h"

@@ -1,8 +1,6 @@
 #ifndef CISCAL_CORE_COURSE_IO_H_
 #define CISCAL_CORE_COURSE_IO_H_
 
-#include <glog/logging.h>
-
 #include <string>
 #include <vector>
 
@@ -43,15 +41,6 @@ void AppendPoints(const PointCloud& cloud, std::string* out);
 // "c1, c2, ..., <base name of path>\n".
 std::string CountsHeader(const std::vector<long long>& counts,
                          const std::string& path);
-// The common size of `getter(frame)` over the frames (CHECKed), 0 if none.
-template <typename Frame, typename Getter>
-int CommonSize(const std::vector<Frame>& frames, Getter getter) {
-  if (frames.empty()) return 0;
-  const int size = getter(frames[0]).size();
-  for (const Frame& frame : frames) CHECK_EQ(getter(frame).size(), size);
-  return size;
-}
-
 // Writes several files all or none: every one to a temporary file first,
 // then all renamed; on a failure the temporary files and those already
 // renamed are removed (an older file of such a name is then gone too).

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/course_io.h"
+#include "core/course_io_internal.h"
 #include "core/error.h"
 #include "core/file_util.h"
 #include "core/output_files.h"

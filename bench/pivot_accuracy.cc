@@ -14,11 +14,12 @@
 
 #include "apps/app_main.h"
 #include "core/error.h"
+#include "sim/random.h"
 #include "sim/synthetic.h"
 #include "solvers/pivot_methods.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");
-DEFINE_uint64(seed, 1, "seed of the first trial; trial i uses seed + i");
+DEFINE_uint64(seed, 1, "base seed; trial i draws from TrialRng(seed, i)");
 DEFINE_double(noise_mm, 0.5, "marker noise sigma (mm)");
 DEFINE_string(outlier_loss, "cauchy", "robust loss for the outlier scenario");
 DEFINE_double(pose_loss_scale, 3.0, "loss scale (mm) of the pose model");
@@ -43,7 +44,7 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
                                       &FindPivotMethod("markers")};
   Tally tallies[3];
   for (int trial = 0; trial < FLAGS_trials; ++trial) {
-    Rng rng(FLAGS_seed + trial);
+    Rng rng = TrialRng(FLAGS_seed, trial);
     PivotScenario scenario;
     scenario.noise_sigma_mm = FLAGS_noise_mm;
     scenario.outlier_fraction = outlier_fraction;
@@ -63,9 +64,8 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
       ++tally.trials;
     }
   }
-  std::printf("%s (seeds %llu..%llu, sigma %.2f mm)\n", title,
-              static_cast<unsigned long long>(FLAGS_seed),
-              static_cast<unsigned long long>(FLAGS_seed + FLAGS_trials - 1),
+  std::printf("%s (seed %llu, trials 0..%d, sigma %.2f mm)\n", title,
+              static_cast<unsigned long long>(FLAGS_seed), FLAGS_trials - 1,
               FLAGS_noise_mm);
   std::printf("  %-10s %-9s %-8s %10s %10s %14s\n", "method", "loss", "scale",
               "post RMSE", "95% cover", "rejected==true");

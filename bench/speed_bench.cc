@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/pose_io.h"
 #include "pa1/pa1_pipeline.h"
+#include "sim/random.h"
 #include "sim/synthetic.h"
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"
@@ -39,7 +40,7 @@ const RegistrationData& DataOfSize(int n) {
     RegistrationScenario scenario;
     scenario.num_points = n;
     scenario.noise_sigma_mm = 0.1;
-    Rng rng(kSeed + n);
+    Rng rng = TrialRng(kSeed, n);
     const RegistrationProblem problem =
         GenerateRegistrationProblem(scenario, &rng);
     it = cache.emplace(n, RegistrationData{problem.model, problem.measured})

@@ -29,7 +29,8 @@
 namespace ciscal {
 namespace {
 
-// Every coordinate a reader returned, in file order.
+// Every coordinate a reader returned, in file order. Each target uses one
+// Values overload.
 void Append(const PointCloud& cloud, std::vector<double>* out) {
   out->insert(out->end(), cloud.points().data(),
               cloud.points().data() + cloud.points().size());
@@ -42,14 +43,15 @@ void Append(const std::optional<Vec3>& point, std::vector<double>* out) {
     out->push_back(-1e300);
   }
 }
-std::vector<double> Values(const CalBody& body) {
+[[maybe_unused]] std::vector<double> Values(const CalBody& body) {
   std::vector<double> out;
   Append(body.em_base_optical, &out);
   Append(body.object_optical, &out);
   Append(body.object_em, &out);
   return out;
 }
-std::vector<double> Values(const std::vector<CalFrame>& frames) {
+[[maybe_unused]] std::vector<double> Values(
+    const std::vector<CalFrame>& frames) {
   std::vector<double> out;
   for (const CalFrame& frame : frames) {
     Append(frame.em_base_optical, &out);
@@ -58,12 +60,13 @@ std::vector<double> Values(const std::vector<CalFrame>& frames) {
   }
   return out;
 }
-std::vector<double> Values(const EmPivot& pivot) {
+[[maybe_unused]] std::vector<double> Values(const EmPivot& pivot) {
   std::vector<double> out;
   for (const PointCloud& frame : pivot.frames) Append(frame, &out);
   return out;
 }
-std::vector<double> Values(const std::vector<OptFrame>& frames) {
+[[maybe_unused]] std::vector<double> Values(
+    const std::vector<OptFrame>& frames) {
   std::vector<double> out;
   for (const OptFrame& frame : frames) {
     Append(frame.em_base_optical, &out);
@@ -71,13 +74,13 @@ std::vector<double> Values(const std::vector<OptFrame>& frames) {
   }
   return out;
 }
-std::vector<double> Values(const Output1& output) {
+[[maybe_unused]] std::vector<double> Values(const Output1& output) {
   std::vector<double> out(output.em_post.data(), output.em_post.data() + 3);
   out.insert(out.end(), output.opt_post.data(), output.opt_post.data() + 3);
   for (const PointCloud& frame : output.c_expected) Append(frame, &out);
   return out;
 }
-std::vector<double> Values(const Auxiliary& auxiliary) {
+[[maybe_unused]] std::vector<double> Values(const Auxiliary& auxiliary) {
   std::vector<double> out;
   Append(auxiliary.em_post_actual, &out);
   Append(auxiliary.em_post_estimated, &out);
@@ -86,12 +89,13 @@ std::vector<double> Values(const Auxiliary& auxiliary) {
   return out;
 }
 
-std::vector<double> Values(const PointCloud& points) {
+[[maybe_unused]] std::vector<double> Values(const PointCloud& points) {
   std::vector<double> out;
   Append(points, &out);
   return out;
 }
-std::vector<double> Values(const std::vector<PointCloud>& frames) {
+[[maybe_unused]] std::vector<double> Values(
+    const std::vector<PointCloud>& frames) {
   std::vector<double> out;
   for (const PointCloud& frame : frames) Append(frame, &out);
   return out;
@@ -104,7 +108,7 @@ void Append(const std::optional<Rigid3>& transform, std::vector<double>* out) {
     out->push_back(-1e300);
   }
 }
-std::vector<double> Values(const Auxiliary2& auxiliary) {
+[[maybe_unused]] std::vector<double> Values(const Auxiliary2& auxiliary) {
   std::vector<double> out;
   Append(auxiliary.course_ct_to_em, &out);
   Append(auxiliary.course_registration_error, &out);

@@ -4,7 +4,7 @@
 # (default 30), one after another, in one process each.
 #   usage: fuzz/run.sh [SECONDS [TARGET...]]   e.g. fuzz/run.sh 600 empivot
 # A finding stops the script with libFuzzer's report and a reproducer in
-# build-fuzz/artifacts/.
+# <build>/artifacts/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
@@ -15,9 +15,17 @@ targets=("$@")
            ctfiducials emfiducials emnav output2 auxiliary2 pipeline
            pose_matrices pose_plus pose_csv pose_ndi)
 
-CISCAL_FUZZ=1 CISCAL_BUILD_DIR=build-fuzz scripts/setup.sh \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
-  -DCISCAL_BUILD_TESTS=OFF -DCISCAL_BUILD_BENCH=OFF -DCISCAL_BUILD_APPS=OFF
+# CISCAL_FUZZ_BUILD_DIR names a build folder configured with
+# -DCISCAL_BUILD_FUZZ=ON already (CI's sanitizer build): only the fuzzers are
+# built there. Otherwise build-fuzz is configured for them alone.
+build=${CISCAL_FUZZ_BUILD_DIR:-build-fuzz}
+if grep -qs "^CISCAL_BUILD_FUZZ:BOOL=ON" "$build/CMakeCache.txt"; then
+  cmake --build "$build" -j "$(nproc)" --target fuzzers
+else
+  CISCAL_FUZZ=1 CISCAL_BUILD_DIR=$build scripts/setup.sh \
+    -DCMAKE_CXX_COMPILER=clang++-14 -DCISCAL_BUILD_FUZZ=ON \
+    -DCISCAL_BUILD_TESTS=OFF -DCISCAL_BUILD_BENCH=OFF -DCISCAL_BUILD_APPS=OFF
+fi
 
 # Seeds: the project's synthetic set and, when present, the course data.
 # Generated here, never committed: the course files stay in shared/.
@@ -29,9 +37,9 @@ declare -A suffix=([calbody]=calbody [calreadings]=calreadings
                    [auxiliary]=auxilliary1 [ctfiducials]=ct-fiducials
                    [emfiducials]=em-fiducialss [emnav]=EM-nav
                    [output2]=output2 [auxiliary2]=auxilliary2)
-mkdir -p build-fuzz/artifacts
+mkdir -p "$build"/artifacts
 for t in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$t
+  corpus="$build"/corpus/$t
   mkdir -p "$corpus"
   dict=fuzz/pa1.dict
   if [ "${t#pose_}" != "$t" ]; then
@@ -71,7 +79,7 @@ for t in "${targets[@]}"; do
     done
   fi
   echo "fuzz: $t for ${seconds}s ($(ls "$corpus" | wc -l) inputs in $corpus)"
-  build-fuzz/fuzz/fuzz_"$t" "$corpus" -dict="$dict" \
+  "$build"/fuzz/fuzz_"$t" "$corpus" -dict="$dict" \
     -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -artifact_prefix=build-fuzz/artifacts/"$t"- -print_final_stats=1
+    -artifact_prefix="$build"/artifacts/"$t"- -print_final_stats=1
 done

@@ -118,7 +118,7 @@ add_dependencies(hardening_app_test synth_poses_app)
 
 # A consumer built without the sanitizer flags cannot link instrumented
 # libraries, so the sanitizer build leaves this test out.
-if(NOT CISCAL_SANITIZE)
+if(NOT CISCAL_SANITIZE AND NOT CISCAL_BUILD_FUZZ)
   add_test(NAME find_package_consumer
     COMMAND ${CMAKE_COMMAND}
       -DBUILD_DIR=${PROJECT_BINARY_DIR}

@@ -65,6 +65,7 @@ add_subdirectory(sim)
 add_subdirectory(solvers)
 add_subdirectory(pa1)
 add_subdirectory(pa2)
+add_subdirectory(live)
 # The tests run the apps and the accuracy harness, so they bring them in;
 # speed_bench only with CISCAL_BUILD_BENCH.
 if(CISCAL_BUILD_APPS OR CISCAL_BUILD_TESTS OR CISCAL_BUILD_BENCH)
@@ -85,12 +86,13 @@ endif()
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
 install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1 ciscal_pa2
+                ciscal_live
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core sim solvers pa1 pa2
+install(DIRECTORY core sim solvers pa1 pa2 live
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
         FILES_MATCHING PATTERN "*.h")
 install(EXPORT ciscalTargets NAMESPACE ciscal::

@@ -8,8 +8,10 @@ target_compile_definitions(ciscal_app_main PRIVATE
   CISCAL_VERSION="${PROJECT_VERSION}"
   CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Flags and reports shared by the pivot calibration apps.
-add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc)
+# Flags and reports shared by the pivot calibration apps, and their
+# --output writers (issue 12).
+add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc
+            pivot_export.cc)
 target_link_libraries(ciscal_pivot_cli
   PUBLIC ciscal_app_main ciscal_pa1
   PRIVATE ciscal_warnings)
@@ -29,8 +31,6 @@ foreach(app pivot_app compare_app)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
-# Exports (issue 12): pivot_app's --output writers.
-target_sources(pivot_app PRIVATE pivot_export.cc)
 
 # PA2 (issue 14): pa2_app, and compare_app takes PA2 sets too.
 add_library(ciscal_pa2_cli STATIC pa2_compare.cc pa2_report.cc)
@@ -43,3 +43,35 @@ add_executable(pa2_app pa2_app.cc)
 target_link_libraries(pa2_app PRIVATE ciscal_pivot_cli ciscal_pa2_cli
                       ciscal_warnings)
 install(TARGETS pa2_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Live calibration over OpenIGTLink (issue 16): pivot_live and its replay
+# server igtl_replay, built only when the OpenIGTLink library is installed
+# (Debian: libopenigtlink-dev).
+find_package(OpenIGTLink QUIET)
+if(OpenIGTLink_FOUND)
+  find_package(Threads REQUIRED)
+  # The package's UseOpenIGTLink.cmake changes global flags; an imported
+  # target keeps its headers and library to the two programs.
+  find_library(ciscal_openigtlink_library NAMES ${OpenIGTLink_LIBRARIES}
+               HINTS ${OpenIGTLink_LIBRARY_DIRS})
+  add_library(ciscal_openigtlink INTERFACE)
+  target_include_directories(ciscal_openigtlink SYSTEM INTERFACE
+                             ${OpenIGTLink_INCLUDE_DIRS})
+  target_link_libraries(ciscal_openigtlink INTERFACE
+                        ${ciscal_openigtlink_library} Threads::Threads)
+  add_library(ciscal_igtl_cli STATIC igtl_transport.cc)
+  target_link_libraries(ciscal_igtl_cli
+    PUBLIC ciscal_core ciscal_openigtlink
+    PRIVATE ciscal_warnings)
+  add_executable(pivot_live pivot_live.cc)
+  target_link_libraries(pivot_live PRIVATE ciscal_pivot_cli ciscal_live
+                        ciscal_igtl_cli ciscal_warnings)
+  add_executable(igtl_replay igtl_replay.cc)
+  target_link_libraries(igtl_replay PRIVATE ciscal_app_main ciscal_igtl_cli
+                        ciscal_warnings)
+  install(TARGETS pivot_live igtl_replay
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+else()
+  message(STATUS "OpenIGTLink not found: pivot_live and igtl_replay are not "
+          "built (install libopenigtlink-dev to build them)")
+endif()

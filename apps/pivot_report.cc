@@ -107,18 +107,6 @@ std::string RejectedList(const PivotInput& input,
 
 }  // namespace
 
-// The headline uncertainty: the honest (total) one when there is one.
-const PointUncertainty& HeadlineTip(const PivotEstimate& estimate) {
-  return estimate.honest.valid ? estimate.honest.tip : estimate.tip;
-}
-const PointUncertainty& HeadlinePost(const PivotEstimate& estimate) {
-  return estimate.honest.valid ? estimate.honest.post : estimate.post;
-}
-
-double Radius95(const PointUncertainty& u) {
-  return u.valid ? u.semi_axes_95_mm.maxCoeff() : NAN;
-}
-
 std::string UsableText(const PivotEstimate& estimate) {
   if (estimate.robust.used &&
       estimate.robust.mean_loss_slope < kMinMeanLossSlope) {
@@ -234,7 +222,8 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
 }
 
 std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
-                            const PivotEstimate& estimate) {
+                            const PivotEstimate& estimate,
+                            const std::vector<JsonField>& extra) {
   const PivotResult& pivot = estimate.pivot;
   std::ostringstream out;
   out << "{\n";
@@ -319,6 +308,7 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
     notes += (i ? ", " : "") + JsonString(input.notes[i]);
   }
   field("notes", notes + "]");
+  for (const JsonField& entry : extra) field(entry.first, entry.second);
   if (input.true_post) {
     field("true_post", JsonArray(*input.true_post));
     field("post_error_mm", JsonNumber((pivot.post - *input.true_post).norm()));

@@ -2,6 +2,8 @@
 #define CISCAL_APPS_PIVOT_REPORT_H_
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/pivot_input.h"
 #include "solvers/pivot_methods.h"
@@ -20,9 +22,15 @@ struct PivotRun {
 std::string PivotReportText(const PivotInput& input, const PivotRun& run,
                             const PivotEstimate& estimate);
 
-// The estimate as one JSON object (lengths in mm).
+// A JSON field a caller adds to the report: its name and its value, already
+// JSON (e.g. JsonString(...)).
+using JsonField = std::pair<std::string, std::string>;
+
+// The estimate as one JSON object (lengths in mm), with `extra` after the
+// notes (pivot_live's "stopped_because").
 std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
-                            const PivotEstimate& estimate);
+                            const PivotEstimate& estimate,
+                            const std::vector<JsonField>& extra = {});
 
 // The radius of the post's 95% confidence ellipsoid (its largest semi-axis).
 double PostRadius95(const PivotEstimate& estimate);

@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make libeigen3-dev libceres-dev libgflags-dev
-          libgoogle-glog-dev libgtest-dev libbenchmark-dev gnuplot-nox)
+          libgoogle-glog-dev libgtest-dev libbenchmark-dev gnuplot-nox
+          libopenigtlink-dev)
 # The fuzz targets (fuzz/run.sh) need clang and its libFuzzer runtime.
 if [ "${CISCAL_FUZZ:-0}" = 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev)

@@ -26,4 +26,15 @@ void PivotCalibrationOptions::Validate() const {
   ValidateTrackerErrorModel(tracker);
 }
 
+const PointUncertainty& HeadlineTip(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.tip : estimate.tip;
+}
+const PointUncertainty& HeadlinePost(const PivotEstimate& estimate) {
+  return estimate.honest.valid ? estimate.honest.post : estimate.post;
+}
+
+double Radius95(const PointUncertainty& uncertainty) {
+  return uncertainty.valid ? uncertainty.semi_axes_95_mm.maxCoeff() : NAN;
+}
+
 }  // namespace ciscal

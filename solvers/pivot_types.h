@@ -103,6 +103,15 @@ struct PivotCalibrationOptions {
   void Validate() const;
 };
 
+// The headline uncertainty of an estimate: the honest (total) one when
+// there is one, else the independent-noise one.
+const PointUncertainty& HeadlineTip(const PivotEstimate& estimate);
+const PointUncertainty& HeadlinePost(const PivotEstimate& estimate);
+
+// The radius of a 95% confidence ellipsoid (its largest semi-axis); NaN
+// when the uncertainty is not valid.
+double Radius95(const PointUncertainty& uncertainty);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_SOLVERS_PIVOT_TYPES_H_

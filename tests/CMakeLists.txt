@@ -212,3 +212,26 @@ foreach(test string_util_test)
                         ciscal_warnings)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# Live calibration (issue 16): live/ without sockets; pivot_live against
+# igtl_replay on loopback when OpenIGTLink is installed.
+foreach(test live_pivot_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support ciscal_live
+                        GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endforeach()
+if(TARGET pivot_live)
+  add_executable(pivot_live_test pivot_live_test.cc)
+  target_link_libraries(pivot_live_test PRIVATE ciscal_test_support
+                        GTest::gtest_main ciscal_warnings)
+  target_compile_definitions(pivot_live_test PRIVATE
+    CISCAL_PIVOT_LIVE="$<TARGET_FILE:pivot_live>"
+    CISCAL_IGTL_REPLAY="$<TARGET_FILE:igtl_replay>"
+    CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+    CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>")
+  add_dependencies(pivot_live_test pivot_live igtl_replay pivot_app
+                   synth_poses_app)
+  gtest_discover_tests(pivot_live_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS app TIMEOUT 300)
+endif()

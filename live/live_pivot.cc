@@ -1,0 +1,147 @@
+#include "live/live_pivot.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/string_util.h"
+#include "solvers/pivot_consensus.h"
+
+namespace ciscal {
+
+void LivePivotOptions::Validate() const {
+  if (method == nullptr || method->needs != PivotInputKind::kPoses) {
+    throw InputError("live calibration needs a pivot method on poses");
+  }
+  calibration.Validate();
+  hygiene.Validate();
+  if (!(target_r95_mm >= 0.0)) {
+    throw InputError("the target 95% radius must be >= 0 mm, got " +
+                     std::to_string(target_r95_mm));
+  }
+  if (first_estimate_frames < 3 || min_step_frames < 1 || !(growth > 0.0)) {
+    throw InputError(
+        "the re-estimation schedule needs first_estimate_frames >= 3, "
+        "min_step_frames >= 1 and growth > 0");
+  }
+  if (!(hint_ratio >= 0.0 && hint_ratio <= 1.0)) {
+    throw InputError("the hint ratio must be between 0 and 1, got " +
+                     std::to_string(hint_ratio));
+  }
+}
+
+LivePivot::LivePivot(const LivePivotOptions& options) : options_(options) {
+  options_.Validate();
+}
+
+GateDecision LivePivot::Gate(const Rigid3& pose) const {
+  if (!options_.gate || !estimate_ || kept_.empty()) {
+    return GateDecision::kKept;
+  }
+  const Vec3& tip = estimate_->pivot.tip;
+  const Rigid3& anchor = kept_.back();
+  const double moved =
+      std::max((pose.translation() - anchor.translation()).norm(),
+               (pose * tip - anchor * tip).norm());
+  if (moved < gate_mm_) return GateDecision::kStill;
+  if (off_post_mm_ > 0.0 && previous_ &&
+      (pose * tip - estimate_->pivot.post).norm() > off_post_mm_ &&
+      (pose * tip - *previous_ * tip).norm() > gate_mm_) {
+    return GateDecision::kTransit;
+  }
+  return GateDecision::kKept;
+}
+
+void LivePivot::UpdateAxisRotation(const Rigid3& pose) {
+  const Eigen::AngleAxisd relative(kept_.front().linear().transpose() *
+                                   pose.linear());
+  const Vec3 rotation_deg = relative.axis() * relative.angle() * 180.0 / M_PI;
+  axis_min_ = axis_min_.cwiseMin(rotation_deg);
+  axis_max_ = axis_max_.cwiseMax(rotation_deg);
+  status_.axis_rotation_deg = axis_max_ - axis_min_;
+  const Vec3& range = status_.axis_rotation_deg;
+  int least = 0;
+  range.minCoeff(&least);
+  status_.hint = range[least] < options_.hint_ratio * range.maxCoeff()
+                     ? std::string("rotate more about the tool's ") +
+                           "xyz"[least] + " axis"
+                     : "";
+}
+
+GateDecision LivePivot::Add(const Rigid3& pose, int frame) {
+  ++status_.received;
+  const GateDecision decision = Gate(pose);
+  previous_ = pose;
+  if (decision == GateDecision::kStill) {
+    ++status_.still;
+    return decision;
+  }
+  if (decision == GateDecision::kTransit) {
+    ++status_.transit;
+    return decision;
+  }
+  kept_.push_back(pose);
+  kept_frames_.push_back(frame);
+  status_.kept = static_cast<int>(kept_.size());
+  UpdateAxisRotation(pose);
+  const int since = status_.kept - status_.estimated_frames;
+  const int step = status_.estimates == 0
+                       ? options_.first_estimate_frames
+                       : std::max<int>(options_.min_step_frames,
+                                       std::ceil(options_.growth *
+                                                 status_.estimated_frames));
+  if (since >= step) Reestimate();
+  return decision;
+}
+
+void LivePivot::Reestimate() {
+  ++status_.estimates;
+  status_.estimated_frames = status_.kept;
+  try {
+    estimate_ =
+        EstimatePivotFromPoses(*options_.method, kept_, options_.calibration);
+  } catch (const InputError& error) {
+    // Too little rotation yet, typically: keep collecting.
+    status_.estimate_problem = error.what();
+    status_.target_reached = false;
+    return;
+  }
+  status_.estimate_problem.clear();
+  const PivotEstimate& estimate = *estimate_;
+  status_.rotation_spread_deg = estimate.pivot.rotation_spread_deg;
+  status_.tip_r95_mm = Radius95(HeadlineTip(estimate));
+  status_.post_r95_mm = Radius95(HeadlinePost(estimate));
+  const NoiseScale noise =
+      EstimatePoseNoise(kept_, estimate.pivot.tip, estimate.pivot.post);
+  gate_mm_ = options_.hygiene.gate_sigmas * noise.sigma_mm;
+  const double off_post = noise.Radius(0.999);
+  // NaN radii (no uncertainty) fail both comparisons below.
+  const double r95 = std::max(status_.tip_r95_mm, status_.post_r95_mm);
+  off_post_mm_ = r95 < off_post ? off_post : 0.0;
+  status_.target_reached = options_.target_r95_mm > 0.0 &&
+                           r95 < options_.target_r95_mm &&
+                           status_.rotation_spread_deg >=
+                               options_.calibration.pivot.min_rotation_deg;
+}
+
+std::string LivePivot::ProgressLine() const {
+  const LiveStatus& s = status_;
+  std::string line = StringPrintf(
+      "frames %d kept / %d received (still %d, transit %d); rotation about "
+      "tool x y z %.0f %.0f %.0f deg",
+      s.kept, s.received, s.still, s.transit, s.axis_rotation_deg.x(),
+      s.axis_rotation_deg.y(), s.axis_rotation_deg.z());
+  if (!s.hint.empty()) line += " (" + s.hint + ")";
+  if (!s.estimate_problem.empty()) {
+    line += "; not yet: " + s.estimate_problem;
+  } else if (estimate_) {
+    line += StringPrintf(
+        "; spread %.1f deg; 95%% radius tip %.3f mm, post "
+        "%.3f mm",
+        s.rotation_spread_deg, s.tip_r95_mm, s.post_r95_mm);
+  }
+  return line;
+}
+
+}  // namespace ciscal

@@ -1,0 +1,112 @@
+#ifndef CISCAL_LIVE_LIVE_PIVOT_H_
+#define CISCAL_LIVE_LIVE_PIVOT_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/point_cloud.h"
+#include "solvers/pivot_methods.h"
+#include "solvers/recording_hygiene.h"
+
+namespace ciscal {
+
+// Pivot calibration while the poses arrive (pivot_live), without any
+// protocol: the caller feeds composed poses (live/transform_composer.h) and
+// asks whether to stop.
+//
+// Gate. Once an estimate exists, a pose is dropped as
+// - still when neither the tool's origin nor its tip (at the current tip
+//   estimate) moved further from the last kept pose than the gate,
+//   max(|p_k - p_a|, |F_k tip - F_a tip|) < gate_sigmas * sigma, sigma the
+//   current estimate's pose noise (solvers/recording_hygiene.h's gate, here
+//   against the last kept pose, so a resting tool adds nothing and memory
+//   stays bounded);
+// - transit when its residual |F_k tip - post| exceeds the 99.9% radius of
+//   that noise and the tip moved more than the gate since the pose before
+//   (the tool travelling to or from the post), once the estimate's 95%
+//   radii are inside that radius (the post is known well enough to judge).
+// Before the first estimate every pose is kept.
+//
+// Schedule. The method re-runs on the kept poses when they have grown by
+// max(min_step_frames, growth * kept) since the last estimate, the first
+// time at first_estimate_frames: the estimate sizes grow geometrically, so
+// N poses cost O(N / growth) pose-evaluations in all, not O(N^2).
+//
+// Stop. TargetReached() when the last estimate's honest 95% radii of tip and
+// post (HeadlineTip/HeadlinePost) are both below target_r95_mm and its
+// rotation spread is at least pivot.min_rotation_deg (the estimate itself
+// refuses less); target 0 never stops.
+//
+// Hint. The rotation about each tool axis, as the range of the components of
+// the rotation vectors log(R_a^T R_k) (R_a the first kept pose, so in its tool
+// frame); the axis with the least range is named when it is below
+// hint_ratio times the largest.
+struct LivePivotOptions {
+  const PivotMethodInfo* method = nullptr;  // a method on poses
+  PivotCalibrationOptions calibration;
+  double target_r95_mm = 0.5;  // 0: no target
+  int first_estimate_frames = 20;
+  int min_step_frames = 10;
+  double growth = 0.1;
+  bool gate = true;
+  HygieneOptions hygiene;  // gate_sigmas
+  double hint_ratio = 0.5;
+  void Validate() const;  // throws InputError
+};
+
+enum class GateDecision { kKept, kStill, kTransit };
+
+struct LiveStatus {
+  int received = 0;
+  int kept = 0;
+  int still = 0;
+  int transit = 0;
+  int estimates = 0;             // runs of the method so far
+  int estimated_frames = 0;      // kept poses of the last estimate; 0: none yet
+  std::string estimate_problem;  // why the last run refused, else empty
+  double rotation_spread_deg = 0.0;       // of the last estimate
+  Vec3 axis_rotation_deg = Vec3::Zero();  // about the tool's x, y, z
+  std::string hint;         // e.g. "rotate more about the tool's x axis"
+  double tip_r95_mm = NAN;  // honest, of the last estimate
+  double post_r95_mm = NAN;
+  bool target_reached = false;
+};
+
+class LivePivot {
+ public:
+  explicit LivePivot(const LivePivotOptions& options);  // validates
+
+  // Gates one pose, re-estimating when the schedule says so. `frame` is the
+  // caller's number for it (kept_frames()).
+  GateDecision Add(const Rigid3& pose, int frame);
+
+  const LiveStatus& status() const { return status_; }
+  bool TargetReached() const { return status_.target_reached; }
+  // The last estimate, on the first status().estimated_frames kept poses.
+  const std::optional<PivotEstimate>& estimate() const { return estimate_; }
+  const std::vector<Rigid3>& kept_poses() const { return kept_; }
+  const std::vector<int>& kept_frames() const { return kept_frames_; }
+
+  // One line for the terminal: frames, rotation, hint, radii.
+  std::string ProgressLine() const;
+
+ private:
+  GateDecision Gate(const Rigid3& pose) const;
+  void Reestimate();
+  void UpdateAxisRotation(const Rigid3& pose);
+
+  LivePivotOptions options_;
+  LiveStatus status_;
+  std::vector<Rigid3> kept_;
+  std::vector<int> kept_frames_;
+  std::optional<Rigid3> previous_;  // the pose received before
+  std::optional<PivotEstimate> estimate_;
+  double gate_mm_ = 0.0;      // 0: no still gate yet
+  double off_post_mm_ = 0.0;  // 0: no transit gate yet
+  Vec3 axis_min_ = Vec3::Zero(), axis_max_ = Vec3::Zero();
+};
+
+}  // namespace ciscal
+
+#endif  // CISCAL_LIVE_LIVE_PIVOT_H_

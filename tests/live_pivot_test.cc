@@ -1,0 +1,191 @@
+// The protocol-independent part of pivot_live (live/): composition of the
+// streamed transforms, the gate, the re-estimation schedule and the stopping
+// rule, on synthetic pivot poses.
+
+#include "live/live_pivot.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "core/error.h"
+#include "live/transform_composer.h"
+#include "sim/random.h"
+#include "solvers/robust_loss.h"
+
+namespace ciscal {
+namespace {
+
+const Vec3 kTip(-10.0, 5.0, 150.0);
+const Vec3 kPost(100.0, -50.0, 800.0);
+
+// A tool pivoting about kPost: rotations about the tool's x and y axes
+// within +-angle_deg (and about z within +-spin_deg), position noise sigma.
+Rigid3 PivotPose(double angle_deg, double spin_deg, double sigma_mm, Rng* rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, sigma_mm);
+  const double to_rad = M_PI / 180.0;
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(unit(*rng) * angle_deg * to_rad, Vec3::UnitX()) *
+       Eigen::AngleAxisd(unit(*rng) * angle_deg * to_rad, Vec3::UnitY()) *
+       Eigen::AngleAxisd(unit(*rng) * spin_deg * to_rad, Vec3::UnitZ()))
+          .toRotationMatrix();
+  Rigid3 pose = Rigid3::Identity();
+  pose.linear() = r;
+  pose.translation() =
+      kPost - r * kTip + Vec3(noise(*rng), noise(*rng), noise(*rng));
+  return pose;
+}
+
+LivePivotOptions Options(double target_r95_mm) {
+  LivePivotOptions options;
+  options.method = &FindPivotMethod("robust_pose");
+  options.calibration.robust.auto_scale = true;
+  options.calibration.refine.loss.type = LossType::kArctan;  // the apps'
+  options.target_r95_mm = target_r95_mm;
+  return options;
+}
+
+TEST(TransformComposerTest, ComposesTheChainAtEqualTimestamps) {
+  Rng rng = TrialRng(1, 0);
+  const Rigid3 stylus_to_tracker = PivotPose(30, 30, 0, &rng);
+  const Rigid3 reference_to_tracker = PivotPose(30, 30, 0, &rng);
+  TransformComposer composer("StylusToReferenceTransform");
+  EXPECT_EQ(composer.name(), "StylusToReference");
+  EXPECT_FALSE(composer.Add("StylusToTracker", 1.0, stylus_to_tracker));
+  const std::optional<Rigid3> pose =
+      composer.Add("ReferenceToTracker", 1.0, reference_to_tracker);
+  ASSERT_TRUE(pose);
+  EXPECT_TRUE(pose->isApprox(reference_to_tracker.inverse() * stylus_to_tracker,
+                             1e-12));
+  EXPECT_EQ(composer.ChainDescription(),
+            "ReferenceToTracker^-1 * StylusToTracker");
+  // Once per timestamp; a part of another timestamp does not complete it.
+  EXPECT_FALSE(composer.Add("ReferenceToTracker", 1.0, reference_to_tracker));
+  EXPECT_FALSE(composer.Add("StylusToTracker", 2.0, stylus_to_tracker));
+  EXPECT_FALSE(composer.Add("ReferenceToTracker", 3.0, reference_to_tracker));
+  // An invalid part (PLUS's placeholder) leaves its frame out.
+  EXPECT_FALSE(composer.Add("StylusToTracker", 4.0, stylus_to_tracker,
+                            /*valid=*/false));
+  EXPECT_FALSE(composer.Add("ReferenceToTracker", 4.0, reference_to_tracker));
+  EXPECT_FALSE(composer.Add("StylusToTracker", 5.0, stylus_to_tracker));
+  EXPECT_FALSE(composer.Add("Unrelated", 5.0, stylus_to_tracker));
+  EXPECT_TRUE(composer.Add("ReferenceToTracker", 5.0, reference_to_tracker));
+}
+
+TEST(TransformComposerTest, TheTransformItselfNeedsNoPartner) {
+  TransformComposer composer("StylusToTracker");
+  EXPECT_TRUE(composer.Add("StylusToTracker", 0.0, Rigid3::Identity()));
+  EXPECT_FALSE(composer.Add("ReferenceToTracker", 0.5, Rigid3::Identity()));
+  EXPECT_TRUE(composer.Add("StylusToTracker", 1.0, Rigid3::Identity()));
+}
+
+TEST(LivePivotTest, StopsAtTheTargetWithTheTruthInside) {
+  Rng rng = TrialRng(2, 0);
+  LivePivot live(Options(0.5));
+  int frame = 0;
+  while (!live.TargetReached() && frame < 5000) {
+    live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  }
+  ASSERT_TRUE(live.TargetReached()) << live.ProgressLine();
+  const LiveStatus& status = live.status();
+  EXPECT_LT(status.tip_r95_mm, 0.5);
+  EXPECT_LT(status.post_r95_mm, 0.5);
+  EXPECT_GT(status.tip_r95_mm, 0.0);
+  ASSERT_TRUE(live.estimate());
+  EXPECT_LT((live.estimate()->pivot.tip - kTip).norm(), 0.5);
+  EXPECT_LT((live.estimate()->pivot.post - kPost).norm(), 0.5);
+  EXPECT_EQ(status.estimated_frames, status.kept);
+  EXPECT_TRUE(status.hint.empty()) << status.hint;
+}
+
+TEST(LivePivotTest, TargetZeroNeverStops) {
+  Rng rng = TrialRng(3, 0);
+  LivePivot live(Options(0.0));
+  for (int k = 0; k < 400; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), k);
+  EXPECT_FALSE(live.TargetReached());
+  EXPECT_GT(live.status().estimates, 0);
+}
+
+// Estimate sizes grow geometrically: N frames take O(log N) estimates, so
+// the work is O(N), not O(N^2) as re-estimating every k frames would be.
+TEST(LivePivotTest, ReestimatesGeometrically) {
+  Rng rng = TrialRng(4, 0);
+  LivePivotOptions options = Options(0.0);
+  options.gate = false;
+  LivePivot live(options);
+  const int n = 3000;
+  for (int k = 0; k < n; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), k);
+  const LiveStatus& status = live.status();
+  EXPECT_EQ(status.kept, n);
+  // 20, then steps of max(10, 10%): 1 + 18 steps of 10 to 200, then about
+  // log(3000 / 200) / log(1.1) = 28.4 more.
+  EXPECT_GE(status.estimates, 40);
+  EXPECT_LE(status.estimates, 50);
+  EXPECT_GT(status.estimated_frames, n / 1.1 - 1);
+}
+
+TEST(LivePivotTest, DropsStillAndTransitFrames) {
+  Rng rng = TrialRng(5, 0);
+  LivePivot live(Options(0.0));
+  int frame = 0;
+  for (int k = 0; k < 100; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  ASSERT_TRUE(live.estimate()) << live.ProgressLine();
+  // The tool rests: 50 copies of one pose are one kept frame.
+  const Rigid3 rest = PivotPose(30, 30, 0.3, &rng);
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_EQ(live.Add(rest, frame++),
+              k == 0 ? GateDecision::kKept : GateDecision::kStill);
+  }
+  // Taken away: the tip leaves the post by 10 mm per frame.
+  Rigid3 away = rest;
+  for (int k = 1; k <= 20; ++k) {
+    away.translation() = rest.translation() + Vec3(10.0 * k, 0.0, 0.0);
+    EXPECT_EQ(live.Add(away, frame++), GateDecision::kTransit) << k;
+  }
+  const LiveStatus& status = live.status();
+  EXPECT_EQ(status.still, 49);
+  EXPECT_EQ(status.transit, 20);
+  EXPECT_EQ(status.kept, 101);
+  EXPECT_EQ(status.received, 170);
+  EXPECT_EQ(live.kept_frames().back(), 100);
+}
+
+TEST(LivePivotTest, HintsTheAxisWithTooLittleRotation) {
+  Rng rng = TrialRng(6, 0);
+  LivePivot live(Options(0.0));
+  // Tilted about x and y, hardly spun about the tool's z axis.
+  for (int k = 0; k < 60; ++k) live.Add(PivotPose(30, 1, 0.3, &rng), k);
+  EXPECT_EQ(live.status().hint, "rotate more about the tool's z axis");
+  EXPECT_NE(live.ProgressLine().find("rotate more about the tool's z axis"),
+            std::string::npos);
+}
+
+TEST(LivePivotTest, KeepsCollectingWhileTheMethodRefuses) {
+  LivePivot live(Options(0.5));
+  // One orientation only: every estimate is refused (too little rotation).
+  Rng rng = TrialRng(7, 0);
+  const Rigid3 pose = PivotPose(30, 30, 0.0, &rng);
+  for (int k = 0; k < 30; ++k) {
+    Rigid3 moved = pose;
+    moved.translation() += Vec3(0.01 * k, 0.0, 0.0);
+    live.Add(moved, k);
+  }
+  EXPECT_FALSE(live.estimate());
+  EXPECT_FALSE(live.status().estimate_problem.empty());
+  EXPECT_FALSE(live.TargetReached());
+  EXPECT_NE(live.ProgressLine().find("not yet"), std::string::npos);
+}
+
+TEST(LivePivotTest, RefusesBadOptions) {
+  LivePivotOptions options = Options(-1.0);
+  EXPECT_THROW(LivePivot{options}, InputError);
+  options = Options(0.5);
+  options.method = &FindPivotMethod("markers");
+  EXPECT_THROW(LivePivot{options}, InputError);
+}
+
+}  // namespace
+}  // namespace ciscal

@@ -1,0 +1,326 @@
+// pivot_live against igtl_replay on loopback, as a user runs them: the live
+// answer against pivot_app's offline one, the stopping reasons, --record,
+// --send_result, and the faults the replay server injects. No test depends
+// on how fast the machine is: streams are fast where the answer matters
+// and slow (seconds) where a time limit must come first.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "test_support.h"
+
+namespace ciscal {
+namespace {
+
+struct LiveRun {
+  CommandResult live;
+  std::string replay;  // what igtl_replay printed
+};
+
+// Starts igtl_replay on a free port (it binds port 0 and prints the port),
+// runs pivot_live against it, and waits for both. `before_live` runs in the
+// shell with the port in $P (e.g. to start pivot_live in the background).
+LiveRun RunLive(const TempDir& dir, const std::string& replay_args,
+                const std::string& live_args) {
+  const std::string replay_out = dir.path() + "/replay.out";
+  const std::string script = "(timeout 300 " CISCAL_IGTL_REPLAY " --port=0 " +
+                             replay_args + " >'" + replay_out +
+                             "' 2>&1 & R=$!; "
+                             "for i in $(seq 1200); do grep -q ' on port ' '" +
+                             replay_out +
+                             "' && break; sleep 0.05; done; "
+                             "P=$(sed -n 's/.* on port \\([0-9]*\\)$/\\1/p' '" +
+                             replay_out +
+                             "'); timeout 300 " CISCAL_PIVOT_LIVE
+                             " --igtl=127.0.0.1:$P " +
+                             live_args + "; S=$?; wait $R; exit $S)";
+  LiveRun run;
+  run.live = RunCommand(script);
+  run.replay = ReadFileToString(replay_out);
+  return run;
+}
+
+// The numbers of a JSON field's array ("tip": [x, y, z]) or its one number.
+std::vector<double> JsonNumbers(const std::string& json,
+                                const std::string& name) {
+  const std::string key = "\"" + name + "\": ";
+  const size_t at = json.find(key);
+  std::vector<double> values;
+  if (at == std::string::npos) return values;
+  const char* p = json.c_str() + at + key.size();
+  if (*p == '[') ++p;
+  for (;;) {
+    char* end = nullptr;
+    const double value = std::strtod(p, &end);
+    if (end == p) break;
+    values.push_back(value);
+    p = end;
+    while (*p == ',' || *p == ' ') ++p;
+  }
+  return values;
+}
+
+std::string JsonText(const std::string& json, const std::string& name) {
+  const std::string key = "\"" + name + "\": \"";
+  const size_t at = json.find(key);
+  if (at == std::string::npos) return "<no " + name + ">";
+  const size_t start = at + key.size();
+  return json.substr(start, json.find('"', start) - start);
+}
+
+void ExpectSameAnswer(const std::string& live, const std::string& offline,
+                      double tolerance_mm) {
+  for (const char* field : {"tip", "post"}) {
+    const std::vector<double> a = JsonNumbers(live, field);
+    const std::vector<double> b = JsonNumbers(offline, field);
+    ASSERT_EQ(a.size(), 3u) << live;
+    ASSERT_EQ(b.size(), 3u) << offline;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(a[i], b[i], tolerance_mm) << field << " " << i;
+    }
+  }
+  EXPECT_EQ(JsonNumbers(live, "frames"), JsonNumbers(offline, "frames"));
+  // Live numbers the composed frames 0, 1, ...; a file may skip numbers.
+  EXPECT_EQ(JsonNumbers(live, "rejected_frames").size(),
+            JsonNumbers(offline, "rejected_frames").size());
+}
+
+// A synthetic pivot recording (synth_poses_app) of `frames` frames, written
+// as 4x4 matrices, PLUS and CSV; returns its PLUS file.
+std::string SynthRecording(const TempDir& dir, int frames) {
+  const CommandResult made = RunCommand(
+      std::string(CISCAL_SYNTH_POSES_APP) + " --out_dir=" + dir.path() +
+      " --frames=" + std::to_string(frames) + " --seed=3");
+  EXPECT_EQ(made.exit_code, 0) << made.output();
+  return dir.path() + "/pivot.igs.mha";
+}
+
+CommandResult PivotApp(const std::string& args) {
+  return RunCommand(std::string(CISCAL_PIVOT_APP) + " --format=json " + args);
+}
+
+// OpenIGTLink sends float32: a pose's translation of ~2 m is rounded by up
+// to 1.2e-4 mm, its rotation by 6e-8; the answer moves less than that.
+constexpr double kFloat32ToleranceMm = 2e-3;
+
+TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
+  const std::string real = RealPivotRecordingDir();
+  if (real.empty()) GTEST_SKIP() << "no shared real recording";
+  TempDir dir;
+  const LiveRun run =
+      RunLive(dir, "'" + real + "' --rate_hz=100000 --linger_seconds=0",
+              "--transform=StylusToTracker --target_r95_mm=0 --gate=false "
+              "--format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline = PivotApp("--poses='" + real + "'");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "stream_ended");
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{1151});
+}
+
+// PLUS streams StylusToTracker and ReferenceToTracker; pivot_live composes
+// StylusToReference from them, as pivot_app does from the file.
+TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
+  const std::string plus =
+      RealPivotRecordingDir().empty()
+          ? ""
+          : RealPivotRecordingDir() +
+                "/../plus/ReferenceToRASCalibration.igs.mha";
+  if (plus.empty() || !PathExists(plus)) GTEST_SKIP() << "no shared PLUS file";
+  TempDir dir;
+  const LiveRun run = RunLive(
+      dir,
+      "'" + plus +
+          "' --transforms=StylusToTracker,ReferenceToTracker --rate_hz=100000 "
+          "--linger_seconds=0",
+      "--transform=StylusToReference --target_r95_mm=0 --gate=false "
+      "--format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline =
+      PivotApp("--poses='" + plus + "' --transform=StylusToReference");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+  EXPECT_NE(run.live.out.find("ReferenceToTracker^-1 * StylusToTracker"),
+            std::string::npos)
+      << run.live.out;
+}
+
+// With the gate on, --record holds the frames used: pivot_app on it gives
+// the live answer (to the 9 decimals the PLUS writer prints).
+TEST(PivotLiveTest, RecordRoundTrips) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 300);
+  const std::string record = dir.path() + "/live.igs.mha";
+  const LiveRun run =
+      RunLive(dir,
+              "'" + source +
+                  "' --rate_hz=100000 "
+                  "--linger_seconds=0",
+              "--transform=StylusToReference "
+              "--target_r95_mm=0 --format=json --record='" +
+                  record + "' --output='" + dir.path() + "/live.json'");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline = PivotApp("--poses='" + record + "'");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, 1e-6);
+  EXPECT_EQ(ReadFileToString(dir.path() + "/live.json"), run.live.out);
+}
+
+TEST(PivotLiveTest, StopsAtALooseTargetAndSaysWhy) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 1000);
+  const LiveRun run =
+      RunLive(dir, "'" + source + "' --rate_hz=100000 --linger_seconds=0",
+              "--transform=StylusToReference --target_r95_mm=1 --format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "target_reached");
+  const std::vector<double> received =
+      JsonNumbers(run.live.out, "frames_received");
+  ASSERT_EQ(received.size(), 1u);
+  EXPECT_LT(received[0], 1000);
+  const std::vector<double> radius =
+      JsonNumbers(run.live.out, "post_radius_95_mm");
+  ASSERT_EQ(radius.size(), 1u);
+  EXPECT_LT(radius[0], 1.0);
+}
+
+TEST(PivotLiveTest, StopsAtMaxFrames) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 300);
+  const LiveRun run = RunLive(
+      dir, "'" + source + "' --rate_hz=100000 --linger_seconds=0",
+      "--transform=StylusToReference --target_r95_mm=0 --max_frames=120 "
+      "--format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "max_frames");
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{120});
+}
+
+// An impossible target at 50 frames a second (a 20 s stream): the 2 s
+// limit comes first.
+TEST(PivotLiveTest, StopsAtMaxSecondsWithAnImpossibleTarget) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 1000);
+  const LiveRun run = RunLive(
+      dir, "'" + source + "' --rate_hz=50 --linger_seconds=0",
+      "--transform=StylusToReference --target_r95_mm=0.0001 --max_seconds=2 "
+      "--format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "max_seconds");
+  EXPECT_NE(run.replay.find("client gone"), std::string::npos) << run.replay;
+}
+
+// Ctrl-C once an estimate is on the terminal: the report still comes.
+TEST(PivotLiveTest, CtrlCStopsAndReports) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 1000);
+  const std::string err = dir.path() + "/live.err";
+  const LiveRun run =
+      RunLive(dir, "'" + source + "' --rate_hz=100 --linger_seconds=0",
+              "--transform=StylusToReference --target_r95_mm=0 2>'" + err +
+                  "' & L=$!; for i in $(seq 1200); do grep -q 'radius' '" +
+                  err + "' && break; sleep 0.05; done; kill -INT $L; wait $L");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  EXPECT_NE(run.live.out.find("stopped  interrupted"), std::string::npos)
+      << run.live.out << ReadFileToString(err);
+  EXPECT_NE(run.live.out.find("post "), std::string::npos);
+}
+
+// The tip goes back to the server as a TRANSFORM (igtl_replay prints it).
+TEST(PivotLiveTest, SendsTheResultBack) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 300);
+  const LiveRun run = RunLive(
+      dir, "'" + source + "' --rate_hz=100000 --linger_seconds=5",
+      "--transform=StylusToReference --target_r95_mm=0 --max_frames=200 "
+      "--send_result=StylusTipToStylus --format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const std::vector<double> tip = JsonNumbers(run.live.out, "tip");
+  ASSERT_EQ(tip.size(), 3u);
+  const size_t at = run.replay.find("received TRANSFORM StylusTipToStylus:");
+  ASSERT_NE(at, std::string::npos) << run.replay;
+  std::vector<double> sent;
+  const char* p = run.replay.c_str() + run.replay.find(':', at) + 1;
+  for (int i = 0; i < 12; ++i) {
+    char* end = nullptr;
+    sent.push_back(std::strtod(p, &end));
+    p = end;
+  }
+  const double expected[12] = {1, 0,      0, tip[0], 0, 1,
+                               0, tip[1], 0, 0,      1, tip[2]};
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(sent[i], expected[i], 1e-3) << i;
+}
+
+// Wrong message types, bad CRCs and NaN matrices under the transform's own
+// name are skipped and counted: the answer is the clean stream's.
+TEST(PivotLiveTest, SkipsAndCountsMalformedMessages) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 200);
+  const CommandResult offline = PivotApp("--poses='" + source + "'");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  for (const std::string fault : {"wrong_type", "bad_crc", "nan"}) {
+    const LiveRun run = RunLive(dir,
+                                "'" + source +
+                                    "' --rate_hz=100000 --linger_seconds=0 "
+                                    "--fault_every=7 --fault=" +
+                                    fault,
+                                "--transform=StylusToReference "
+                                "--target_r95_mm=0 --gate=false --format=json");
+    ASSERT_EQ(run.live.exit_code, 0) << fault << run.live.output();
+    ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+    const std::string counted = fault == "wrong_type" ? "message type STATUS"
+                                : fault == "bad_crc"  ? "bad CRC"
+                                                      : "non-finite matrix";
+    // synth_poses_app leaves 2 frames out: 198 frames sent, 28 faults.
+    EXPECT_NE(run.live.out.find("skipped 28 messages: " + counted),
+              std::string::npos)
+        << fault << run.live.out;
+  }
+}
+
+// The server goes away inside a message: what arrived is reported, exit 3.
+TEST(PivotLiveTest, ReportsWhatArrivedWhenTheServerGoesAway) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 300);
+  const LiveRun run = RunLive(
+      dir,
+      "'" + source + "' --rate_hz=100000 --fault=truncate --fault_every=150",
+      "--transform=StylusToReference --target_r95_mm=0 --format=json");
+  EXPECT_EQ(run.live.exit_code, 3) << run.live.output() << run.replay;
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "connection_lost");
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{150});
+}
+
+TEST(PivotLiveTest, ASilentServerTimesOut) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 50);
+  const LiveRun run =
+      RunLive(dir, "'" + source + "' --fault=silent --linger_seconds=3",
+              "--transform=StylusToReference --timeout_seconds=1");
+  EXPECT_EQ(run.live.exit_code, 1) << run.live.output();
+  EXPECT_NE(run.live.err.find("stopped (timeout (no message for 1 s)) with 0 "
+                              "frames"),
+            std::string::npos)
+      << run.live.err;
+}
+
+TEST(PivotLiveTest, ARefusedConnectionIsAOneLineError) {
+  // Port 1 (tcpmux) has no OpenIGTLink server.
+  const CommandResult run = RunCommand(std::string(CISCAL_PIVOT_LIVE) +
+                                       " --igtl=127.0.0.1:1 "
+                                       "--transform=StylusToTracker");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_EQ(run.err,
+            "error: cannot connect to 127.0.0.1:1 (no OpenIGTLink server "
+            "there, or it refused)\n");
+  EXPECT_EQ(run.out, "");
+}
+
+}  // namespace
+}  // namespace ciscal

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iostream>
+#include <sstream>
 #include <vector>
 
 #include "core/error.h"
@@ -67,7 +69,13 @@ void ParseHostPort(const std::string& text, const std::string& flag,
 
 igtl::ClientSocket::Pointer ConnectIgtl(const std::string& host, int port) {
   igtl::ClientSocket::Pointer socket = igtl::ClientSocket::New();
-  if (socket->ConnectToServer(host.c_str(), port) != 0) {
+  // The library prints its own multi-line "Debug: ..." on std::cerr; the
+  // user gets the one line below instead.
+  std::ostringstream library_message;
+  std::streambuf* const cerr_buffer = std::cerr.rdbuf(library_message.rdbuf());
+  const int connected = socket->ConnectToServer(host.c_str(), port);
+  std::cerr.rdbuf(cerr_buffer);
+  if (connected != 0) {
     throw InputError("cannot connect to " + host + ":" + std::to_string(port) +
                      " (no OpenIGTLink server there, or it refused)");
   }

@@ -138,10 +138,11 @@ TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
           "' --transforms=StylusToTracker,ReferenceToTracker --rate_hz=100000 "
           "--linger_seconds=0",
       "--transform=StylusToReference --target_r95_mm=0 --gate=false "
-      "--format=json");
+      "--method=algebraic --format=json");
   ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  const CommandResult offline =
-      PivotApp("--poses='" + plus + "' --transform=StylusToReference");
+  // Not a pivot recording (the robust method refuses it): the closed form.
+  const CommandResult offline = PivotApp(
+      "--poses='" + plus + "' --transform=StylusToReference --method=horn");
   ASSERT_EQ(offline.exit_code, 0) << offline.output();
   ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
   EXPECT_NE(run.live.out.find("ReferenceToTracker^-1 * StylusToTracker"),

@@ -6,9 +6,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cstdlib>
+#include <random>
 #include <string>
 
+#include "core/pose_io.h"
+#include "core/string_util.h"
+#include "sim/random.h"
 #include "test_support.h"
 
 namespace ciscal {
@@ -101,9 +106,10 @@ CommandResult PivotApp(const std::string& args) {
   return RunCommand(std::string(CISCAL_PIVOT_APP) + " --format=json " + args);
 }
 
-// OpenIGTLink sends float32: a pose's translation of ~2 m is rounded by up
-// to 1.2e-4 mm, its rotation by 6e-8; the answer moves less than that.
-constexpr double kFloat32ToleranceMm = 2e-3;
+// OpenIGTLink sends float32: a translation of 2 m is rounded by up to
+// 1.2e-4 mm, a rotation entry by 6e-8; averaged over hundreds of frames the
+// answer moves far less (5e-7 mm on the real recording).
+constexpr double kFloat32ToleranceMm = 1e-4;
 
 TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
   const std::string real = RealPivotRecordingDir();
@@ -148,6 +154,67 @@ TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
   EXPECT_NE(run.live.out.find("ReferenceToTracker^-1 * StylusToTracker"),
             std::string::npos)
       << run.live.out;
+}
+
+// The synthetic recording as PLUS Server streams a tool against a moving
+// reference: StylusToTracker and ReferenceToTracker per frame (the
+// reference's pose random), one frame's reference MISSING.
+std::string TwoTransformPlus(const TempDir& dir, const std::string& source) {
+  const PoseRecording recording = ReadPoseRecording(source);
+  Rng rng = TrialRng(11, 0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::string text = "ObjectType = Image\nNDims = 3\nDimSize = 0 0 " +
+                     std::to_string(recording.poses.size()) +
+                     "\nElementType = MET_UCHAR\n";
+  const auto matrix = [](const Rigid3& pose) {
+    std::string values;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        values += StringPrintf(" %.9f", pose.matrix()(i, j));
+      }
+    }
+    return values;
+  };
+  for (size_t k = 0; k < recording.poses.size(); ++k) {
+    Rigid3 reference = Rigid3::Identity();
+    reference.linear() =
+        Eigen::AngleAxisd(0.2 * unit(rng),
+                          Vec3(unit(rng), unit(rng), 1.0).normalized())
+            .toRotationMatrix();
+    reference.translation() =
+        Vec3(50 * unit(rng), 50 * unit(rng), 1000 + 50 * unit(rng));
+    const std::string frame = StringPrintf("Seq_Frame%04zu_", k);
+    const bool missing = k == 7;
+    text +=
+        frame +
+        "StylusToTrackerTransform =" + matrix(reference * recording.poses[k]) +
+        "\n" + frame + "StylusToTrackerTransformStatus = OK\n" + frame +
+        "ReferenceToTrackerTransform =" +
+        matrix(missing ? Rigid3::Identity() : reference) + "\n" + frame +
+        "ReferenceToTrackerTransformStatus = " + (missing ? "MISSING" : "OK") +
+        "\n";
+  }
+  return dir.Write("two.igs.mha", text + "ElementDataFile = LOCAL\n");
+}
+
+TEST(PivotLiveTest, ComposesAgainstAMovingReference) {
+  TempDir dir;
+  const std::string plus = TwoTransformPlus(dir, SynthRecording(dir, 300));
+  const LiveRun run = RunLive(
+      dir,
+      "'" + plus +
+          "' --transforms=StylusToTracker,ReferenceToTracker --rate_hz=100000 "
+          "--linger_seconds=0",
+      "--transform=StylusToReference --target_r95_mm=0 --gate=false "
+      "--format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline =
+      PivotApp("--poses='" + plus + "' --transform=StylusToReference");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+  // 298 frames of the synthetic recording, one without its reference.
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{297});
 }
 
 // With the gate on, --record holds the frames used: pivot_app on it gives

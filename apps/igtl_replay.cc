@@ -163,10 +163,13 @@ int Run(const std::vector<std::string>& args) {
     if (FLAGS_fault == "wrong_type") {
       connected = connected && SendStatus(client, name);
     } else if (FLAGS_fault == "bad_crc" || FLAGS_fault == "nan") {
-      Eigen::Matrix4d matrix = Eigen::Matrix4d::Identity();
-      if (FLAGS_fault == "nan") matrix(0, 3) = NAN;
+      // A pose 100 mm off, between two frames: taken, it would be a frame
+      // of its own and move the answer.
+      Eigen::Matrix4d matrix = frame->second[0]->frames.at(frame->first);
+      matrix(0, 3) = FLAGS_fault == "nan" ? NAN : matrix(0, 3) + 100.0;
       connected = connected &&
-                  SendIgtlTransform(client, name, timestamp_s, matrix,
+                  SendIgtlTransform(client, frame->second[0]->name,
+                                    timestamp_s + 0.5 / FLAGS_rate_hz, matrix,
                                     /*corrupt_crc=*/FLAGS_fault == "bad_crc");
     } else if (FLAGS_fault == "truncate") {
       igtl::TransformMessage::Pointer half = igtl::TransformMessage::New();

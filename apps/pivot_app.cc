@@ -65,13 +65,7 @@ const PivotMethodInfo& MethodFromFlags() {
 }
 
 int Run(const std::vector<std::string>& args) {
-  if (!args.empty()) {
-    throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
-  }
-  if (FLAGS_format != "text" && FLAGS_format != "json") {
-    throw InputError("unknown --format \"" + FLAGS_format +
-                     "\"; valid: text, json");
-  }
+  CheckReportCommandLine(args, FLAGS_format);
   const PivotRun run{&MethodFromFlags(), CalibrationOptionsFromFlags()};
   run.options.Validate();
   std::vector<std::string> inputs;

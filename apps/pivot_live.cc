@@ -83,13 +83,7 @@ PoseRecording KeptRecording(const LivePivot& live, const std::string& source) {
 }
 
 int Run(const std::vector<std::string>& args) {
-  if (!args.empty()) {
-    throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
-  }
-  if (FLAGS_format != "text" && FLAGS_format != "json") {
-    throw InputError("unknown --format \"" + FLAGS_format +
-                     "\"; valid: text, json");
-  }
+  CheckReportCommandLine(args, FLAGS_format);
   if (FLAGS_transform.empty()) {
     throw InputError("--transform=NAME is needed, e.g. StylusToReference");
   }

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/error.h"
 #include "core/json_util.h"
 #include "core/string_util.h"
 #include "core/text_reader.h"
@@ -117,6 +118,16 @@ std::string UsableText(const PivotEstimate& estimate) {
         estimate.robust.mean_loss_slope);
   }
   return estimate.solver.usable ? "usable" : "NOT usable";
+}
+
+void CheckReportCommandLine(const std::vector<std::string>& args,
+                            const std::string& format) {
+  if (!args.empty()) {
+    throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
+  }
+  if (format != "text" && format != "json") {
+    throw InputError("unknown --format \"" + format + "\"; valid: text, json");
+  }
 }
 
 double PostRadius95(const PivotEstimate& estimate) {

@@ -32,6 +32,12 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
                             const PivotEstimate& estimate,
                             const std::vector<JsonField>& extra = {});
 
+// The command line of a program that prints this report and reads no
+// positional argument: throws InputError on an argument, or on a --format
+// other than text or json.
+void CheckReportCommandLine(const std::vector<std::string>& args,
+                            const std::string& format);
+
 // The radius of the post's 95% confidence ellipsoid (its largest semi-axis).
 double PostRadius95(const PivotEstimate& estimate);
 

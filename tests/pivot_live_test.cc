@@ -111,21 +111,32 @@ CommandResult PivotApp(const std::string& args) {
 // answer moves far less (5e-7 mm on the real recording).
 constexpr double kFloat32ToleranceMm = 1e-4;
 
+// pivot_live (every frame kept, no target) on `file` served at full speed,
+// against pivot_app on the file: the same answer within float32 rounding.
+// Returns pivot_live's JSON.
+std::string ExpectLiveEqualsOffline(const TempDir& dir, const std::string& file,
+                                    const std::string& replay_args,
+                                    const std::string& live_args,
+                                    const std::string& offline_args) {
+  const LiveRun run = RunLive(
+      dir, "'" + file + "' --rate_hz=100000 --linger_seconds=0 " + replay_args,
+      "--target_r95_mm=0 --gate=false --format=json " + live_args);
+  EXPECT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline =
+      PivotApp("--poses='" + file + "' " + offline_args);
+  EXPECT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+  return run.live.out;
+}
+
 TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
   const std::string real = RealPivotRecordingDir();
   if (real.empty()) GTEST_SKIP() << "no shared real recording";
   TempDir dir;
-  const LiveRun run =
-      RunLive(dir, "'" + real + "' --rate_hz=100000 --linger_seconds=0",
-              "--transform=StylusToTracker --target_r95_mm=0 --gate=false "
-              "--format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  const CommandResult offline = PivotApp("--poses='" + real + "'");
-  ASSERT_EQ(offline.exit_code, 0) << offline.output();
-  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
-  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "stream_ended");
-  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
-            std::vector<double>{1151});
+  const std::string live =
+      ExpectLiveEqualsOffline(dir, real, "", "--transform=StylusToTracker", "");
+  EXPECT_EQ(JsonText(live, "stopped_because"), "stream_ended");
+  EXPECT_EQ(JsonNumbers(live, "frames_received"), std::vector<double>{1151});
 }
 
 // PLUS streams StylusToTracker and ReferenceToTracker; pivot_live composes
@@ -138,22 +149,14 @@ TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
                 "/../plus/ReferenceToRASCalibration.igs.mha";
   if (plus.empty() || !PathExists(plus)) GTEST_SKIP() << "no shared PLUS file";
   TempDir dir;
-  const LiveRun run = RunLive(
-      dir,
-      "'" + plus +
-          "' --transforms=StylusToTracker,ReferenceToTracker --rate_hz=100000 "
-          "--linger_seconds=0",
-      "--transform=StylusToReference --target_r95_mm=0 --gate=false "
-      "--method=algebraic --format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
   // Not a pivot recording (the robust method refuses it): the closed form.
-  const CommandResult offline = PivotApp(
-      "--poses='" + plus + "' --transform=StylusToReference --method=horn");
-  ASSERT_EQ(offline.exit_code, 0) << offline.output();
-  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
-  EXPECT_NE(run.live.out.find("ReferenceToTracker^-1 * StylusToTracker"),
+  const std::string live = ExpectLiveEqualsOffline(
+      dir, plus, "--transforms=StylusToTracker,ReferenceToTracker",
+      "--transform=StylusToReference --method=algebraic",
+      "--transform=StylusToReference --method=horn");
+  EXPECT_NE(live.find("ReferenceToTracker^-1 * StylusToTracker"),
             std::string::npos)
-      << run.live.out;
+      << live;
 }
 
 // The synthetic recording as PLUS Server streams a tool against a moving
@@ -200,21 +203,11 @@ std::string TwoTransformPlus(const TempDir& dir, const std::string& source) {
 TEST(PivotLiveTest, ComposesAgainstAMovingReference) {
   TempDir dir;
   const std::string plus = TwoTransformPlus(dir, SynthRecording(dir, 300));
-  const LiveRun run = RunLive(
-      dir,
-      "'" + plus +
-          "' --transforms=StylusToTracker,ReferenceToTracker --rate_hz=100000 "
-          "--linger_seconds=0",
-      "--transform=StylusToReference --target_r95_mm=0 --gate=false "
-      "--format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  const CommandResult offline =
-      PivotApp("--poses='" + plus + "' --transform=StylusToReference");
-  ASSERT_EQ(offline.exit_code, 0) << offline.output();
-  ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+  const std::string live = ExpectLiveEqualsOffline(
+      dir, plus, "--transforms=StylusToTracker,ReferenceToTracker",
+      "--transform=StylusToReference", "--transform=StylusToReference");
   // 298 frames of the synthetic recording, one without its reference.
-  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
-            std::vector<double>{297});
+  EXPECT_EQ(JsonNumbers(live, "frames_received"), std::vector<double>{297});
 }
 
 // With the gate on, --record holds the frames used: pivot_app on it gives
@@ -238,14 +231,25 @@ TEST(PivotLiveTest, RecordRoundTrips) {
   EXPECT_EQ(ReadFileToString(dir.path() + "/live.json"), run.live.out);
 }
 
+// pivot_live --format=json on the synthetic recording served with
+// `replay_args`: the exit status and stopped_because as expected.
+LiveRun ExpectStop(const TempDir& dir, int frames,
+                   const std::string& replay_args, const std::string& live_args,
+                   int exit_code, const std::string& reason) {
+  const std::string source = SynthRecording(dir, frames);
+  const LiveRun run =
+      RunLive(dir, "'" + source + "' " + replay_args,
+              "--transform=StylusToReference --format=json " + live_args);
+  EXPECT_EQ(run.live.exit_code, exit_code) << run.live.output() << run.replay;
+  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), reason);
+  return run;
+}
+
 TEST(PivotLiveTest, StopsAtALooseTargetAndSaysWhy) {
   TempDir dir;
-  const std::string source = SynthRecording(dir, 1000);
   const LiveRun run =
-      RunLive(dir, "'" + source + "' --rate_hz=100000 --linger_seconds=0",
-              "--transform=StylusToReference --target_r95_mm=1 --format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "target_reached");
+      ExpectStop(dir, 1000, "--rate_hz=100000 --linger_seconds=0",
+                 "--target_r95_mm=1", 0, "target_reached");
   const std::vector<double> received =
       JsonNumbers(run.live.out, "frames_received");
   ASSERT_EQ(received.size(), 1u);
@@ -258,13 +262,9 @@ TEST(PivotLiveTest, StopsAtALooseTargetAndSaysWhy) {
 
 TEST(PivotLiveTest, StopsAtMaxFrames) {
   TempDir dir;
-  const std::string source = SynthRecording(dir, 300);
-  const LiveRun run = RunLive(
-      dir, "'" + source + "' --rate_hz=100000 --linger_seconds=0",
-      "--transform=StylusToReference --target_r95_mm=0 --max_frames=120 "
-      "--format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "max_frames");
+  const LiveRun run =
+      ExpectStop(dir, 300, "--rate_hz=100000 --linger_seconds=0",
+                 "--target_r95_mm=0 --max_frames=120", 0, "max_frames");
   EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
             std::vector<double>{120});
 }
@@ -273,14 +273,20 @@ TEST(PivotLiveTest, StopsAtMaxFrames) {
 // limit comes first.
 TEST(PivotLiveTest, StopsAtMaxSecondsWithAnImpossibleTarget) {
   TempDir dir;
-  const std::string source = SynthRecording(dir, 1000);
-  const LiveRun run = RunLive(
-      dir, "'" + source + "' --rate_hz=50 --linger_seconds=0",
-      "--transform=StylusToReference --target_r95_mm=0.0001 --max_seconds=2 "
-      "--format=json");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "max_seconds");
+  const LiveRun run =
+      ExpectStop(dir, 1000, "--rate_hz=50 --linger_seconds=0",
+                 "--target_r95_mm=0.0001 --max_seconds=2", 0, "max_seconds");
   EXPECT_NE(run.replay.find("client gone"), std::string::npos) << run.replay;
+}
+
+// The server goes away inside a message: what arrived is reported, exit 3.
+TEST(PivotLiveTest, ReportsWhatArrivedWhenTheServerGoesAway) {
+  TempDir dir;
+  const LiveRun run = ExpectStop(
+      dir, 300, "--rate_hz=100000 --fault=truncate --fault_every=150",
+      "--target_r95_mm=0", 3, "connection_lost");
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{150});
 }
 
 // Ctrl-C once an estimate is on the terminal: the report still comes.
@@ -329,40 +335,17 @@ TEST(PivotLiveTest, SendsTheResultBack) {
 TEST(PivotLiveTest, SkipsAndCountsMalformedMessages) {
   TempDir dir;
   const std::string source = SynthRecording(dir, 200);
-  const CommandResult offline = PivotApp("--poses='" + source + "'");
-  ASSERT_EQ(offline.exit_code, 0) << offline.output();
   for (const std::string fault : {"wrong_type", "bad_crc", "nan"}) {
-    const LiveRun run = RunLive(dir,
-                                "'" + source +
-                                    "' --rate_hz=100000 --linger_seconds=0 "
-                                    "--fault_every=7 --fault=" +
-                                    fault,
-                                "--transform=StylusToReference "
-                                "--target_r95_mm=0 --gate=false --format=json");
-    ASSERT_EQ(run.live.exit_code, 0) << fault << run.live.output();
-    ExpectSameAnswer(run.live.out, offline.out, kFloat32ToleranceMm);
+    const std::string live =
+        ExpectLiveEqualsOffline(dir, source, "--fault_every=7 --fault=" + fault,
+                                "--transform=StylusToReference", "");
     const std::string counted = fault == "wrong_type" ? "message type STATUS"
                                 : fault == "bad_crc"  ? "bad CRC"
                                                       : "non-finite matrix";
     // synth_poses_app leaves 2 frames out: 198 frames sent, 28 faults.
-    EXPECT_NE(run.live.out.find("skipped 28 messages: " + counted),
-              std::string::npos)
-        << fault << run.live.out;
+    EXPECT_NE(live.find("skipped 28 messages: " + counted), std::string::npos)
+        << fault << live;
   }
-}
-
-// The server goes away inside a message: what arrived is reported, exit 3.
-TEST(PivotLiveTest, ReportsWhatArrivedWhenTheServerGoesAway) {
-  TempDir dir;
-  const std::string source = SynthRecording(dir, 300);
-  const LiveRun run = RunLive(
-      dir,
-      "'" + source + "' --rate_hz=100000 --fault=truncate --fault_every=150",
-      "--transform=StylusToReference --target_r95_mm=0 --format=json");
-  EXPECT_EQ(run.live.exit_code, 3) << run.live.output() << run.replay;
-  EXPECT_EQ(JsonText(run.live.out, "stopped_because"), "connection_lost");
-  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
-            std::vector<double>{150});
 }
 
 TEST(PivotLiveTest, ASilentServerTimesOut) {

@@ -21,8 +21,8 @@ constexpr double kFractionScale = 4294967296.0;  // 2^32, the timestamp's
 
 enum class ReadResult { kDone, kTimeout, kClosed, kTruncated };
 
-// Reads exactly `length` bytes. Waits while nothing of them has arrived and
-// `keep_waiting` says so; once some have, waits for the rest.
+// Reads exactly `length` bytes, waiting while `keep_waiting` says so; a
+// wait given up after the first byte leaves the stream cut (kTruncated).
 ReadResult ReadExactly(igtl::Socket* socket, char* data, int length,
                        int poll_ms, const std::function<bool()>& keep_waiting) {
   socket->SetReceiveTimeout(poll_ms);
@@ -33,8 +33,8 @@ ReadResult ReadExactly(igtl::Socket* socket, char* data, int length,
       got += n;
     } else if (n == 0) {
       return got == 0 ? ReadResult::kClosed : ReadResult::kTruncated;
-    } else if (got == 0 && !keep_waiting()) {
-      return ReadResult::kTimeout;
+    } else if (!keep_waiting()) {
+      return got == 0 ? ReadResult::kTimeout : ReadResult::kTruncated;
     }
   }
   return ReadResult::kDone;
@@ -46,7 +46,7 @@ IgtlMessage Ended(ReadResult result, const std::string& where) {
                  : result == ReadResult::kClosed ? IgtlMessage::kClosed
                                                  : IgtlMessage::kTruncated;
   if (message.kind == IgtlMessage::kTruncated) {
-    message.problem = "connection closed inside a message's " + where;
+    message.problem = "the stream stopped inside a message's " + where;
   }
   return message;
 }
@@ -104,14 +104,12 @@ IgtlMessage ReceiveIgtlMessage(igtl::Socket* socket, int poll_ms,
     return message;
   }
   const std::string type = header->GetDeviceType();
-  const auto wait_for_rest = [] { return true; };
   igtl::TransformMessage::Pointer transform = igtl::TransformMessage::New();
   transform->SetMessageHeader(header);
   transform->AllocatePack();
   if (type != "TRANSFORM" || transform->GetPackBodySize() != body_size) {
     std::vector<char> body(body_size);
-    result =
-        ReadExactly(socket, body.data(), body_size, poll_ms, wait_for_rest);
+    result = ReadExactly(socket, body.data(), body_size, poll_ms, keep_waiting);
     if (result != ReadResult::kDone && body_size > 0) {
       return Ended(ReadResult::kTruncated, "body");
     }
@@ -124,7 +122,7 @@ IgtlMessage ReceiveIgtlMessage(igtl::Socket* socket, int poll_ms,
   }
   result =
       ReadExactly(socket, static_cast<char*>(transform->GetPackBodyPointer()),
-                  body_size, poll_ms, wait_for_rest);
+                  body_size, poll_ms, keep_waiting);
   if (result != ReadResult::kDone) return Ended(ReadResult::kTruncated, "body");
   if (!(transform->Unpack(/*crccheck=*/1) & igtl::MessageHeader::UNPACK_BODY)) {
     message.kind = IgtlMessage::kSkipped;

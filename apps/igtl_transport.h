@@ -20,7 +20,7 @@ struct IgtlMessage {
     kSkipped,    // anything else, with `problem` saying why
     kTimeout,    // nothing arrived and `keep_waiting` said stop
     kClosed,     // the peer closed the connection between messages
-    kTruncated,  // it closed (or broke the framing) inside a message
+    kTruncated,  // it closed, stalled or broke the framing inside a message
   };
   Kind kind = kClosed;
   std::string device_name;  // e.g. "StylusToTracker"
@@ -38,8 +38,8 @@ void ParseHostPort(const std::string& text, const std::string& flag,
 igtl::ClientSocket::Pointer ConnectIgtl(const std::string& host, int port);
 
 // The next message. Waits in steps of `poll_ms`, asking `keep_waiting`
-// after each empty step whether to go on (a time limit, Ctrl-C); a message
-// begun is always read to its end unless the peer closes.
+// after each empty step whether to go on (a time limit, Ctrl-C); given up
+// inside a message, the stream is cut (kTruncated).
 IgtlMessage ReceiveIgtlMessage(igtl::Socket* socket, int poll_ms,
                                const std::function<bool()>& keep_waiting);
 

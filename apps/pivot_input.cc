@@ -155,15 +155,18 @@ PivotInput PoseInputFromFlags() {
   if (!skipped.empty()) input.notes.push_back(skipped);
   input.notes.insert(input.notes.end(), recording.notes.begin(),
                      recording.notes.end());
-  // Refuse a static or barely rotated recording before solving.
-  PoseQualityOptions quality;
-  quality.pivot = CalibrationOptionsFromFlags().pivot;
-  quality.min_translation_mm = FLAGS_min_translation_mm;
-  CheckPoseQuality(MeasurePoseQuality(input.poses), quality);
+  CheckPoseRecordingQuality(input.poses);
   return input;
 }
 
 }  // namespace
+
+void CheckPoseRecordingQuality(const std::vector<Rigid3>& poses) {
+  PoseQualityOptions quality;
+  quality.pivot = CalibrationOptionsFromFlags().pivot;
+  quality.min_translation_mm = FLAGS_min_translation_mm;
+  CheckPoseQuality(MeasurePoseQuality(poses), quality);
+}
 
 PivotInput PivotInputFromFlags(RegistrationMethod registration) {
   const int given =

@@ -36,6 +36,10 @@ struct PivotInput {
 // given, or when a pose recording fails the quality check.
 PivotInput PivotInputFromFlags(RegistrationMethod registration);
 
+// Refuses a static or barely rotated pose recording before solving
+// (--min_rotation_deg, --min_translation_mm): throws InputError.
+void CheckPoseRecordingQuality(const std::vector<Rigid3>& poses);
+
 // The recordings of a PA1 file root: the EM probe as measured, the EM probe
 // corrected for distortion (fitted on the calibration frames), and the
 // optical probe; with the auxiliary file's true posts when

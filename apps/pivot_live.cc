@@ -140,7 +140,9 @@ int Run(const std::vector<std::string>& args) {
       break;
     }
     if (message.kind == IgtlMessage::kTruncated) {
-      stop = {"connection_lost", message.problem, true};
+      // A limit that cut the wait inside a message is the reason.
+      if (stop.reason.empty())
+        stop = {"connection_lost", message.problem, true};
       connected = false;
       break;
     }
@@ -163,8 +165,7 @@ int Run(const std::vector<std::string>& args) {
                      !pose_io_internal::IsIdentityPlaceholder(message.matrix));
     if (frame) {
       live.Add(*frame, composed++);
-      if (live.status().estimates != shown_estimates &&
-          FLAGS_format == "text") {
+      if (live.status().estimates != shown_estimates) {
         shown_estimates = live.status().estimates;
         std::cerr << "live     " << live.ProgressLine() << "\n";
       }
@@ -207,6 +208,7 @@ int Run(const std::vector<std::string>& args) {
                      std::to_string(status.kept) + " frames of " +
                      composer.name() + "; nothing to calibrate");
   }
+  CheckPoseRecordingQuality(input.poses);
   const PivotRun run{options.method, options.calibration};
   const PivotEstimate estimate =
       EstimatePivotFromInput(input, *run.method, run.options);

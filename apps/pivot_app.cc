@@ -83,7 +83,11 @@ int Run(const std::vector<std::string>& args) {
   const PivotInput input = PivotInputFromFlags(run.options.registration);
   const PivotEstimate estimate =
       EstimatePivotFromInput(input, *run.method, run.options);
-  const std::string json = PivotReportJson(input, run, estimate);
+  // The JSON holds every frame's residual: built only when it is used.
+  const bool want_json = FLAGS_format == "json" ||
+                         (output && output->format == CalibrationFormat::kJson);
+  const std::string json =
+      want_json ? PivotReportJson(input, run, estimate) : std::string();
   std::cout << (FLAGS_format == "json" ? json
                                        : PivotReportText(input, run, estimate));
   if (output) {

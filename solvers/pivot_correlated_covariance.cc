@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace ciscal {
 namespace {
@@ -126,7 +127,34 @@ double BartlettRecovery(const Decay& d, double m) {
   return kept / (1.0 + 2.0 * d.c * d.phi / (1.0 - d.phi));
 }
 
+// With zero padding, the moving sums S_t of w consecutive columns of x give
+// sum_t S_t S_t^T = sum_l (w - |l|)_+ Gamma_l.
+Eigen::MatrixXd MovingSumScatter(const Eigen::MatrixXd& x, int width) {
+  const int num_frames = static_cast<int>(x.cols());
+  Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(x.rows(), x.rows());
+  if (width <= 0) return scatter;
+  Eigen::VectorXd window = Eigen::VectorXd::Zero(x.rows());
+  // Window t holds columns [t - width + 1, t], t = 0 .. K + width - 2.
+  for (int t = 0; t < num_frames + width - 1; ++t) {
+    if (t < num_frames) window += x.col(t);
+    if (t >= width) window -= x.col(t - width);
+    scatter.selfadjointView<Eigen::Lower>().rankUpdate(window);
+  }
+  return scatter.selfadjointView<Eigen::Lower>();
+}
+
 }  // namespace
+
+// For m = a + f (a whole, 0 <= f < 1), (m - |l|)_+ = (1 - f) (a - |l|)_+ +
+// f (a + 1 - |l|)_+ at every whole l.
+Eigen::MatrixXd BartlettSum(const Eigen::MatrixXd& x, double m) {
+  CHECK_GE(m, 1.0);
+  const int whole = static_cast<int>(std::floor(m));
+  const double fraction = m - whole;
+  Eigen::MatrixXd sum = (1.0 - fraction) * MovingSumScatter(x, whole);
+  if (fraction > 0.0) sum += fraction * MovingSumScatter(x, whole + 1);
+  return sum / m;
+}
 
 double Hotelling3Quantile95(double nu) {
   if (!(nu < 1e7)) return kChiSquare3Dof95;
@@ -179,15 +207,7 @@ LongRunCovariance EstimateLongRunCovariance(
                                    BartlettRecovery(decay, m));
 
   const Eigen::MatrixXd gamma0 = influence * influence.transpose();
-  Eigen::MatrixXd sum = gamma0;
-  for (int l = 1; l <= result.bandwidth; ++l) {
-    const double weight = 1.0 - l / m;
-    if (weight <= 0.0) break;
-    const Eigen::MatrixXd gamma =
-        influence.rightCols(num_frames - l) *
-        influence.leftCols(num_frames - l).transpose();
-    sum += weight * (gamma + gamma.transpose());
-  }
+  const Eigen::MatrixXd sum = BartlettSum(influence, m);
   const double b = std::min(1.0, m * leverage);
   const double lag0_b = std::min(1.0, leverage);
   result.covariance = sum / ((1.0 - b + b * b / 3.0) * recovery);
@@ -240,19 +260,49 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
-// The share by which the lag-0 sandwich of (tip, post) falls short under
-// independent, equal-variance errors: its expectation is
+// Frame k's part of the sandwich: its information in the IRLS form (rho''
+// left out) and exact, and its score.
+struct FrameTerms {
+  Eigen::MatrixXd irls, exact;
+  Eigen::VectorXd score;
+};
+using FrameTermsFn = std::function<void(int k, FrameTerms* terms)>;
+
+// H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
+// when the exact Hessian of a redescending loss is not positive definite,
+// many frames on its descending side, the IRLS one), and the leverage: the
+// share by which the lag-0 sandwich of (tip, post) falls short under
+// independent, equal-variance errors. Its expectation is
 // H^-1 (H - sum_k H_k H^-1 H_k) H^-1 against the truth H^-1, compared in
-// trace through `to_pivot` (1 / K when every frame weighs the same).
-double PivotLeverage(const std::vector<Eigen::MatrixXd>& frame_information,
-                     const Eigen::MatrixXd& h_inverse,
-                     const Eigen::MatrixXd& to_pivot) {
+// trace through `to_pivot` (1 / K when every frame weighs the same). The
+// terms are computed twice rather than kept: one p x p matrix per frame was
+// most of the memory at 10^6 frames.
+CorrelatedPivotUncertainty Sandwich(
+    int num_frames, int p, const FrameTermsFn& frame_terms,
+    const Eigen::MatrixXd& to_pivot, const PivotEstimate& estimate,
+    const CorrelatedCovarianceOptions& options) {
+  Eigen::MatrixXd exact = Eigen::MatrixXd::Zero(p, p);
+  Eigen::MatrixXd irls = Eigen::MatrixXd::Zero(p, p);
+  Eigen::MatrixXd scores(p, num_frames);
+  FrameTerms terms;
+  for (int k = 0; k < num_frames; ++k) {
+    frame_terms(k, &terms);
+    exact += terms.exact;
+    irls += terms.irls;
+    scores.col(k) = terms.score;
+  }
+  const bool exact_definite =
+      Eigen::LLT<Eigen::MatrixXd>(exact).info() == Eigen::Success;
+  const Eigen::MatrixXd h_inverse = (exact_definite ? exact : irls).inverse();
   const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
   double shortfall = 0.0;
-  for (const Eigen::MatrixXd& hk : frame_information) {
-    shortfall += (t * hk * h_inverse * hk * t.transpose()).trace();
+  for (int k = 0; k < num_frames; ++k) {
+    frame_terms(k, &terms);
+    shortfall +=
+        (t * terms.exact * h_inverse * terms.exact * t.transpose()).trace();
   }
-  return shortfall / (t * to_pivot.transpose()).trace();
+  const double leverage = shortfall / (t * to_pivot.transpose()).trace();
+  return Summarise(h_inverse * scores, to_pivot, leverage, estimate, options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
@@ -262,19 +312,6 @@ std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
   double rho[3];
   loss->Evaluate(s, rho);
   return {rho[1], rho[2]};
-}
-
-// The information H = sum_k H_k, or, when the exact Hessian of a
-// redescending loss is not positive definite (many frames on its
-// descending side), the IRLS one with rho'' left out.
-Eigen::MatrixXd Information(const std::vector<Eigen::MatrixXd>& exact,
-                            std::vector<Eigen::MatrixXd>* irls) {
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(exact[0].rows(), exact[0].cols());
-  for (const Eigen::MatrixXd& hk : exact) h += hk;
-  if (Eigen::LLT<Eigen::MatrixXd>(h).info() == Eigen::Success) return h;
-  h.setZero();
-  for (const Eigen::MatrixXd& hk : *irls) h += hk;
-  return h;
 }
 
 Eigen::Matrix3d Skew(const Vec3& v) {
@@ -296,11 +333,7 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
   const bool least_squares =
       dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
   const std::vector<int>& rejected = estimate.rejected_frames;
-  Eigen::MatrixXd scores(6, num_frames);
-  std::vector<Eigen::MatrixXd> exact, irls;
-  exact.reserve(num_frames);
-  irls.reserve(num_frames);
-  for (int k = 0; k < num_frames; ++k) {
+  const auto frame_terms = [&](int k, FrameTerms* terms) {
     const Eigen::Matrix3d rotation = poses[k].linear();
     const Vec3 e = rotation * tip + poses[k].translation() - post;
     auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
@@ -311,15 +344,12 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     Eigen::Matrix<double, 3, 6> j;
     j << rotation, -Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 6, 1> g = j.transpose() * e;
-    irls.push_back(d1 * j.transpose() * j);
-    exact.push_back(irls.back() + 2.0 * d2 * g * g.transpose());
-    scores.col(k) = d1 * g;
-  }
-  const Eigen::MatrixXd h_inverse = Information(exact, &irls).inverse();
-  const Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Identity(6, 6);
-  return Summarise(h_inverse * scores, to_pivot,
-                   PivotLeverage(exact, h_inverse, to_pivot), estimate,
-                   options);
+    terms->irls = d1 * j.transpose() * j;
+    terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
+    terms->score = d1 * g;
+  };
+  return Sandwich(num_frames, 6, frame_terms, Eigen::MatrixXd::Identity(6, 6),
+                  estimate, options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -334,11 +364,7 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
       MakeLoss(ScaledLossOptions(loss, std::sqrt(n)));
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
-  Eigen::MatrixXd scores(p, num_frames);
-  std::vector<Eigen::MatrixXd> exact, irls;
-  exact.reserve(num_frames);
-  irls.reserve(num_frames);
-  for (int k = 0; k < num_frames; ++k) {
+  const auto frame_terms = [&](int k, FrameTerms* terms) {
     const Eigen::Matrix3d rotation = estimate.poses[k].linear();
     // Residuals and Jacobians in theta (jt) and in a left rotation
     // increment of R_k (jr), stacked over the markers.
@@ -360,19 +386,16 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     }
     // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
     const Eigen::VectorXd g = jt.transpose() * e;
-    irls.push_back(d1 * hk);
-    exact.push_back(irls.back() + 2.0 * d2 * g * g.transpose());
-    scores.col(k) = d1 * g;
-  }
-  const Eigen::MatrixXd h_inverse = Information(exact, &irls).inverse();
+    terms->irls = d1 * hk;
+    terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
+    terms->score = d1 * g;
+  };
   Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Zero(6, p);
   for (int j = 0; j < n; ++j) {
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Summarise(h_inverse * scores, to_pivot,
-                   PivotLeverage(exact, h_inverse, to_pivot), estimate,
-                   options);
+  return Sandwich(num_frames, p, frame_terms, to_pivot, estimate, options);
 }
 
 }  // namespace ciscal

@@ -92,6 +92,11 @@ LongRunCovariance EstimateLongRunCovariance(
     const std::vector<int>& components = {},
     const CorrelatedCovarianceOptions& options = {});
 
+// The Bartlett kernel's sum sum_{|l| < m} (1 - |l| / m) Gamma_l of the
+// columns of x (p x K), Gamma_l = sum_k x_{k+l} x_k^T, by moving sums in
+// O(K p^2) whatever m >= 1 (lag by lag it is O(K m p^2), and m grows with K).
+Eigen::MatrixXd BartlettSum(const Eigen::MatrixXd& x, double m);
+
 // Hotelling's 95% quantile for a 3D region whose covariance has nu degrees
 // of freedom: 3 nu / (nu - 2) F_{3, nu - 2}(0.95); 7.815 as nu -> infinity.
 double Hotelling3Quantile95(double nu);

@@ -39,8 +39,10 @@ void FinishRefinement(const RefineOptions& options,
                       const BlockRejection& rejection, int min_kept, int dof,
                       PivotEstimate* estimate);
 
-// ParameterCovariance scaled by sigma^2; false when J^T J is singular or
-// the covariance was not asked for.
+// The covariance of `blocks`, every variable block of the problem (as
+// SchurMarginalCovariance with no frame blocks: (J^T J)^-1, loss applied),
+// scaled by sigma^2; false when J^T J is singular or the covariance was not
+// asked for.
 bool ScaledCovariance(const RefineOptions& options,
                       const std::vector<const double*>& blocks, double sigma,
                       ceres::Problem* problem, Eigen::MatrixXd* covariance);

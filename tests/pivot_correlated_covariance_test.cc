@@ -75,6 +75,30 @@ TEST(LongRunCovariance, MatchesTheVarianceOfAnAr1Mean) {
   EXPECT_LT(sum_iid / sum_means2, 0.1);  // (1 - rho) / (1 + rho) = 0.05
 }
 
+// The moving-sum Bartlett sum (issue 15: linear in frames whatever the
+// bandwidth) equals the lag-by-lag sum, for whole and fractional m, m
+// beyond the frames included.
+TEST(BartlettSum, EqualsTheLagByLagSum) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd x(3, 50);
+  for (int k = 0; k < x.cols(); ++k) {
+    for (int a = 0; a < 3; ++a) {
+      x(a, k) = normal(rng) + (k > 0 ? 0.8 * x(a, k - 1) : 0.0);
+    }
+  }
+  for (const double m : {1.0, 1.5, 3.0, 7.25, 49.9, 60.0}) {
+    SCOPED_TRACE(m);
+    Eigen::MatrixXd expected = x * x.transpose();
+    for (int l = 1; l < m && l < x.cols(); ++l) {
+      const Eigen::MatrixXd gamma =
+          x.rightCols(x.cols() - l) * x.leftCols(x.cols() - l).transpose();
+      expected += (1.0 - l / m) * (gamma + gamma.transpose());
+    }
+    EXPECT_LT((BartlettSum(x, m) - expected).norm(), 1e-10 * expected.norm());
+  }
+}
+
 // Independent marker noise, 40 frames, the closed form: the HAC region
 // covers the true post about as often as the independent one, 90-98%.
 TEST(PoseModelCorrelatedUncertainty, CoversUnderIndependentNoise) {

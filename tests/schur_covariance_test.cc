@@ -9,6 +9,7 @@
 #include "sim/synthetic.h"
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_error_terms.h"
+#include "solvers/registration.h"
 #include "solvers/robust_loss.h"
 
 namespace ciscal {
@@ -111,6 +112,34 @@ TEST(SchurCovariance, EqualsCeresWithARobustLossAndHeldFrames) {
     // As RefinePivotJoint does: the slipped frames' rotations held fixed.
     JointProblem joint(rec, LossType::kCauchy, rec.outlier_frames);
     ExpectSameAsCeres(&joint, "cauchy, seed " + std::to_string(seed));
+  }
+}
+
+// The pose model (tip and post only, no frame blocks), as RefinePivotPoses
+// builds it: the same as ceres::Covariance, least squares and robust.
+TEST(SchurCovariance, EqualsCeresOnThePoseModel) {
+  for (const LossType type : {LossType::kTrivial, LossType::kCauchy}) {
+    const PivotRecording rec = Recording(4, 40, 0.2, 0.2, 7);
+    Vec3 tip = rec.tip, post = rec.post;
+    LossOptions loss;
+    loss.type = type;
+    loss.scale_mm = 1.0;
+    ceres::Problem problem;
+    ceres::LossFunction* shared_loss = MakeLoss(loss).release();
+    for (const PointCloud& frame : rec.frames) {  // measured, slips included
+      const Rigid3 pose =
+          Register(RegistrationMethod::kHorn, rec.geometry, frame);
+      problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose), shared_loss,
+                               tip.data(), post.data());
+    }
+    SolveProblem(RefineOptions(), &problem);
+    Eigen::MatrixXd ceres_covariance, schur;
+    ASSERT_TRUE(ParameterCovariance({tip.data(), post.data()}, &problem,
+                                    &ceres_covariance));
+    ASSERT_TRUE(
+        SchurMarginalCovariance(&problem, {tip.data(), post.data()}, &schur));
+    EXPECT_LT((schur - ceres_covariance).norm() / ceres_covariance.norm(), 1e-9)
+        << LossTypeToString(type);
   }
 }
 

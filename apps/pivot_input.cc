@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <utility>
 
 #include "core/error.h"
 #include "core/pa1_io.h"
@@ -138,7 +139,7 @@ PivotInput PoseInputFromFlags() {
   options.format = ParsePoseFormat(FLAGS_pose_format);
   options.transform_name = FLAGS_transform;
   options.tool = FLAGS_tool;
-  const PoseRecording recording = ReadPoseRecording(FLAGS_poses, options);
+  PoseRecording recording = ReadPoseRecording(FLAGS_poses, options);
   PivotInput input;
   input.label = "tool";
   input.source =
@@ -147,12 +148,12 @@ PivotInput PoseInputFromFlags() {
                                         : ", " + recording.transform_name) +
       (recording.tool_name.empty() ? "" : ", tool " + recording.tool_name) +
       ")";
-  input.poses = recording.poses;
-  input.frames = recording.markers;
-  input.frame_numbers = recording.frame_indices;
-  input.frame_ids = recording.frame_ids;
   const std::string skipped = DescribeSkipped(recording);
   if (!skipped.empty()) input.notes.push_back(skipped);
+  input.poses = std::move(recording.poses);
+  input.frames = std::move(recording.markers);
+  input.frame_numbers = std::move(recording.frame_indices);
+  input.frame_ids = std::move(recording.frame_ids);
   input.notes.insert(input.notes.end(), recording.notes.begin(),
                      recording.notes.end());
   // Refuse a static or barely rotated recording before solving.

@@ -36,7 +36,10 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
     problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose), shared_loss,
                              tip.data(), post.data());
   }
-  estimate.solver = SolveProblem(options, &problem);
+  // Six unknowns: the normal equations, not a QR of the dense 3K x 6
+  // Jacobian's copy (144 bytes a frame).
+  estimate.solver =
+      SolveProblem(options, &problem, ceres::DENSE_NORMAL_CHOLESKY);
   ComputePivotResiduals(poses, &estimate.pivot);
 
   std::vector<double> squared_norms;

@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "apps/app_main.h"
+#include "core/course_io.h"
 #include "core/error.h"
+#include "core/output_files.h"
 #include "core/pa1_io.h"
 #include "sim/synthetic.h"
 
@@ -56,12 +58,28 @@ int Run(const std::vector<std::string>& args) {
   Rng rng(FLAGS_seed);
   const Pa1Dataset data = GeneratePa1Dataset(scenario, &rng);
   const std::string& root = FLAGS_out_root;
-  WriteCalBody(root + "-calbody.txt", data.calbody);
-  WriteCalReadings(root + "-calreadings.txt", data.calreadings);
-  WriteEmPivot(root + "-empivot.txt", data.empivot);
-  WriteOptPivot(root + "-optpivot.txt", data.optpivot);
-  WriteOutput1(root + "-output1.txt", data.truth);
-  WriteAuxiliary(root + "-auxilliary1.txt", data.auxiliary);
+  // All six or none: a failure midway (a full disk, a folder in the way)
+  // leaves no partial data set to be mistaken for a whole one.
+  OutputFiles out;
+  const auto add = [&](const std::string& suffix, const auto& text) {
+    const std::string path = root + suffix;
+    out.Add(path, text(path));
+  };
+  add("-calbody.txt",
+      [&](const std::string& p) { return CalBodyText(p, data.calbody); });
+  add("-calreadings.txt", [&](const std::string& p) {
+    return CalReadingsText(p, data.calreadings);
+  });
+  add("-empivot.txt", [&](const std::string& p) {
+    return PointFramesText(p, data.empivot.frames);
+  });
+  add("-optpivot.txt",
+      [&](const std::string& p) { return OptPivotText(p, data.optpivot); });
+  add("-output1.txt",
+      [&](const std::string& p) { return Output1Text(p, data.truth); });
+  add("-auxilliary1.txt",
+      [&](const std::string& p) { return AuxiliaryText(p, data.auxiliary); });
+  out.Commit();
   std::printf(
       "wrote %s-{calbody,calreadings,empivot,optpivot,output1,"
       "auxilliary1}.txt (seed %llu)\n",

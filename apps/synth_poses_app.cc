@@ -77,16 +77,20 @@ int Run(const std::vector<std::string>& args) {
     recording.tracking_error_mm.push_back(fit.rms);
   }
   const std::string root = FLAGS_out_dir + "/pivot";
-  CreateFolders(root + "-matrices");
-  WritePoseMatrices(root + "-matrices.txt", recording);
+  // All four or none (a failure midway left a partial set behind).
+  std::vector<std::pair<std::string, std::string>> matrices;
   for (size_t i = 0; i < recording.poses.size(); ++i) {
     char name[32];
-    std::snprintf(name, sizeof(name), "/%04d.txt", recording.frame_indices[i]);
-    WritePoseMatrices(root + "-matrices" + name,
-                      MakePoseRecording({recording.poses[i]}));
+    std::snprintf(name, sizeof(name), "%04d.txt", recording.frame_indices[i]);
+    matrices.emplace_back(
+        name, PoseMatricesText(MakePoseRecording({recording.poses[i]})));
   }
-  WritePlusSequence(root + ".igs.mha", recording, "StylusToReference");
-  WritePoseCsv(root + ".csv", recording);
+  OutputFiles out;
+  out.Add(root + "-matrices.txt", PoseMatricesText(recording));
+  out.AddFolder(root + "-matrices", matrices);
+  out.Add(root + ".igs.mha", PlusSequenceText(recording, "StylusToReference"));
+  out.Add(root + ".csv", PoseCsvText(recording));
+  out.Commit();
 
   const PivotResult result = SolvePivotAlgebraic(recording.poses);
   std::printf(

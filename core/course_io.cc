@@ -52,13 +52,18 @@ std::vector<PointCloud> ReadPointFrames(const std::string& path,
   return frames;
 }
 
-void WritePointFrames(const std::string& path,
-                      const std::vector<PointCloud>& frames) {
+std::string PointFramesText(const std::string& path,
+                            const std::vector<PointCloud>& frames) {
   const auto same = [](const PointCloud& f) -> const PointCloud& { return f; };
   std::string out = CountsHeader(
       {CommonSize(frames, same), static_cast<long long>(frames.size())}, path);
   for (const PointCloud& frame : frames) AppendPoints(frame, &out);
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WritePointFrames(const std::string& path,
+                      const std::vector<PointCloud>& frames) {
+  WriteFileAtomically(path, PointFramesText(path, frames));
 }
 
 PointCloud ReadPointList(const std::string& path, const std::string& header,

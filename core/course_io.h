@@ -30,6 +30,8 @@ std::vector<PointCloud> ReadPointFrames(const std::string& path,
                                         const FramesFormat& format);
 void WritePointFrames(const std::string& path,
                       const std::vector<PointCloud>& frames);
+std::string PointFramesText(const std::string& path,
+                            const std::vector<PointCloud>& frames);
 
 // "N, NAME", then N points (ct-fiducials, output2).
 PointCloud ReadPointList(const std::string& path, const std::string& header,

@@ -202,15 +202,29 @@ void OutputFiles::AddFolder(
 }
 
 void OutputFiles::Commit() {
-  // A folder where a file goes would fail its rename after others were in
-  // place: refuse before renaming any.
+  // A folder where a file goes, or a file where a folder goes, would fail
+  // its rename after others were in place: refuse before renaming any.
   for (const Staged& staged : staged_) {
     struct stat info;
-    if (!staged.folder && stat(staged.target.c_str(), &info) == 0 &&
-        S_ISDIR(info.st_mode)) {
+    if (stat(staged.target.c_str(), &info) != 0) continue;
+    if (!staged.folder && S_ISDIR(info.st_mode)) {
       Fail(staged.target, "cannot write file", EISDIR);
     }
+    if (staged.folder && !S_ISDIR(info.st_mode)) {
+      Fail(staged.target, "cannot write folder", ENOTDIR);
+    }
   }
+  // Should a rename still fail, the ones already made are removed: none of
+  // the set is left, rather than a part of it.
+  std::vector<std::string> renamed;
+  const auto fail_and_remove_renamed = [&renamed](const std::string& target,
+                                                  const char* what, int error) {
+    for (const std::string& path : renamed) {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+    Fail(target, what, error);
+  };
   for (Staged& staged : staged_) {
     struct stat info;
     if (staged.folder && stat(staged.target.c_str(), &info) == 0 &&
@@ -222,7 +236,8 @@ void OutputFiles::Commit() {
       {
         const SignalsBlocked blocked;
         if (mkdtemp(old.data()) == nullptr) {
-          Fail(staged.target, "cannot replace folder", errno);
+          fail_and_remove_renamed(staged.target, "cannot replace folder",
+                                  errno);
         }
         slot = Register(old, true);
       }
@@ -230,21 +245,22 @@ void OutputFiles::Commit() {
         const int error = errno;
         rmdir(old.c_str());
         Unregister(slot);
-        Fail(staged.target, "cannot replace folder", error);
+        fail_and_remove_renamed(staged.target, "cannot replace folder", error);
       }
       std::error_code ignored;
       if (std::rename(staged.temporary.c_str(), staged.target.c_str()) != 0) {
         const int error = errno;
         std::rename(old.c_str(), staged.target.c_str());
         Unregister(slot);
-        Fail(staged.target, "cannot write folder", error);
+        fail_and_remove_renamed(staged.target, "cannot write folder", error);
       }
       std::filesystem::remove_all(old, ignored);
       Unregister(slot);
     } else if (std::rename(staged.temporary.c_str(), staged.target.c_str()) !=
                0) {
-      Fail(staged.target, "cannot write file", errno);
+      fail_and_remove_renamed(staged.target, "cannot write file", errno);
     }
+    renamed.push_back(staged.target);
     Unregister(staged.slot);
     staged.slot = -1;
     staged.temporary.clear();

@@ -19,7 +19,9 @@ namespace ciscal {
 // temporaries sit beside their targets (a rename within one file system) and
 // are named ".ciscal-XXXXXX", short whatever the target's name, so a target
 // name of up to 255 bytes works. Throws InputError, naming the file, when a
-// file cannot be written or renamed.
+// file cannot be written or renamed; Commit first refuses a folder where a
+// file goes and a file where a folder goes, and should a rename still fail,
+// removes the targets it had renamed, so that none of the set is left.
 class OutputFiles {
  public:
   OutputFiles() = default;

@@ -124,7 +124,7 @@ Auxiliary ReadAuxiliary(const std::string& path) {
   return auxiliary;
 }
 
-void WriteCalBody(const std::string& path, const CalBody& body) {
+std::string CalBodyText(const std::string& path, const CalBody& body) {
   std::string out =
       CountsHeader({body.em_base_optical.size(), body.object_optical.size(),
                     body.object_em.size()},
@@ -132,11 +132,15 @@ void WriteCalBody(const std::string& path, const CalBody& body) {
   AppendPoints(body.em_base_optical, &out);
   AppendPoints(body.object_optical, &out);
   AppendPoints(body.object_em, &out);
-  WriteFileAtomically(path, out);
+  return out;
 }
 
-void WriteCalReadings(const std::string& path,
-                      const std::vector<CalFrame>& frames) {
+void WriteCalBody(const std::string& path, const CalBody& body) {
+  WriteFileAtomically(path, CalBodyText(path, body));
+}
+
+std::string CalReadingsText(const std::string& path,
+                            const std::vector<CalFrame>& frames) {
   const auto d = [](const CalFrame& f) -> const PointCloud& {
     return f.em_base_optical;
   };
@@ -155,15 +159,20 @@ void WriteCalReadings(const std::string& path,
     AppendPoints(frame.object_optical, &out);
     AppendPoints(frame.object_em, &out);
   }
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteCalReadings(const std::string& path,
+                      const std::vector<CalFrame>& frames) {
+  WriteFileAtomically(path, CalReadingsText(path, frames));
 }
 
 void WriteEmPivot(const std::string& path, const EmPivot& pivot) {
   WritePointFrames(path, pivot.frames);
 }
 
-void WriteOptPivot(const std::string& path,
-                   const std::vector<OptFrame>& frames) {
+std::string OptPivotText(const std::string& path,
+                         const std::vector<OptFrame>& frames) {
   const auto d = [](const OptFrame& f) -> const PointCloud& {
     return f.em_base_optical;
   };
@@ -177,7 +186,12 @@ void WriteOptPivot(const std::string& path,
     AppendPoints(frame.em_base_optical, &out);
     AppendPoints(frame.probe_optical, &out);
   }
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteOptPivot(const std::string& path,
+                   const std::vector<OptFrame>& frames) {
+  WriteFileAtomically(path, OptPivotText(path, frames));
 }
 
 std::string Output1Text(const std::string& path, const Output1& output) {
@@ -196,7 +210,7 @@ void WriteOutput1(const std::string& path, const Output1& output) {
   WriteFileAtomically(path, Output1Text(path, output));
 }
 
-void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {
+std::string AuxiliaryText(const std::string& path, const Auxiliary& auxiliary) {
   std::string out = BaseName(path) + "\n";
   const auto line = [&out](const char* label, const std::optional<Vec3>& p) {
     if (p) out += std::string(label) + " position = " + FormatPoint(*p);
@@ -205,7 +219,11 @@ void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {
   line("EM pivot post est   ", auxiliary.em_post_estimated);
   line("Optical pivot post actual", auxiliary.opt_post_actual);
   line("Optical pivot post est   ", auxiliary.opt_post_estimated);
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary) {
+  WriteFileAtomically(path, AuxiliaryText(path, auxiliary));
 }
 
 }  // namespace ciscal

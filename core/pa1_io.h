@@ -73,6 +73,14 @@ void WriteOutput1(const std::string& path, const Output1& output);
 // What WriteOutput1 writes (for WriteFilesTogether).
 std::string Output1Text(const std::string& path, const Output1& output);
 void WriteAuxiliary(const std::string& path, const Auxiliary& auxiliary);
+// What the other writers write (for OutputFiles, a data set all or none;
+// an empivot is PointFramesText of its frames, core/course_io.h).
+std::string CalBodyText(const std::string& path, const CalBody& body);
+std::string CalReadingsText(const std::string& path,
+                            const std::vector<CalFrame>& frames);
+std::string OptPivotText(const std::string& path,
+                         const std::vector<OptFrame>& frames);
+std::string AuxiliaryText(const std::string& path, const Auxiliary& auxiliary);
 
 }  // namespace ciscal
 

@@ -675,8 +675,7 @@ PoseRecording ReadPoseCsv(const std::string& path, const std::string& tool) {
   return recording;
 }
 
-void WritePoseMatrices(const std::string& path,
-                       const PoseRecording& recording) {
+std::string PoseMatricesText(const PoseRecording& recording) {
   std::string out;
   for (const Rigid3& pose : recording.poses) {
     for (int row = 0; row < 4; ++row) {
@@ -684,11 +683,16 @@ void WritePoseMatrices(const std::string& path,
     }
     out += "\n";
   }
-  WriteFileAtomically(path, out);
+  return out;
 }
 
-void WritePlusSequence(const std::string& path, const PoseRecording& recording,
-                       const std::string& transform_name) {
+void WritePoseMatrices(const std::string& path,
+                       const PoseRecording& recording) {
+  WriteFileAtomically(path, PoseMatricesText(recording));
+}
+
+std::string PlusSequenceText(const PoseRecording& recording,
+                             const std::string& transform_name) {
   const std::vector<std::pair<int, int>> frames = FramesInOrder(recording);
   std::string out =
       "ObjectType = Image\nNDims = 3\nAnatomicalOrientation = RAI\n"
@@ -713,10 +717,15 @@ void WritePlusSequence(const std::string& path, const PoseRecording& recording,
            "TransformStatus = " + (pose_index < 0 ? "MISSING" : "OK") + "\n" +
            prefix + "ImageStatus = INVALID\n";
   }
-  WriteFileAtomically(path, out + "ElementDataFile = LOCAL\n");
+  return out + "ElementDataFile = LOCAL\n";
 }
 
-void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
+void WritePlusSequence(const std::string& path, const PoseRecording& recording,
+                       const std::string& transform_name) {
+  WriteFileAtomically(path, PlusSequenceText(recording, transform_name));
+}
+
+std::string PoseCsvText(const PoseRecording& recording) {
   const bool has_error = !recording.tracking_error_mm.empty();
   if (has_error) {
     CHECK_EQ(recording.tracking_error_mm.size(), recording.poses.size());
@@ -746,7 +755,11 @@ void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
     }
     out += "\n";
   }
-  WriteFileAtomically(path, out);
+  return out;
+}
+
+void WritePoseCsv(const std::string& path, const PoseRecording& recording) {
+  WriteFileAtomically(path, PoseCsvText(recording));
 }
 
 }  // namespace ciscal

@@ -157,6 +157,11 @@ void WritePlusSequence(const std::string& path, const PoseRecording& recording,
 // Columns Frame, State, Q0, Qx, Qy, Qz, Tx, Ty, Tz and, when the recording
 // has tracking errors, Error.
 void WritePoseCsv(const std::string& path, const PoseRecording& recording);
+// What the writers above write (for OutputFiles, several files all or none).
+std::string PoseMatricesText(const PoseRecording& recording);
+std::string PlusSequenceText(const PoseRecording& recording,
+                             const std::string& transform_name);
+std::string PoseCsvText(const PoseRecording& recording);
 
 }  // namespace ciscal
 

@@ -82,6 +82,31 @@ TEST_F(HardeningAppTest, ALongDataSetNameWorks) {
                          "-output1.txt"));
 }
 
+// Item 11: the synthetic writers write their sets all or none; a target in
+// the way of the last file fails the run before any file of the set appears.
+TEST_F(HardeningAppTest, SyntheticSetsAreWrittenAllOrNone) {
+  TempDir out;
+  const std::string root = out.path() + "/s";
+  std::filesystem::create_directory(root + "-auxilliary1.txt");
+  const CommandResult synth =
+      RunCommand(std::string(CISCAL_SYNTH_APP) + " --out_root=" + Quoted(root));
+  EXPECT_EQ(synth.exit_code, 1) << synth.output();
+  EXPECT_THAT(synth.err, HasSubstr("s-auxilliary1.txt: cannot write file"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(out.path()),
+                          std::filesystem::directory_iterator()),
+            1);
+
+  const std::string poses = out.path() + "/poses";
+  std::filesystem::create_directories(poses + "/pivot.csv");
+  const CommandResult synth_poses = RunCommand(
+      std::string(CISCAL_SYNTH_POSES_APP) + " --out_dir=" + Quoted(poses));
+  EXPECT_EQ(synth_poses.exit_code, 1) << synth_poses.output();
+  EXPECT_THAT(synth_poses.err, HasSubstr("pivot.csv: cannot write file"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(poses),
+                          std::filesystem::directory_iterator()),
+            1);
+}
+
 // Item 12: a writer refuses a name its reader would refuse, before writing
 // anything.
 TEST_F(HardeningAppTest, WritersRefuseNamesTheirReadersRefuse) {

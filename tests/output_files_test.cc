@@ -62,6 +62,27 @@ TEST(OutputFiles, AFailureLeavesNoneOfTheSet) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
+// Issue 15 item 11: something in the way of a later target is found before
+// the first rename, so no part of the set appears.
+TEST(OutputFiles, SomethingInTheWayLeavesNoneOfTheSet) {
+  TempDir dir;
+  std::filesystem::create_directory(dir.path() + "/b.txt");
+  dir.Write("m", "a file where a folder goes");
+  for (const bool folder_in_the_way : {true, false}) {
+    SCOPED_TRACE(folder_in_the_way);
+    OutputFiles out;
+    out.Add(dir.path() + "/a.txt", "a");
+    if (folder_in_the_way) {
+      out.Add(dir.path() + "/b.txt", "b");
+    } else {
+      out.AddFolder(dir.path() + "/m", {{"0.txt", "zero"}});
+    }
+    EXPECT_THROW(out.Commit(), InputError);
+  }
+  EXPECT_EQ(Entries(dir.path()), (std::vector<std::string>{"b.txt", "m"}));
+  EXPECT_EQ(ReadFileToString(dir.path() + "/m"), "a file where a folder goes");
+}
+
 TEST(OutputFiles, ATargetNameOf255BytesWorks) {
   TempDir dir;
   // The temporary's name is short whatever the target's (it was the target's

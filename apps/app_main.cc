@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "core/error.h"
+#include "core/string_util.h"
 #include "core/text_reader.h"
 
 DECLARE_bool(help);
@@ -81,6 +82,13 @@ int RunReportingInputErrors(const std::function<int()>& body) {
     return 1;
   }
   return status;
+}
+
+void CheckFlagRange(const std::string& name, double value, double lo,
+                    double hi) {
+  if (value >= lo && value <= hi) return;
+  throw InputError(StringPrintf("--%s must be between %.10g and %.10g, got %g",
+                                name.c_str(), lo, hi, value));
 }
 
 }  // namespace ciscal

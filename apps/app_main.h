@@ -19,6 +19,12 @@ int AppMain(int argc, char** argv, const std::string& usage,
 // turns an InputError into "error: ..." on stderr and exit status 1.
 int RunReportingInputErrors(const std::function<int()>& body);
 
+// Throws InputError "--NAME must be between LO and HI, got VALUE" unless
+// lo <= value <= hi (NaN is outside every range): the check every numeric
+// flag gets before it reaches the library.
+void CheckFlagRange(const std::string& name, double value, double lo,
+                    double hi);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_APPS_APP_MAIN_H_

@@ -3,7 +3,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <sstream>
 
 #include "apps/app_main.h"
 #include "core/course_io.h"
@@ -29,26 +28,15 @@ namespace {
 constexpr int kMaxFrames = 100'000;
 constexpr double kMaxNoiseMm = 1000.0;
 
-// Refuses a flag outside [lo, hi] (NaN included).
-template <typename T>
-void CheckFlag(const char* name, T value, T lo, T hi) {
-  if (!(value >= lo && value <= hi)) {
-    std::ostringstream message;
-    message << "--" << name << " must be between " << lo << " and " << hi
-            << ", got " << value;
-    throw InputError(message.str());
-  }
-}
-
 int Run(const std::vector<std::string>& args) {
   if (!args.empty() || FLAGS_out_root.empty()) {
     throw InputError("usage: synth_app --out_root=ROOT [flags] (see --help)");
   }
-  CheckFlag("cal_frames", FLAGS_cal_frames, 1, kMaxFrames);
-  CheckFlag("pivot_frames", FLAGS_pivot_frames, 3, kMaxFrames);
-  CheckFlag("em_noise", FLAGS_em_noise, 0.0, kMaxNoiseMm);
-  CheckFlag("optical_noise", FLAGS_optical_noise, 0.0, kMaxNoiseMm);
-  CheckFlag("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
+  CheckFlagRange("cal_frames", FLAGS_cal_frames, 1, kMaxFrames);
+  CheckFlagRange("pivot_frames", FLAGS_pivot_frames, 3, kMaxFrames);
+  CheckFlagRange("em_noise", FLAGS_em_noise, 0.0, kMaxNoiseMm);
+  CheckFlagRange("optical_noise", FLAGS_optical_noise, 0.0, kMaxNoiseMm);
+  CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
   Pa1Scenario scenario;
   scenario.num_cal_frames = FLAGS_cal_frames;
   scenario.num_pivot_frames = FLAGS_pivot_frames;

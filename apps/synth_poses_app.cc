@@ -46,6 +46,8 @@ int Run(const std::vector<std::string>& args) {
                      std::to_string(FLAGS_frames) +
                      ") and --missing in [0, frames - 3]");
   }
+  CheckFlagRange("noise", FLAGS_noise, 0.0, 1000.0);
+  CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
   CreateFolders(FLAGS_out_dir);
   Rng rng(FLAGS_seed);
   PivotScenario scenario;

@@ -40,7 +40,7 @@ target_link_libraries(pivot_accuracy PRIVATE ciscal_solvers ciscal_sim ciscal_ap
 
 # The honesty of the claimed uncertainty on a real recording (issue 11).
 add_executable(real_recording real_recording.cc)
-target_link_libraries(real_recording PRIVATE ciscal_solvers gflags
+target_link_libraries(real_recording PRIVATE ciscal_solvers ciscal_app_main gflags
                       ciscal_warnings)
 # Realistic scenarios with the peers (issue 11, item 8).
 target_sources(ciscal_bench PRIVATE scenario_sweep.cc)
@@ -51,12 +51,12 @@ target_link_libraries(scenarios PRIVATE ciscal_bench ciscal_app_main
 # The measurement behind the robust estimator's defaults (issue 11, branch
 # robust); prints figures.
 add_executable(robust_choice robust_choice.cc)
-target_link_libraries(robust_choice PRIVATE ciscal_solvers ciscal_sim gflags
+target_link_libraries(robust_choice PRIVATE ciscal_solvers ciscal_app_main ciscal_sim gflags
                       ciscal_warnings)
 
 # Hardening II (issue 15): cost per frame of the apps at 10^3 ... 10^6 frames.
 add_executable(scale_bench scale_bench.cc)
-target_link_libraries(scale_bench PRIVATE ciscal_solvers ciscal_sim gflags
+target_link_libraries(scale_bench PRIVATE ciscal_solvers ciscal_app_main ciscal_sim gflags
                       ciscal_warnings)
 target_compile_definitions(scale_bench PRIVATE
   CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>")

@@ -58,19 +58,30 @@ DEFINE_string(strengths, "0,1,2,4",
 namespace ciscal {
 namespace {
 
-std::vector<double> ParseList(const std::string& flag,
-                              const std::string& text) {
+// Beyond these the simulation and the CRLB are meaningless or overflow
+// (--sigmas=1e300 and --pivot_angle_deg=0 aborted in the CRLB).
+constexpr double kMaxSigmaMm = 100.0;
+constexpr double kMinPivotAngleDeg = 1.0;
+
+// A comma-separated list of numbers in [0, max].
+std::vector<double> ParseList(const std::string& flag, const std::string& text,
+                              double max) {
   if (text.empty()) throw InputError("--" + flag + " is empty");
   std::vector<double> values;
   for (const std::string& item : SplitAndTrim(text, ',')) {
     double value = 0.0;
-    if (!ParseFiniteDouble(item, &value) || value < 0) {
-      throw InputError("--" + flag + ": '" + item +
-                       "' is not a non-negative number");
+    if (!ParseFiniteDouble(item, &value)) {
+      throw InputError("--" + flag + ": '" + item + "' is not a number");
     }
+    CheckFlagRange(flag, value, 0.0, max);
     values.push_back(value);
   }
   return values;
+}
+
+void CheckCommonFlags() {
+  CheckFlagRange("trials", FLAGS_trials, 1, 1e7);
+  CheckFlagRange("threads", FLAGS_threads, 1, 256);
 }
 
 void ParseShard(const std::string& text, int* shard, int* num_shards) {
@@ -112,14 +123,14 @@ bool FlagGiven(const char* name) {
 
 int RunDistortion() {
   DistortionSweepConfig config;
-  config.strengths_mm = ParseList("strengths", FLAGS_strengths);
+  CheckCommonFlags();
+  config.strengths_mm = ParseList("strengths", FLAGS_strengths, kMaxSigmaMm);
   // The pivot sweep's defaults for these would make this sweep slow: a trial
   // here is a distortion fit and two Ceres solves.
-  if (FlagGiven("sigmas")) config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
-  if (FlagGiven("trials")) config.trials = FLAGS_trials;
-  if (config.trials < 1 || FLAGS_threads < 1) {
-    throw InputError("--trials and --threads must be >= 1");
+  if (FlagGiven("sigmas")) {
+    config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas, kMaxSigmaMm);
   }
+  if (FlagGiven("trials")) config.trials = FLAGS_trials;
   config.base_seed = FLAGS_seed;
   config.threads = FLAGS_threads;
   std::printf(
@@ -144,15 +155,15 @@ int RunDistortion() {
 
 int RunRegistration() {
   RegistrationSweepConfig config;
-  config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+  CheckCommonFlags();
+  config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas, kMaxSigmaMm);
   config.num_points.clear();
-  for (double n : ParseList("points", FLAGS_points)) {
+  for (double n : ParseList("points", FLAGS_points, 1e4)) {
     if (n < 3 || n != std::floor(n)) {
       throw InputError("--points must be whole numbers >= 3");
     }
     config.num_points.push_back(static_cast<int>(n));
   }
-  if (FLAGS_trials < 1) throw InputError("--trials must be >= 1");
   config.trials = FLAGS_trials;
   config.base_seed = FLAGS_seed;
   std::printf("registration sweep: base seed %llu, %d trials per cell\n",
@@ -196,20 +207,17 @@ int Run(const std::vector<std::string>& args) {
   } else {
     if (!args.empty()) throw InputError("unexpected arguments (see --help)");
     SweepConfig config;
-    config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+    CheckCommonFlags();
+    CheckFlagRange("markers", FLAGS_markers, 3, 1000);
+    CheckFlagRange("frames", FLAGS_frames, 3, 1e6);
+    CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, kMinPivotAngleDeg,
+                   180.0);
+    CheckFlagRange("glitch_fraction", FLAGS_glitch_fraction, 0.0, 0.5);
+    CheckFlagRange("distortion", std::fabs(FLAGS_distortion), 0.0, 1.0);
+    config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas, kMaxSigmaMm);
     config.outlier_fractions =
-        ParseList("outlier_fractions", FLAGS_outlier_fractions);
-    for (double fraction : config.outlier_fractions) {
-      if (fraction > 0.5) {
-        throw InputError("--outlier_fractions must be at most 0.5");
-      }
-    }
+        ParseList("outlier_fractions", FLAGS_outlier_fractions, 0.5);
     config.methods = SelectBenchMethods(FLAGS_methods);
-    if (FLAGS_trials < 1 || FLAGS_threads < 1 || FLAGS_markers < 3 ||
-        FLAGS_frames < 3) {
-      throw InputError(
-          "--trials and --threads must be >= 1, --markers and --frames >= 3");
-    }
     config.trials = FLAGS_trials;
     config.base_seed = FLAGS_seed;
     config.threads = FLAGS_threads;
@@ -217,7 +225,8 @@ int Run(const std::vector<std::string>& args) {
     config.scenario.num_markers = FLAGS_markers;
     config.scenario.num_frames = FLAGS_frames;
     config.scenario.pivot_angle_deg = FLAGS_pivot_angle_deg;
-    const std::vector<double> axis = ParseList("axis_sigma", FLAGS_axis_sigma);
+    const std::vector<double> axis =
+        ParseList("axis_sigma", FLAGS_axis_sigma, kMaxSigmaMm);
     if (axis.size() != 3) throw InputError("--axis_sigma needs 3 values");
     config.scenario.noise.axis_sigma_mm = Vec3(axis[0], axis[1], axis[2]);
     config.scenario.noise.glitch_fraction = FLAGS_glitch_fraction;

@@ -84,7 +84,8 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
 
 int RunAll(const std::vector<std::string>& args) {
   if (!args.empty()) throw InputError("unexpected arguments (see --help)");
-  if (FLAGS_trials < 1) throw InputError("--trials must be >= 1");
+  CheckFlagRange("trials", FLAGS_trials, 1, 1e7);
+  CheckFlagRange("noise_mm", FLAGS_noise_mm, 0.0, 100.0);
   const LossType outlier_loss = ParseLossType(FLAGS_outlier_loss);
   const LossOptions pose{outlier_loss, FLAGS_pose_loss_scale, 1.0};
   const LossOptions markers{outlier_loss, FLAGS_marker_loss_scale, 1.0};

@@ -15,8 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pose_io.h"
+#include "core/string_util.h"
+#include "core/text_reader.h"
 #include "solvers/pivot_correlated_covariance.h"
 #include "solvers/pivot_methods.h"
 #include "solvers/pivot_robust.h"
@@ -75,15 +78,24 @@ const std::vector<Method>& Methods() {
 
 std::vector<int> ParseCounts(const std::string& text) {
   std::vector<int> counts;
-  for (size_t pos = 0; pos < text.size();) {
-    const size_t comma = std::min(text.find(',', pos), text.size());
-    counts.push_back(std::stoi(text.substr(pos, comma - pos)));
-    pos = comma + 1;
+  for (const std::string& item : SplitAndTrim(text, ',')) {
+    uint64_t count = 0;
+    if (!ParseUnsignedInteger(item, &count) || count < 1 || count > 100) {
+      throw InputError("--parts: '" + item +
+                       "' is not a whole number between 1 and 100");
+    }
+    counts.push_back(static_cast<int>(count));
   }
   return counts;
 }
 
 int Run() {
+  CheckFlagRange("repeats", FLAGS_repeats, 1, 1000);
+  if (!(FLAGS_tracker_accuracy_mm < 0.0)) {  // negative: the tracker's own
+    CheckFlagRange("tracker_accuracy_mm", FLAGS_tracker_accuracy_mm, 0.0,
+                   100.0);
+  }
+  const std::vector<int> part_counts = ParseCounts(FLAGS_parts);
   const PoseRecording recording = ReadPoseRecording(FLAGS_poses);
   const std::vector<Rigid3>& poses = recording.poses;
   TrackerErrorModel tracker;
@@ -125,7 +137,7 @@ int Run() {
       field.first, field.second);
   for (const Method& method : Methods()) {
     std::printf("\n%s\n", method.name.c_str());
-    for (int k : ParseCounts(FLAGS_parts)) {
+    for (int k : part_counts) {
       const std::vector<PartCalibration> parts =
           CalibrateParts(poses, k, method.solve, tracker);
       for (const PartCalibration& part : parts) {
@@ -160,11 +172,16 @@ int Run() {
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  try {
-    return ciscal::Run();
-  } catch (const ciscal::InputError& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
-  }
+  return ciscal::AppMain(
+      argc, argv,
+      "The honesty of the claimed uncertainty on a real recording: the "
+      "scatter of contiguous parts' estimates against their sigmas.\n"
+      "Usage: real_recording [--poses=DIR] [--parts=1,2,4] [--repeats=21] "
+      "[--tracker=NAME | --tracker_accuracy_mm=MM]",
+      [](const std::vector<std::string>& args) {
+        if (!args.empty()) {
+          throw ciscal::InputError("unexpected arguments (see --help)");
+        }
+        return ciscal::Run();
+      });
 }

@@ -11,18 +11,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "apps/app_main.h"
 #include "core/error.h"
 #include "core/pose_io.h"
+#include "core/string_util.h"
+#include "core/text_reader.h"
 #include "sim/synthetic.h"
 #include "solvers/pivot_joint.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/pivot_sksurgery_ransac.h"
 #include "solvers/probe_poses.h"
 #include "solvers/registration.h"
+#include "solvers/robust_loss.h"
 
 DEFINE_int32(trials, 100, "Trials per scenario.");
 DEFINE_uint64(seed, 5000, "Seed of trial 0.");
@@ -33,18 +36,18 @@ DEFINE_string(real, "", "The real recording (a folder of 4x4 files).");
 namespace ciscal {
 namespace {
 
-template <typename T>
-std::vector<T> Split(const std::string& text) {
-  std::vector<T> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::stringstream value(item);
-    T parsed;
-    value >> parsed;
-    values.push_back(parsed);
+// Rejection quantiles: numbers in [0.5, 0.99999].
+std::vector<double> ParseQuantiles(const std::string& text) {
+  std::vector<double> quantiles;
+  for (const std::string& item : SplitAndTrim(text, ',')) {
+    double quantile = 0.0;
+    if (!ParseFiniteDouble(item, &quantile)) {
+      throw InputError("--quantiles: '" + item + "' is not a number");
+    }
+    CheckFlagRange("quantiles", quantile, 0.5, 0.99999);
+    quantiles.push_back(quantile);
   }
-  return values;
+  return quantiles;
 }
 
 struct Scenario {
@@ -190,26 +193,31 @@ void RunReal(const std::string& dir, const std::vector<std::string>& losses,
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return ciscal::AppMain(
+      argc, argv,
       "Post RMSE of the robust estimator per loss and rejection quantile "
       "against least squares on the true inliers and scikit-surgery's "
-      "RANSAC.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  const auto losses = ciscal::Split<std::string>(FLAGS_losses);
-  const auto quantiles = ciscal::Split<double>(FLAGS_quantiles);
-  const std::vector<ciscal::Scenario> scenarios = {
-      {"Gaussian noise", 12, 0.0, 0.5},
-      {"28% slipped frames", 40, 0.28, 0.25},
-      {"28% slipped frames, slips near the noise", 200, 0.28, 1.0},
-  };
-  try {
-    for (const auto& scenario : scenarios) {
-      ciscal::RunScenario(scenario, losses, quantiles);
-    }
-    if (!FLAGS_real.empty()) ciscal::RunReal(FLAGS_real, losses, quantiles);
-  } catch (const ciscal::InputError& error) {
-    std::fprintf(stderr, "error: %s\n", error.what());
-    return 1;
-  }
-  return 0;
+      "RANSAC.\n"
+      "Usage: robust_choice [--trials=100] [--seed=5000] "
+      "[--losses=cauchy,...] [--quantiles=0.95,...] [--real=DIR]",
+      [](const std::vector<std::string>& args) {
+        using namespace ciscal;
+        if (!args.empty()) {
+          throw InputError("unexpected arguments (see --help)");
+        }
+        CheckFlagRange("trials", FLAGS_trials, 1, 1e6);
+        const std::vector<std::string> losses = SplitAndTrim(FLAGS_losses, ',');
+        for (const std::string& loss : losses) ParseLossType(loss);
+        const std::vector<double> quantiles = ParseQuantiles(FLAGS_quantiles);
+        const std::vector<Scenario> scenarios = {
+            {"Gaussian noise", 12, 0.0, 0.5},
+            {"28% slipped frames", 40, 0.28, 0.25},
+            {"28% slipped frames, slips near the noise", 200, 0.28, 1.0},
+        };
+        for (const auto& scenario : scenarios) {
+          RunScenario(scenario, losses, quantiles);
+        }
+        if (!FLAGS_real.empty()) RunReal(FLAGS_real, losses, quantiles);
+        return 0;
+      });
 }

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
       "[--threads=2] [--out=FILE]",
       [](const std::vector<std::string>&) {
         using namespace ciscal;
-        if (FLAGS_trials < 1) throw InputError("--trials must be >= 1");
-        if (FLAGS_threads < 1) throw InputError("--threads must be >= 1");
+        CheckFlagRange("trials", FLAGS_trials, 1, 1e7);
+        CheckFlagRange("threads", FLAGS_threads, 1, 256);
         ScenarioSweepConfig config;
         config.scenarios = SelectScenarios(FLAGS_scenarios);
         config.trials = FLAGS_trials;

@@ -212,3 +212,21 @@ foreach(test string_util_test)
                         ciscal_warnings)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# hard2 (issue 15, item 13): every benchmark program validates its flags.
+if(CISCAL_BUILD_BENCH)
+  add_executable(bench_flags_test bench_flags_test.cc)
+  target_link_libraries(bench_flags_test PRIVATE ciscal_test_support
+                        GTest::gtest_main ciscal_warnings)
+  target_compile_definitions(bench_flags_test PRIVATE
+    CISCAL_ACCURACY_APP="$<TARGET_FILE:accuracy>"
+    CISCAL_PIVOT_ACCURACY_APP="$<TARGET_FILE:pivot_accuracy>"
+    CISCAL_REAL_RECORDING_APP="$<TARGET_FILE:real_recording>"
+    CISCAL_ROBUST_CHOICE_APP="$<TARGET_FILE:robust_choice>"
+    CISCAL_SCENARIOS_APP="$<TARGET_FILE:scenarios>"
+    CISCAL_SCALE_BENCH_APP="$<TARGET_FILE:scale_bench>")
+  add_dependencies(bench_flags_test accuracy pivot_accuracy real_recording
+                   robust_choice scenarios scale_bench)
+  gtest_discover_tests(bench_flags_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS app)
+endif()

@@ -178,6 +178,14 @@ TEST_F(HardeningAppTest, FlagsOutOfRangeAreRefusedWithAMessage) {
        "--frames"},
       {std::string(CISCAL_SYNTH_POSES_APP) + " --out_dir=/proc/ciscal/p",
        "/proc/ciscal"},
+      {std::string(CISCAL_SYNTH_POSES_APP) +
+           " --noise=nan --out_dir=" + Quoted(dir_.path() + "/p"),
+       "--noise"},
+      {std::string(CISCAL_SYNTH_APP) +
+           " --em_noise=inf --out_root=" + Quoted(dir_.path() + "/p"),
+       "--em_noise"},
+      {std::string(CISCAL_PIVOT_APP) + empivot + " --loss_scale=nan",
+       "loss scale"},
   };
   for (const auto& [command, names] : cases) {
     SCOPED_TRACE(command);

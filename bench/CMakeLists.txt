@@ -59,5 +59,6 @@ add_executable(scale_bench scale_bench.cc)
 target_link_libraries(scale_bench PRIVATE ciscal_solvers ciscal_app_main ciscal_sim gflags
                       ciscal_warnings)
 target_compile_definitions(scale_bench PRIVATE
-  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>")
-add_dependencies(scale_bench pivot_app)
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>")
+add_dependencies(scale_bench pivot_app pa1_app)

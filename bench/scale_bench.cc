@@ -25,6 +25,7 @@
 #include "core/pose_io.h"
 #include "sim/synthetic.h"
 #include "solvers/pose_spread.h"
+#include "solvers/registration.h"
 
 DEFINE_uint64(seed, 1, "Seed of the recordings (std::mt19937_64).");
 DEFINE_int32(max_pose_frames, 1000000, "Largest pose recording (10^k).");
@@ -48,6 +49,7 @@ double Seconds(std::chrono::steady_clock::time_point start) {
 struct ChildRun {
   int exit_code = -1;
   double wall_s = 0.0;
+  double cpu_s = 0.0;  // user + system: what an idle machine's wall time is
   double max_rss_mb = 0.0;
 };
 
@@ -75,6 +77,8 @@ ChildRun RunChild(const std::vector<std::string>& argv,
   run.wall_s = Seconds(start);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   run.max_rss_mb = usage.ru_maxrss / 1024.0;
+  run.cpu_s = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+              1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   return run;
 }
 
@@ -90,8 +94,9 @@ PivotRecording Recording(int frames, int markers, double sigma) {
 }
 
 void PrintRun(const char* what, int frames, const ChildRun& run) {
-  std::printf("%-34s %9d %9.3f %12.2f %10.1f %5d\n", what, frames, run.wall_s,
-              1e6 * run.wall_s / frames, run.max_rss_mb, run.exit_code);
+  std::printf("%-34s %9d %9.3f %9.3f %12.2f %10.1f %5d\n", what, frames,
+              run.wall_s, run.cpu_s, 1e6 * run.cpu_s / frames, run.max_rss_mb,
+              run.exit_code);
   std::fflush(stdout);
 }
 
@@ -103,13 +108,23 @@ int Run() {
       "scale_bench --seed=%llu (PivotScenario: 6 markers, +-30 deg, "
       "noise 0.25 mm)\n\n",
       static_cast<unsigned long long>(FLAGS_seed));
-  std::printf("%-34s %9s %9s %12s %10s %5s\n", "run", "frames", "wall s",
-              "us/frame", "max RSS MB", "exit");
+  // The machine may be shared: CPU time (user + system of the child) is the
+  // figure to compare with the goals, wall time is printed beside it.
+  std::printf("%-34s %9s %9s %9s %12s %10s %5s\n", "run", "frames", "wall s",
+              "cpu s", "cpu us/frame", "max RSS MB", "exit");
 
   for (int frames = 1000; frames <= FLAGS_max_pose_frames; frames *= 10) {
     const PivotRecording rec = Recording(frames, 6, 0.25);
+    // Poses as a tracker reports them: the tool registered onto the noisy
+    // markers (the true poses would fit with no residual at all).
+    std::vector<Rigid3> measured;
+    measured.reserve(frames);
+    for (const PointCloud& frame : rec.frames) {
+      measured.push_back(
+          Register(RegistrationMethod::kHorn, rec.geometry, frame));
+    }
     const std::string csv = dir + "/pivot.csv";
-    WritePoseCsv(csv, MakePoseRecording(rec.poses));
+    WritePoseCsv(csv, MakePoseRecording(measured));
     PrintRun("pivot_app --poses=CSV --method=horn", frames,
              RunChild({CISCAL_PIVOT_APP, "--poses=" + csv, "--method=horn"},
                       dir + "/log"));
@@ -125,6 +140,23 @@ int Run() {
                        "--method=horn"},
                       dir + "/log"));
     std::filesystem::remove(root + "-empivot.txt");
+    // pa1_app on a data set whose EM and optical pivots have `frames` frames.
+    Pa1Scenario pa1;
+    pa1.num_pivot_frames = frames;
+    pa1.em_noise_mm = pa1.optical_noise_mm = 0.25;
+    Rng rng(FLAGS_seed);
+    const Pa1Dataset set = GeneratePa1Dataset(pa1, &rng);
+    WriteCalBody(root + "-calbody.txt", set.calbody);
+    WriteCalReadings(root + "-calreadings.txt", set.calreadings);
+    WriteEmPivot(root + "-empivot.txt", set.empivot);
+    WriteOptPivot(root + "-optpivot.txt", set.optpivot);
+    PrintRun("pa1_app (EM and optical pivots)", frames,
+             RunChild({CISCAL_PA1_APP, root, "--output_dir=" + dir + "/out"},
+                      dir + "/log"));
+    for (const char* suffix : {"-calbody.txt", "-calreadings.txt",
+                               "-empivot.txt", "-optpivot.txt"}) {
+      std::filesystem::remove(root + suffix);
+    }
   }
   std::printf("\n");
   for (int frames = 100; frames <= FLAGS_max_joint_frames; frames *= 10) {

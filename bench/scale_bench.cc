@@ -1,14 +1,16 @@
 // scale_bench: how the apps' cost grows with the recording's length (issue
 // 15). Writes seeded synthetic recordings of 10^3 ... 10^6 frames into a
 // temporary folder, runs the apps on them as a user does, one process each,
-// and prints the wall time, the time per frame and the peak resident memory
-// (the kernel's ru_maxrss of the child, what /usr/bin/time -v reports).
+// and prints the wall time, the CPU time per frame and the peak resident
+// memory, as GNU time (/usr/bin/time) reports them for its child. (The
+// kernel's ru_maxrss of a child forked from this process counts this
+// process's memory too, held until the exec: 1.2 GB after the 10^6-frame
+// recordings.)
 // Also times, in this process, the all-pairs spreads and the dense
 // ceres::Covariance they replaced, as the baseline measured in the same run.
 // Not a test: it prints figures (bench/results/scale.txt).
 
 #include <gflags/gflags.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -56,6 +59,10 @@ struct ChildRun {
 // Runs `argv` with stdout and stderr sent to `log`.
 ChildRun RunChild(const std::vector<std::string>& argv,
                   const std::string& log) {
+  const std::string usage_file = log + ".time";
+  std::vector<std::string> timed = {"/usr/bin/time", "-f", "%M %U %S", "-o",
+                                    usage_file};
+  timed.insert(timed.end(), argv.begin(), argv.end());
   std::fflush(nullptr);  // or the child inherits and repeats our output
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();
@@ -63,7 +70,7 @@ ChildRun RunChild(const std::vector<std::string>& argv,
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
     std::vector<char*> args;
-    for (const std::string& arg : argv) {
+    for (const std::string& arg : timed) {
       args.push_back(const_cast<char*>(arg.c_str()));
     }
     args.push_back(nullptr);
@@ -71,14 +78,24 @@ ChildRun RunChild(const std::vector<std::string>& argv,
     _exit(127);
   }
   int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
+  waitpid(pid, &status, 0);
   ChildRun run;
   run.wall_s = Seconds(start);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.max_rss_mb = usage.ru_maxrss / 1024.0;
-  run.cpu_s = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
-              1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  // The last line is "KB user_s system_s" (a line before it may say that
+  // the command exited with a non-zero status).
+  std::ifstream in(usage_file);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  double kb = 0.0, user_s = 0.0, system_s = 0.0;
+  if (std::sscanf(last.c_str(), "%lf %lf %lf", &kb, &user_s, &system_s) != 3) {
+    throw InputError("cannot read " + usage_file +
+                     " (is GNU time installed as /usr/bin/time?)");
+  }
+  run.max_rss_mb = kb / 1024.0;
+  run.cpu_s = user_s + system_s;
   return run;
 }
 
@@ -149,8 +166,12 @@ int Run() {
     WriteCalBody(root + "-calbody.txt", set.calbody);
     WriteCalReadings(root + "-calreadings.txt", set.calreadings);
     WriteEmPivot(root + "-empivot.txt", set.empivot);
-    WriteOptPivot(root + "-optpivot.txt", set.optpivot);
-    PrintRun("pa1_app (EM and optical pivots)", frames,
+    // The optical pivot stays at 12 frames: 10^6 would exceed the readers'
+    // 256 MiB (14 points a frame), the EM one is 174 MB.
+    std::vector<OptFrame> optpivot(set.optpivot.begin(),
+                                   set.optpivot.begin() + 12);
+    WriteOptPivot(root + "-optpivot.txt", optpivot);
+    PrintRun("pa1_app (empivot of that many)", frames,
              RunChild({CISCAL_PA1_APP, root, "--output_dir=" + dir + "/out"},
                       dir + "/log"));
     for (const char* suffix : {"-calbody.txt", "-calreadings.txt",

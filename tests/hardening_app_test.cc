@@ -8,6 +8,8 @@
 
 #include <filesystem>
 
+#include "core/string_util.h"
+#include "core/text_reader.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -47,6 +49,64 @@ TEST_F(HardeningAppTest, AFullStdoutFailsTheRun) {
     EXPECT_EQ(run.exit_code, 1);
     EXPECT_THAT(run.err, HasSubstr("cannot write the standard output"));
   }
+}
+
+// AddressSanitizer reserves terabytes of address space: no limit possible.
+#if !defined(__SANITIZE_ADDRESS__)
+// Item 2: an allocation failure is a one-line message and exit 1 (the joint
+// model's covariance at 10^4 frames ended in an uncaught std::bad_alloc,
+// exit 134). 10^5 frames in 60 MB of address space.
+TEST_F(HardeningAppTest, OutOfMemoryIsAMessageNotAnAbort) {
+  const std::string big = dir_.path() + "/big";
+  ASSERT_EQ(RunCommand(std::string(CISCAL_SYNTH_APP) +
+                       " --pivot_frames=100000 --em_noise=0.25 --out_root=" +
+                       Quoted(big))
+                .exit_code,
+            0);
+  const CommandResult run =
+      RunCommand("ulimit -v 60000; " + std::string(CISCAL_PIVOT_APP) +
+                 " --method=horn --empivot=" + Quoted(big + "-empivot.txt"));
+  EXPECT_EQ(run.exit_code, 1) << run.output();
+  EXPECT_THAT(run.err, HasSubstr("error: out of memory"));
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+}
+#endif
+
+// Item 7: a rejected frame is named by the user's own frame id (the CSV's
+// Frame column, here 1000 + the row), not by its place in the recording.
+TEST_F(HardeningAppTest, RejectedFramesAreNamedByTheUsersIds) {
+  const std::string out = dir_.path() + "/poses";
+  ASSERT_EQ(RunCommand(
+                std::string(CISCAL_SYNTH_POSES_APP) +
+                " --frames=30 --missing=2 --noise=0.1 --out_dir=" + Quoted(out))
+                .exit_code,
+            0);
+  std::vector<std::string> lines =
+      SplitAndTrim(ReadFileToString(out + "/pivot.csv"), '\n');
+  while (!lines.empty() && lines.back().empty()) lines.pop_back();
+  std::string csv = lines[0] + "\n";
+  std::string slipped_id;
+  for (size_t row = 1; row < lines.size(); ++row) {
+    std::vector<std::string> fields = SplitAndTrim(lines[row], ',');
+    fields[0] = std::to_string(1000 + std::stoi(fields[0]));
+    if (row + 1 == lines.size()) {  // the last frame slips 40 mm
+      ASSERT_EQ(fields[1], "OK") << lines[row];
+      fields[6] = std::to_string(std::stod(fields[6]) + 40.0);
+      slipped_id = fields[0];
+    }
+    csv += Join(fields, ",") + "\n";
+  }
+  dir_.Write("poses/slipped.csv", csv);
+  const CommandResult run =
+      RunCommand(std::string(CISCAL_PIVOT_APP) +
+                 " --format=json --poses=" + Quoted(out + "/slipped.csv"));
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out,
+              HasSubstr("\"rejected_frame_ids\": [\"" + slipped_id + "\"]"));
+  const CommandResult text =
+      RunCommand(std::string(CISCAL_PIVOT_APP) +
+                 " --poses=" + Quoted(out + "/slipped.csv"));
+  EXPECT_THAT(text.out, HasSubstr("rejected 1: " + slipped_id + ";"));
 }
 
 // Item 9: the course's expected output is a reference, never an output.

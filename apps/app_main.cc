@@ -55,6 +55,16 @@ int AppMain(int argc, char** argv, const std::string& usage,
   return RunReportingInputErrors([&] { return body(args); });
 }
 
+int AppMainFlagsOnly(int argc, char** argv, const std::string& usage,
+                     const std::function<int()>& body) {
+  return AppMain(argc, argv, usage, [&](const std::vector<std::string>& args) {
+    if (!args.empty()) {
+      throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
+    }
+    return body();
+  });
+}
+
 int RunReportingInputErrors(const std::function<int()>& body) {
   int status = 1;
   try {

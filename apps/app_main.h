@@ -14,6 +14,11 @@ namespace ciscal {
 int AppMain(int argc, char** argv, const std::string& usage,
             const std::function<int(const std::vector<std::string>&)>& body);
 
+// AppMain for a program that takes flags only: a positional argument is an
+// error.
+int AppMainFlagsOnly(int argc, char** argv, const std::string& usage,
+                     const std::function<int()>& body);
+
 // The error handling of AppMain alone, for programs that parse their own
 // command line (speed_bench, through Google Benchmark): runs `body`, and
 // turns an InputError into "error: ..." on stderr and exit status 1.

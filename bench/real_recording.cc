@@ -172,16 +172,11 @@ int Run() {
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  return ciscal::AppMain(
+  return ciscal::AppMainFlagsOnly(
       argc, argv,
       "The honesty of the claimed uncertainty on a real recording: the "
       "scatter of contiguous parts' estimates against their sigmas.\n"
       "Usage: real_recording [--poses=DIR] [--parts=1,2,4] [--repeats=21] "
       "[--tracker=NAME | --tracker_accuracy_mm=MM]",
-      [](const std::vector<std::string>& args) {
-        if (!args.empty()) {
-          throw ciscal::InputError("unexpected arguments (see --help)");
-        }
-        return ciscal::Run();
-      });
+      [] { return ciscal::Run(); });
 }

@@ -193,18 +193,15 @@ void RunReal(const std::string& dir, const std::vector<std::string>& losses,
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  return ciscal::AppMain(
+  return ciscal::AppMainFlagsOnly(
       argc, argv,
       "Post RMSE of the robust estimator per loss and rejection quantile "
       "against least squares on the true inliers and scikit-surgery's "
       "RANSAC.\n"
       "Usage: robust_choice [--trials=100] [--seed=5000] "
       "[--losses=cauchy,...] [--quantiles=0.95,...] [--real=DIR]",
-      [](const std::vector<std::string>& args) {
+      [] {
         using namespace ciscal;
-        if (!args.empty()) {
-          throw InputError("unexpected arguments (see --help)");
-        }
         CheckFlagRange("trials", FLAGS_trials, 1, 1e6);
         const std::vector<std::string> losses = SplitAndTrim(FLAGS_losses, ',');
         for (const std::string& loss : losses) ParseLossType(loss);

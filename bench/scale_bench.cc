@@ -222,16 +222,13 @@ int Run() {
 }  // namespace ciscal
 
 int main(int argc, char** argv) {
-  return ciscal::AppMain(
+  return ciscal::AppMainFlagsOnly(
       argc, argv,
       "Wall time, time per frame and peak memory of pivot_app at 10^3 ... "
       "10^6 frames.\n"
       "Usage: scale_bench [--max_pose_frames=1000000] "
       "[--max_joint_frames=10000] [--max_brute_frames=10000] [--tmp_dir=DIR]",
-      [](const std::vector<std::string>& args) {
-        if (!args.empty()) {
-          throw ciscal::InputError("unexpected arguments (see --help)");
-        }
+      [] {
         ciscal::CheckFlagRange("max_pose_frames", FLAGS_max_pose_frames, 1000,
                                1e7);
         ciscal::CheckFlagRange("max_joint_frames", FLAGS_max_joint_frames, 100,

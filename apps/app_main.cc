@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "core/error.h"
+#include "core/string_util.h"
 #include "core/text_reader.h"
 
 DECLARE_bool(help);
@@ -54,6 +55,16 @@ int AppMain(int argc, char** argv, const std::string& usage,
   return RunReportingInputErrors([&] { return body(args); });
 }
 
+int AppMainFlagsOnly(int argc, char** argv, const std::string& usage,
+                     const std::function<int()>& body) {
+  return AppMain(argc, argv, usage, [&](const std::vector<std::string>& args) {
+    if (!args.empty()) {
+      throw InputError("unexpected argument \"" + args[0] + "\" (see --help)");
+    }
+    return body();
+  });
+}
+
 int RunReportingInputErrors(const std::function<int()>& body) {
   int status = 1;
   try {
@@ -81,6 +92,13 @@ int RunReportingInputErrors(const std::function<int()>& body) {
     return 1;
   }
   return status;
+}
+
+void CheckFlagRange(const std::string& name, double value, double lo,
+                    double hi) {
+  if (value >= lo && value <= hi) return;
+  throw InputError(StringPrintf("--%s must be between %.10g and %.10g, got %g",
+                                name.c_str(), lo, hi, value));
 }
 
 }  // namespace ciscal

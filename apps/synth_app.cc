@@ -3,10 +3,11 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <sstream>
 
 #include "apps/app_main.h"
+#include "core/course_io.h"
 #include "core/error.h"
+#include "core/output_files.h"
 #include "core/pa1_io.h"
 #include "sim/synthetic.h"
 
@@ -27,26 +28,15 @@ namespace {
 constexpr int kMaxFrames = 100'000;
 constexpr double kMaxNoiseMm = 1000.0;
 
-// Refuses a flag outside [lo, hi] (NaN included).
-template <typename T>
-void CheckFlag(const char* name, T value, T lo, T hi) {
-  if (!(value >= lo && value <= hi)) {
-    std::ostringstream message;
-    message << "--" << name << " must be between " << lo << " and " << hi
-            << ", got " << value;
-    throw InputError(message.str());
-  }
-}
-
 int Run(const std::vector<std::string>& args) {
   if (!args.empty() || FLAGS_out_root.empty()) {
     throw InputError("usage: synth_app --out_root=ROOT [flags] (see --help)");
   }
-  CheckFlag("cal_frames", FLAGS_cal_frames, 1, kMaxFrames);
-  CheckFlag("pivot_frames", FLAGS_pivot_frames, 3, kMaxFrames);
-  CheckFlag("em_noise", FLAGS_em_noise, 0.0, kMaxNoiseMm);
-  CheckFlag("optical_noise", FLAGS_optical_noise, 0.0, kMaxNoiseMm);
-  CheckFlag("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
+  CheckFlagRange("cal_frames", FLAGS_cal_frames, 1, kMaxFrames);
+  CheckFlagRange("pivot_frames", FLAGS_pivot_frames, 3, kMaxFrames);
+  CheckFlagRange("em_noise", FLAGS_em_noise, 0.0, kMaxNoiseMm);
+  CheckFlagRange("optical_noise", FLAGS_optical_noise, 0.0, kMaxNoiseMm);
+  CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
   Pa1Scenario scenario;
   scenario.num_cal_frames = FLAGS_cal_frames;
   scenario.num_pivot_frames = FLAGS_pivot_frames;
@@ -56,12 +46,28 @@ int Run(const std::vector<std::string>& args) {
   Rng rng(FLAGS_seed);
   const Pa1Dataset data = GeneratePa1Dataset(scenario, &rng);
   const std::string& root = FLAGS_out_root;
-  WriteCalBody(root + "-calbody.txt", data.calbody);
-  WriteCalReadings(root + "-calreadings.txt", data.calreadings);
-  WriteEmPivot(root + "-empivot.txt", data.empivot);
-  WriteOptPivot(root + "-optpivot.txt", data.optpivot);
-  WriteOutput1(root + "-output1.txt", data.truth);
-  WriteAuxiliary(root + "-auxilliary1.txt", data.auxiliary);
+  // All six or none: a failure midway (a full disk, a folder in the way)
+  // leaves no partial data set to be mistaken for a whole one.
+  OutputFiles out;
+  const auto add = [&](const std::string& suffix, const auto& text) {
+    const std::string path = root + suffix;
+    out.Add(path, text(path));
+  };
+  add("-calbody.txt",
+      [&](const std::string& p) { return CalBodyText(p, data.calbody); });
+  add("-calreadings.txt", [&](const std::string& p) {
+    return CalReadingsText(p, data.calreadings);
+  });
+  add("-empivot.txt", [&](const std::string& p) {
+    return PointFramesText(p, data.empivot.frames);
+  });
+  add("-optpivot.txt",
+      [&](const std::string& p) { return OptPivotText(p, data.optpivot); });
+  add("-output1.txt",
+      [&](const std::string& p) { return Output1Text(p, data.truth); });
+  add("-auxilliary1.txt",
+      [&](const std::string& p) { return AuxiliaryText(p, data.auxiliary); });
+  out.Commit();
   std::printf(
       "wrote %s-{calbody,calreadings,empivot,optpivot,output1,"
       "auxilliary1}.txt (seed %llu)\n",

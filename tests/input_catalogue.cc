@@ -351,7 +351,9 @@ const std::vector<CatalogueApp>& CatalogueApps() {
                 "' --timing_runs=1 --losses=trivial";
        },
        CatalogueOutput::kExitCode},
-      // PA2 (issue 14); few trials, the budget is not what is checked here.
+      // PA2 (issue 14); few trials and low distortion degrees: neither the
+      // budget nor the model choice is what is checked here (and both make
+      // the sanitizer build's run of these cases slow).
       {"pa2_app",
        CISCAL_PA2_APP,
        {"calbody", "calreadings", "empivot", "optpivot", "ct-fiducials",
@@ -359,7 +361,9 @@ const std::vector<CatalogueApp>& CatalogueApps() {
        {"output1", "output2", "auxilliary2"},
        [](const std::string& root, const std::string& out_dir) {
          return std::string(CISCAL_PA2_APP) + " '" + root +
-                "' --budget_trials=20 --output_dir='" + out_dir + "'";
+                "' --budget_trials=20 --distortion_max_degree=3 "
+                "--output_dir='" +
+                out_dir + "'";
        }},
   };
   return apps;

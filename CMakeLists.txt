@@ -60,6 +60,14 @@ if(CISCAL_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The installed layers, included as "ciscal/<layer>/x.h" (core/CMakeLists.txt).
+set(ciscal_layers core sim solvers pa1 pa2 live)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/ciscal)
+foreach(layer ${ciscal_layers})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer}
+       ${PROJECT_BINARY_DIR}/include/ciscal/${layer} SYMBOLIC)
+endforeach()
+
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(solvers)
@@ -92,7 +100,7 @@ install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1 ciscal_pa2
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY core sim solvers pa1 pa2 live
+install(DIRECTORY ${ciscal_layers}
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
         FILES_MATCHING PATTERN "*.h"
         PATTERN "*_internal.h" EXCLUDE)

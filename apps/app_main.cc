@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "core/error.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 
 DECLARE_bool(help);
 DECLARE_bool(helpshort);

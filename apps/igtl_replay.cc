@@ -22,10 +22,10 @@
 
 #include "apps/app_main.h"
 #include "apps/igtl_transport.h"
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 
 DEFINE_int32(port, 18944,
              "TCP port to listen on (0: any free port; the port is printed "

@@ -9,8 +9,8 @@
 #include <sstream>
 #include <vector>
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

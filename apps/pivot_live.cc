@@ -16,13 +16,13 @@
 #include "apps/pivot_export.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
-#include "core/error.h"
-#include "core/json_util.h"
-#include "core/pose_io.h"
-#include "core/pose_io_internal.h"
-#include "core/string_util.h"
-#include "live/live_pivot.h"
-#include "live/transform_composer.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/live/live_pivot.h"
+#include "ciscal/live/transform_composer.h"
 
 // apps/pivot_input.cc: --transform is the transform calibrated.
 DECLARE_string(transform);

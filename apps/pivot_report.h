@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "apps/pivot_input.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 

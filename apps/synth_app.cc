@@ -5,11 +5,11 @@
 #include <cstdio>
 
 #include "apps/app_main.h"
-#include "core/course_io.h"
-#include "core/error.h"
-#include "core/output_files.h"
-#include "core/pa1_io.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/course_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/output_files.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/sim/synthetic.h"
 
 DEFINE_string(out_root, "", "File root to write, e.g. data/synth-a.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");

@@ -16,9 +16,14 @@ add_library(ciscal_core
 )
 add_library(ciscal::core ALIAS ciscal_core)
 set_target_properties(ciscal_core PROPERTIES EXPORT_NAME core)
+# Headers are included as "ciscal/<layer>/x.h", in the tree as once
+# installed: the build folder's include/ciscal/<layer> links to the source
+# folders (top-level CMakeLists.txt). The source root stays on the path for
+# the apps', bench's and tests' own headers.
 target_include_directories(ciscal_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ciscal>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ciscal_core
   PUBLIC Eigen3::Eigen
   PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)

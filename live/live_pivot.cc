@@ -1,12 +1,12 @@
-#include "live/live_pivot.h"
+#include "ciscal/live/live_pivot.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "core/string_util.h"
-#include "solvers/pivot_consensus.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/solvers/pivot_consensus.h"
 
 namespace ciscal {
 

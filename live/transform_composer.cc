@@ -1,4 +1,4 @@
-#include "live/transform_composer.h"
+#include "ciscal/live/transform_composer.h"
 
 namespace ciscal {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "core/transform_repository.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/core/transform_repository.h"
 
 namespace ciscal {
 

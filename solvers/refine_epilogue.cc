@@ -1,12 +1,12 @@
-#include "solvers/refine_epilogue.h"
+#include "ciscal/solvers/refine_epilogue.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "solvers/ceres_solve.h"
-#include "solvers/robust_loss.h"
-#include "solvers/schur_covariance.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/schur_covariance.h"
 
 namespace ciscal {
 

@@ -116,6 +116,12 @@ target_compile_definitions(hardening_app_test PRIVATE
   CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>")
 add_dependencies(hardening_app_test synth_poses_app)
 
+# Issue 10: the installed layers are included as "ciscal/<layer>/x.h".
+add_test(NAME include_prefix
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/include_prefix.cmake)
+set_tests_properties(include_prefix PROPERTIES LABELS unit)
+
 # A consumer built without the sanitizer flags cannot link instrumented
 # libraries, so the sanitizer build leaves this test out.
 if(NOT CISCAL_SANITIZE AND NOT CISCAL_BUILD_FUZZ)

@@ -8,8 +8,8 @@
 
 #include <filesystem>
 
-#include "core/string_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -2,7 +2,7 @@
 // streamed transforms, the gate, the re-estimation schedule and the stopping
 // rule, on synthetic pivot poses.
 
-#include "live/live_pivot.h"
+#include "ciscal/live/live_pivot.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "live/transform_composer.h"
-#include "sim/random.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/core/error.h"
+#include "ciscal/live/transform_composer.h"
+#include "ciscal/sim/random.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 namespace {

@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -110,7 +110,9 @@ TEST_F(Pa1AppTest, CorrectDistortionRefusesTooFewFramesAndBadDegree) {
   run = RunCommand(
       Pa1App("'" + root_ + "' --correct_distortion --distortion_max_degree=0"));
   EXPECT_EQ(run.exit_code, 1);
-  EXPECT_THAT(run.output(), HasSubstr("distortion degrees must satisfy 1 <= min <= max <= 8"));
+  EXPECT_THAT(
+      run.output(),
+      HasSubstr("distortion degrees must satisfy 1 <= min <= max <= 8"));
   // Without the flag two frames are enough, as before.
   run = RunCommand(Pa1App(few + " --output_dir=" + out));
   EXPECT_EQ(run.exit_code, 0) << run.output();

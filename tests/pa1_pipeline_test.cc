@@ -1,12 +1,12 @@
-#include "pa1/pa1_pipeline.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "core/pose_io.h"
-#include "core/string_util.h"
-#include "sim/random.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/sim/random.h"
 #include "test_support.h"
 
 namespace ciscal {

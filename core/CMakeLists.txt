@@ -22,3 +22,6 @@ target_include_directories(ciscal_core PUBLIC
 target_link_libraries(ciscal_core
   PUBLIC Eigen3::Eigen
   PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Point registration (issue 13, register_app): landmark-list readers.
+target_sources(ciscal_core PRIVATE json_reader.cc point_list_io.cc)

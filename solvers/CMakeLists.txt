@@ -45,3 +45,10 @@ set_target_properties(ciscal_solvers PROPERTIES EXPORT_NAME solvers)
 target_link_libraries(ciscal_solvers
   PUBLIC ciscal_core Ceres::ceres
   PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Point registration (issue 13, register_app): the paired-point pipeline,
+# leave-one-out residuals and the outlier rule, first-order TRE.
+target_sources(ciscal_solvers PRIVATE
+  point_registration.cc
+  registration_leave_one_out.cc
+  registration_tre.cc)

@@ -1,0 +1,83 @@
+#include "solvers/registration_leave_one_out.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+#include "solvers/registration_input.h"
+
+namespace ciscal {
+namespace {
+
+// The options with the covariances of the pairs `keep` only.
+PointRegistrationOptions Subset(const PointRegistrationOptions& options,
+                                const std::vector<int>& keep) {
+  PointRegistrationOptions subset = options;
+  if (!options.covariances.empty()) {
+    subset.covariances.clear();
+    for (int k : keep) subset.covariances.push_back(options.covariances[k]);
+  }
+  return subset;
+}
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+std::vector<std::optional<double>> LeaveOneOutResiduals(
+    const PointCloud& moving, const PointCloud& fixed,
+    const PointRegistrationOptions& options) {
+  CheckRegistrationInput(moving, fixed);
+  std::vector<std::optional<double>> residuals(moving.size());
+  for (int i = 0; i < moving.size(); ++i) {
+    std::vector<int> others;
+    for (int j = 0; j < moving.size(); ++j) {
+      if (j != i) others.push_back(j);
+    }
+    const PointCloud m = SelectPoints(moving, others);
+    const PointCloud f = SelectPoints(fixed, others);
+    try {
+      CheckRegistrationInput(m, f);
+    } catch (const InputError&) {
+      continue;  // too few or collinear without pair i
+    }
+    const PointRegistrationResult fit =
+        RegisterPointPairs(m, f, Subset(options, others));
+    residuals[i] =
+        (fit.moving_to_fixed * moving.point(i) - fixed.point(i)).norm();
+  }
+  return residuals;
+}
+
+OutlierExclusion ExcludeLeaveOneOutOutliers(
+    const PointCloud& moving, const PointCloud& fixed,
+    const PointRegistrationOptions& options, const OutlierRule& rule) {
+  OutlierExclusion result;
+  for (int i = 0; i < moving.size(); ++i) result.kept.push_back(i);
+  while (static_cast<int>(result.kept.size()) >= rule.min_points) {
+    const std::vector<std::optional<double>> loo = LeaveOneOutResiduals(
+        SelectPoints(moving, result.kept), SelectPoints(fixed, result.kept),
+        Subset(options, result.kept));
+    std::vector<double> available;
+    int worst = -1;
+    for (size_t k = 0; k < loo.size(); ++k) {
+      if (!loo[k]) continue;
+      available.push_back(*loo[k]);
+      if (worst < 0 || *loo[k] > *loo[worst]) worst = static_cast<int>(k);
+    }
+    if (worst < 0) break;
+    const double threshold =
+        std::max(rule.factor * Median(available), rule.floor_mm);
+    if (*loo[worst] <= threshold) break;
+    result.excluded.push_back(result.kept[worst]);
+    result.excluded_residual_mm.push_back(*loo[worst]);
+    result.threshold_mm.push_back(threshold);
+    result.kept.erase(result.kept.begin() + worst);
+  }
+  return result;
+}
+
+}  // namespace ciscal

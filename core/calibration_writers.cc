@@ -81,30 +81,60 @@ void CheckFrameName(const std::string& name) {
   }
 }
 
-std::string PlusXml(const TipCalibration& c) {
-  CheckFrameName(c.from_frame);
-  CheckFrameName(c.to_frame);
-  const Eigen::Matrix4d m = TipToTool(c).matrix();
+// PLUS's <Transform> element after the XML comment `comment`.
+std::string PlusTransformElement(const std::string& comment,
+                                 const Rigid3& transform,
+                                 const std::string& from_frame,
+                                 const std::string& to_frame, double error_mm,
+                                 const std::string& date) {
+  CheckFrameName(from_frame);
+  CheckFrameName(to_frame);
+  const Eigen::Matrix4d m = transform.matrix();
   std::vector<double> entries;
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 4; ++col) entries.push_back(m(row, col));
   }
-  return "<!-- ciscal pivot calibration" +
-         (c.source.empty() ? "" : " of " + XmlSafe(c.source)) + "; " +
-         RotationNote(c) + "; Error: RMS residual in mm -->\n" +
-         "<Transform From=\"" + c.from_frame + "\" To=\"" + c.to_frame +
-         "\"\n  Matrix=\"" + Numbers(entries) + "\"\n  Error=\"" +
-         Number(c.error_mm) + "\" Date=\"" + XmlSafe(c.date) + "\" />\n";
+  return "<!-- " + comment + " -->\n" + "<Transform From=\"" + from_frame +
+         "\" To=\"" + to_frame + "\"\n  Matrix=\"" + Numbers(entries) +
+         "\"\n  Error=\"" + Number(error_mm) + "\" Date=\"" + XmlSafe(date) +
+         "\" />\n";
 }
 
-std::string ItkTfm(const TipCalibration& c) {
+std::string PlusXml(const TipCalibration& c) {
+  return PlusTransformElement(
+      "ciscal pivot calibration" +
+          (c.source.empty() ? "" : " of " + XmlSafe(c.source)) + "; " +
+          RotationNote(c) + "; Error: RMS residual in mm",
+      TipToTool(c), c.from_frame, c.to_frame, c.error_mm, c.date);
+}
+
+// The transform part of an ITK transform file for Slicer to load `t` as a
+// to-parent transform (see FormatCalibration).
+std::string ItkTransformBody(const Rigid3& t) {
   const Eigen::Matrix4d lps_ras = Eigen::Vector4d(-1, -1, 1, 1).asDiagonal();
-  const Eigen::Matrix4d m = lps_ras * TipToTool(c).inverse().matrix() * lps_ras;
+  const Eigen::Matrix4d m = lps_ras * t.inverse().matrix() * lps_ras;
   std::vector<double> parameters;
   for (int row = 0; row < 3; ++row) {
     for (int col = 0; col < 3; ++col) parameters.push_back(m(row, col));
   }
   for (int row = 0; row < 3; ++row) parameters.push_back(m(row, 3));
+  return "#Transform 0\n"
+         "Transform: AffineTransform_double_3_3\n"
+         "Parameters: " +
+         Numbers(parameters) + "\n" + "FixedParameters: 0 0 0\n";
+}
+
+// The 4 rows of `t`'s matrix.
+std::string MatrixRows(const Rigid3& t) {
+  const Eigen::Matrix4d m = t.matrix();
+  std::string text;
+  for (int row = 0; row < 4; ++row) {
+    text += Numbers({m(row, 0), m(row, 1), m(row, 2), m(row, 3)}) + "\n";
+  }
+  return text;
+}
+
+std::string ItkTfm(const TipCalibration& c) {
   return "#Insight Transform File V1.0\n"
          "# ciscal pivot calibration, " +
          c.from_frame + "To" + c.to_frame +
@@ -115,21 +145,14 @@ std::string ItkTfm(const TipCalibration& c) {
          " mm.\n"
          "# As ITK stores transforms: LPS coordinates and the resampling\n"
          "# (from parent) direction, i.e. C T^-1 C with T the tip-to-tool\n"
-         "# transform and C = diag(-1,-1,1); 3D Slicer loads it as T.\n"
-         "#Transform 0\n"
-         "Transform: AffineTransform_double_3_3\n"
-         "Parameters: " +
-         Numbers(parameters) + "\n" + "FixedParameters: 0 0 0\n";
+         "# transform and C = diag(-1,-1,1); 3D Slicer loads it as T.\n" +
+         ItkTransformBody(TipToTool(c));
 }
 
 std::string MatrixText(const TipCalibration& c) {
-  const Eigen::Matrix4d m = TipToTool(c).matrix();
-  std::string text;
-  for (int row = 0; row < 4; ++row) {
-    text += Numbers({m(row, 0), m(row, 1), m(row, 2), m(row, 3)}) + "\n";
-  }
-  return text + "# ciscal pivot calibration: " + c.from_frame + "To" +
-         c.to_frame + " (tip to tool, mm)" +
+  return MatrixRows(TipToTool(c)) +
+         "# ciscal pivot calibration: " + c.from_frame + "To" + c.to_frame +
+         " (tip to tool, mm)" +
          (c.source.empty() ? "" : " from " + OneLine(c.source)) + "\n# " +
          RotationNote(c) + "\n# RMS residual " + Number(c.error_mm) + " mm\n";
 }
@@ -203,6 +226,37 @@ std::string FormatCalibration(CalibrationFormat format,
       break;
   }
   LOG(FATAL) << "FormatCalibration: the JSON report is the app's";
+}
+
+std::string FormatRegistration(CalibrationFormat format,
+                               const RegistrationTransform& r) {
+  const std::string name = r.from_frame + "To" + r.to_frame;
+  const std::string source = r.source.empty() ? "" : " of " + OneLine(r.source);
+  const std::string fre = "FRE (RMS residual) " + Number(r.error_mm) + " mm";
+  switch (format) {
+    case CalibrationFormat::kPlusXml:
+      return PlusTransformElement(
+          "ciscal point registration" +
+              (r.source.empty() ? "" : " of " + XmlSafe(r.source)) +
+              "; moving to fixed; Error: FRE (RMS residual) in mm",
+          r.moving_to_fixed, r.from_frame, r.to_frame, r.error_mm, r.date);
+    case CalibrationFormat::kItkTfm:
+      return "#Insight Transform File V1.0\n# ciscal point registration, " +
+             name + source + "\n# " + fre +
+             ".\n"
+             "# As ITK stores transforms: LPS coordinates and the resampling\n"
+             "# (from parent) direction, i.e. C T^-1 C with T the moving-to-\n"
+             "# fixed transform and C = diag(-1,-1,1); 3D Slicer loads it as "
+             "T.\n" +
+             ItkTransformBody(r.moving_to_fixed);
+    case CalibrationFormat::kMatrix:
+      return MatrixRows(r.moving_to_fixed) +
+             "# ciscal point registration: " + name + " (moving to fixed, mm)" +
+             source + "\n# " + fre + "\n";
+    case CalibrationFormat::kJson:
+      break;
+  }
+  LOG(FATAL) << "FormatRegistration: the JSON report is the app's";
 }
 
 void RefuseToOverwriteInput(const std::string& path,

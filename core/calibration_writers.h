@@ -72,6 +72,22 @@ Rigid3 TipToTool(const TipCalibration& calibration);
 std::string FormatCalibration(CalibrationFormat format,
                               const TipCalibration& calibration);
 
+// A point registration (register_app): the moving-to-fixed transform, for
+// the same formats. kPlusXml names it From="<from_frame>" To="<to_frame>";
+// kItkTfm holds C T^-1 C, so that 3D Slicer applies T to the moving points
+// (taken as RAS, as Slicer's markups are); kMatrix is T. Each file's
+// comment gives the FRE. kJson is the app's and a contract violation here.
+struct RegistrationTransform {
+  Rigid3 moving_to_fixed = Rigid3::Identity();
+  double error_mm = 0.0;  // FRE, RMS
+  std::string from_frame = "Moving";
+  std::string to_frame = "Fixed";
+  std::string date;  // PLUS's Date, see CurrentPlusDate
+  std::string source;
+};
+std::string FormatRegistration(CalibrationFormat format,
+                               const RegistrationTransform& registration);
+
 // Throws InputError when `path` is one of `inputs` (the same file, also
 // through another name or a link).
 void RefuseToOverwriteInput(const std::string& path,

@@ -2,6 +2,7 @@
 
 #include <glog/logging.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -74,17 +75,16 @@ class PointCollector {
   std::map<std::string, int> first_index_;
 };
 
-// Fields of a point line as TextReader counts them: comma-separated or,
-// without a comma, white-space separated (at most 5 counted).
-size_t CountFields(const std::string& line) {
-  if (line.find(',') != std::string::npos) {
-    return std::min<size_t>(5, std::count(line.begin(), line.end(), ',') + 1);
-  }
+// The fields of a line as TextReader splits a point line: comma-separated
+// or, without a comma, white-space separated; at most `max_fields`.
+std::vector<std::string> LineFields(const std::string& line,
+                                    size_t max_fields) {
+  if (line.find(',') != std::string::npos) return SplitCsv(line, max_fields);
   std::istringstream stream(line);
+  std::vector<std::string> fields;
   std::string field;
-  size_t count = 0;
-  while (count < 5 && stream >> field) ++count;
-  return count;
+  while (fields.size() < max_fields && stream >> field) fields.push_back(field);
+  return fields;
 }
 
 bool IsCommentOrBlank(const std::string& line) {
@@ -114,7 +114,7 @@ PointList ReadCsv(const std::string& path) {
         reader.Fail(std::string(kCsvNoneFound) + "; the first line is " +
                     QuoteForMessage(line));
       }
-      layout = CountFields(line) == 4 ? 4 : 3;
+      layout = LineFields(line, 5).size() == 4 ? 4 : 3;
     }
     const std::string what = "point " + std::to_string(list.points.size() + 1) +
                              " of " +
@@ -412,6 +412,68 @@ PointList ReadPointList(const std::string& path) {
   FailAt(path, root,
          "expected \"markups\" (3D Slicer markups JSON) or \"posts\" "
          "(digitized posts) in the JSON object, found neither");
+}
+
+PointCovariances ReadPointCovariances(const std::string& path) {
+  TextReader reader(path);
+  PointCovariances result;
+  result.source = path;
+  std::string line;
+  bool labelled = false;
+  while (reader.NextLine(&line)) {
+    if (IsCommentOrBlank(line)) continue;
+    std::vector<std::string> fields = LineFields(line, 9);
+    double value = 0.0;
+    const bool has_label =
+        !fields.empty() && !ParseFiniteDouble(fields[0], &value);
+    if (result.covariances.empty()) labelled = has_label;
+    if (has_label != labelled) {
+      reader.Fail(labelled ? "expected a label first, as on the first line"
+                           : "expected numbers only, as on the first line");
+    }
+    if (labelled) {
+      result.labels.push_back(fields[0]);
+      fields.erase(fields.begin());
+    }
+    std::vector<double> v;
+    for (const std::string& field : fields) {
+      if (!ParseFiniteDouble(field, &value)) {
+        reader.Fail("expected a finite number, found " +
+                    QuoteForMessage(field, 40));
+      }
+      v.push_back(value);
+    }
+    Eigen::Matrix3d c;
+    if (v.size() == 1) {
+      c = v[0] * v[0] * Eigen::Matrix3d::Identity();
+    } else if (v.size() == 3) {
+      c = Eigen::Vector3d(v[0] * v[0], v[1] * v[1], v[2] * v[2]).asDiagonal();
+    } else if (v.size() == 6) {
+      c << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+    } else {
+      reader.Fail(
+          "expected 1 (sigma), 3 (sigma_x, sigma_y, sigma_z) or 6 (xx, xy, "
+          "xz, yy, yz, zz) numbers after the optional label, found " +
+          std::to_string(v.size()));
+    }
+    const Eigen::LLT<Eigen::Matrix3d> llt(c);
+    if (llt.info() != Eigen::Success || c.maxCoeff() > 1e12 ||
+        c.diagonal().minCoeff() <= 0.0) {
+      reader.Fail("expected a positive definite covariance (mm^2), found " +
+                  QuoteForMessage(line));
+    }
+    if (result.covariances.size() >=
+        static_cast<size_t>(TextReader::kMaxCount)) {
+      reader.Fail("too many lines; expected one per point");
+    }
+    result.covariances.push_back(c);
+  }
+  if (result.covariances.empty()) {
+    reader.Fail(
+        "expected covariance lines ([label,] sigma | sx, sy, sz | xx, xy, "
+        "xz, yy, yz, zz), found none");
+  }
+  return result;
 }
 
 std::string FormatPointListCsv(const PointList& list) {

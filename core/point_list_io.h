@@ -63,6 +63,20 @@ struct PointList {
 // file without any point.
 PointList ReadPointList(const std::string& path);
 
+// Per-point localisation covariances (register_app --covariances): one
+// line per point, an optional label first (a first field that is not a
+// number), then 1 number (sigma per axis, mm: sigma^2 I), 3 (sigma_x,
+// sigma_y, sigma_z: a diagonal) or 6 (xx, xy, xz, yy, yz, zz, mm^2);
+// commas or white space between fields; blank and '#' lines skipped. Each
+// covariance must be symmetric positive definite. Labels are all set or
+// none (then the lines follow the points' order).
+struct PointCovariances {
+  std::string source;
+  std::vector<Eigen::Matrix3d> covariances;
+  std::vector<std::string> labels;  // one per line, or empty
+};
+PointCovariances ReadPointCovariances(const std::string& path);
+
 // The CSV text of `list` ("x,y,z" or "label,x,y,z" header, 17 digits).
 std::string FormatPointListCsv(const PointList& list);
 

@@ -51,4 +51,5 @@ target_link_libraries(ciscal_solvers
 target_sources(ciscal_solvers PRIVATE
   point_registration.cc
   registration_leave_one_out.cc
-  registration_tre.cc)
+  registration_tre.cc
+  landmark_registration.cc)

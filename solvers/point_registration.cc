@@ -54,4 +54,14 @@ PointCloud SelectPoints(const PointCloud& points,
   return PointCloud(std::move(selected));
 }
 
+PointRegistrationOptions SelectPairs(const PointRegistrationOptions& options,
+                                     const std::vector<int>& keep) {
+  PointRegistrationOptions subset = options;
+  if (!options.covariances.empty()) {
+    subset.covariances.clear();
+    for (int k : keep) subset.covariances.push_back(options.covariances[k]);
+  }
+  return subset;
+}
+
 }  // namespace ciscal

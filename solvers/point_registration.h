@@ -45,6 +45,9 @@ PointRegistrationResult RegisterPointPairs(
 
 // The points `keep` (indices) of `points`, in that order.
 PointCloud SelectPoints(const PointCloud& points, const std::vector<int>& keep);
+// `options` for the pairs `keep` only (their covariances).
+PointRegistrationOptions SelectPairs(const PointRegistrationOptions& options,
+                                     const std::vector<int>& keep);
 
 }  // namespace ciscal
 

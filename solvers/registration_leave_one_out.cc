@@ -8,17 +8,6 @@
 namespace ciscal {
 namespace {
 
-// The options with the covariances of the pairs `keep` only.
-PointRegistrationOptions Subset(const PointRegistrationOptions& options,
-                                const std::vector<int>& keep) {
-  PointRegistrationOptions subset = options;
-  if (!options.covariances.empty()) {
-    subset.covariances.clear();
-    for (int k : keep) subset.covariances.push_back(options.covariances[k]);
-  }
-  return subset;
-}
-
 double Median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
@@ -45,7 +34,7 @@ std::vector<std::optional<double>> LeaveOneOutResiduals(
       continue;  // too few or collinear without pair i
     }
     const PointRegistrationResult fit =
-        RegisterPointPairs(m, f, Subset(options, others));
+        RegisterPointPairs(m, f, SelectPairs(options, others));
     residuals[i] =
         (fit.moving_to_fixed * moving.point(i) - fixed.point(i)).norm();
   }
@@ -60,7 +49,7 @@ OutlierExclusion ExcludeLeaveOneOutOutliers(
   while (static_cast<int>(result.kept.size()) >= rule.min_points) {
     const std::vector<std::optional<double>> loo = LeaveOneOutResiduals(
         SelectPoints(moving, result.kept), SelectPoints(fixed, result.kept),
-        Subset(options, result.kept));
+        SelectPairs(options, result.kept));
     std::vector<double> available;
     int worst = -1;
     for (size_t k = 0; k < loo.size(); ++k) {

@@ -43,3 +43,12 @@ add_executable(pa2_app pa2_app.cc)
 target_link_libraries(pa2_app PRIVATE ciscal_pivot_cli ciscal_pa2_cli
                       ciscal_warnings)
 install(TARGETS pa2_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Point registration (issue 13): register_app.
+add_executable(register_app register_app.cc)
+target_link_libraries(register_app PRIVATE ciscal_app_main ciscal_solvers
+                      ciscal_warnings)
+install(TARGETS register_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(synth_landmarks_app synth_landmarks_app.cc)
+target_link_libraries(synth_landmarks_app PRIVATE ciscal_app_main ciscal_sim
+                      ciscal_warnings)

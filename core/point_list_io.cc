@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/json_reader.h"
+#include "core/json_util.h"
 #include "core/pose_io_internal.h"
 #include "core/string_util.h"
 #include "core/text_reader.h"
@@ -476,15 +477,59 @@ PointCovariances ReadPointCovariances(const std::string& path) {
   return result;
 }
 
-std::string FormatPointListCsv(const PointList& list) {
+std::string FormatPointList(PointListFormat format, const PointList& list) {
   const bool labelled = !list.labels.empty();
-  std::string text = labelled ? "label,x,y,z\n" : "x,y,z\n";
-  for (int i = 0; i < list.points.size(); ++i) {
-    const Vec3 p = list.points.point(i);
-    text += (labelled ? list.labels[i] + "," : std::string()) +
-            StringPrintf("%.17g,%.17g,%.17g\n", p.x(), p.y(), p.z());
+  const auto label = [&list, labelled](int i) {
+    return labelled ? list.labels[i] : std::string();
+  };
+  const auto xyz = [](const Vec3& p) {
+    return StringPrintf("%.17g,%.17g,%.17g", p.x(), p.y(), p.z());
+  };
+  const bool lps = format == PointListFormat::kSlicerFcsv ||
+                   format == PointListFormat::kSlicerMarkupsJson;
+  std::string text;
+  switch (format) {
+    case PointListFormat::kCsv:
+      text = labelled ? "label,x,y,z\n" : "x,y,z\n";
+      for (int i = 0; i < list.points.size(); ++i) {
+        text +=
+            (labelled ? label(i) + "," : "") + xyz(list.points.point(i)) + "\n";
+      }
+      return text;
+    case PointListFormat::kSlicerFcsv:
+      text =
+          "# Markups fiducial file version = 4.13\n# CoordinateSystem = "
+          "LPS\n# columns = "
+          "id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID\n";
+      for (int i = 0; i < list.points.size(); ++i) {
+        text += std::to_string(i) + "," +
+                xyz(ToRas(list.points.point(i), lps)) + ",0,0,0,1,1,1,0," +
+                label(i) + ",,\n";
+      }
+      return text;
+    case PointListFormat::kSlicerMarkupsJson:
+      text =
+          "{\"@schema\": \"https://raw.githubusercontent.com/Slicer/Slicer/"
+          "main/Modules/Loadable/Markups/Resources/Schema/"
+          "markups-schema-v1.0.3.json#\",\n\"markups\": [{\"type\": "
+          "\"Fiducial\", \"coordinateSystem\": \"LPS\", \"controlPoints\": "
+          "[";
+      for (int i = 0; i < list.points.size(); ++i) {
+        text += std::string(i == 0 ? "" : ",") +
+                "\n    {\"label\": " + JsonString(label(i)) +
+                ", \"position\": [" + xyz(ToRas(list.points.point(i), lps)) +
+                "]}";
+      }
+      return text + "\n]}]}\n";
+    case PointListFormat::kPostsJson:
+      text = "{\"posts\": [";
+      for (int i = 0; i < list.points.size(); ++i) {
+        text += std::string(i == 0 ? "" : ",") + "\n  [" +
+                xyz(list.points.point(i)) + "]";
+      }
+      return text + "\n]}\n";
   }
-  return text;
+  LOG(FATAL) << "unknown PointListFormat " << static_cast<int>(format);
 }
 
 }  // namespace ciscal

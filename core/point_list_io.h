@@ -77,8 +77,11 @@ struct PointCovariances {
 };
 PointCovariances ReadPointCovariances(const std::string& path);
 
-// The CSV text of `list` ("x,y,z" or "label,x,y,z" header, 17 digits).
-std::string FormatPointListCsv(const PointList& list);
+// The text of `list` in `format`, 17 significant digits, that
+// ReadPointList reads back as `list`: kCsv with a header ("x,y,z" or
+// "label,x,y,z"); the Slicer formats in LPS (Slicer 5's default), `list`
+// being RAS; kPostsJson without the labels.
+std::string FormatPointList(PointListFormat format, const PointList& list);
 
 }  // namespace ciscal
 

@@ -12,3 +12,6 @@ set_target_properties(ciscal_sim PROPERTIES EXPORT_NAME sim)
 target_link_libraries(ciscal_sim
   PUBLIC ciscal_core
   PRIVATE glog::glog $<BUILD_INTERFACE:ciscal_warnings>)
+
+# Point registration (issue 13): landmark problems with known truth.
+target_sources(ciscal_sim PRIVATE synthetic_landmarks.cc)

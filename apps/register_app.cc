@@ -125,11 +125,13 @@ std::string TextReport(const PointList& moving, const PointList& fixed,
     out << StringPrintf("  %12.6f %12.6f %12.6f %12.4f\n", m(row, 0), m(row, 1),
                         m(row, 2), m(row, 3));
   }
-  out << StringPrintf(
-      "FRE      RMS %.4f mm over %d pairs (predicted %.4f mm "
-      "for the FLE below)\n",
-      r.fit.fre_rms_mm, static_cast<int>(r.exclusion.kept.size()),
-      r.predicted_fre_rms_mm);
+  out << StringPrintf("FRE      RMS %.4f mm over %d pairs", r.fit.fre_rms_mm,
+                      static_cast<int>(r.exclusion.kept.size()))
+      << (r.fle_estimated
+              ? std::string(" (the FLE below is estimated from it)")
+              : StringPrintf(" (predicted %.4f mm for the FLE below)",
+                             r.predicted_fre_rms_mm))
+      << "\n";
   out << "pair     residual_mm  leave_one_out_mm\n";
   for (size_t k = 0; k < r.exclusion.kept.size(); ++k) {
     const std::optional<double>& loo = r.leave_one_out_mm[k];

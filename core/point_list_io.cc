@@ -68,6 +68,7 @@ class PointCollector {
   }
 
   bool empty() const { return points_.empty(); }
+  int size() const { return static_cast<int>(points_.size()); }
 
  private:
   std::function<void(const std::string&)> fail_;
@@ -117,7 +118,7 @@ PointList ReadCsv(const std::string& path) {
       }
       layout = LineFields(line, 5).size() == 4 ? 4 : 3;
     }
-    const std::string what = "point " + std::to_string(list.points.size() + 1) +
+    const std::string what = "point " + std::to_string(points.size() + 1) +
                              " of " +
                              (layout == 4 ? "label, x, y, z" : "x, y, z");
     std::string label, rest = line;

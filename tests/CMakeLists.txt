@@ -212,3 +212,24 @@ foreach(test string_util_test)
                         ciscal_warnings)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# Point registration (issue 13, register_app): landmark readers, the
+# registration pipeline and its error predictions, the app as a user runs it.
+foreach(test point_list_io_test landmark_registration_test register_app_test)
+  add_executable(${test} ${test}.cc)
+  target_link_libraries(${test} PRIVATE ciscal_test_support GTest::gtest_main
+                        ciscal_warnings)
+  set(label unit)
+  if(test STREQUAL register_app_test)
+    set(label app)
+  endif()
+  gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endforeach()
+target_compile_definitions(register_app_test PRIVATE
+  CISCAL_REGISTER_APP="$<TARGET_FILE:register_app>"
+  CISCAL_SYNTH_LANDMARKS_APP="$<TARGET_FILE:synth_landmarks_app>")
+add_dependencies(register_app_test register_app synth_landmarks_app)
+# The bad-input catalogue covers the landmark CSV reader and register_app.
+target_compile_definitions(bad_input_catalogue_test PRIVATE
+  CISCAL_REGISTER_APP="$<TARGET_FILE:register_app>")
+add_dependencies(bad_input_catalogue_test register_app)

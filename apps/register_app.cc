@@ -45,8 +45,9 @@ DEFINE_string(targets, "",
 DEFINE_string(targets_frame, "fixed", "Frame of --targets: fixed or moving.");
 DEFINE_bool(exclude_outliers, false,
             "Exclude, one at a time, the pair whose leave-one-out residual "
-            "exceeds --outlier_factor times the median (at least 1e-6 mm), "
-            "while 5 or more pairs remain.");
+            "(scaled by its expected size for the geometry) exceeds "
+            "--outlier_factor times the median, while 5 or more pairs "
+            "remain (solvers/registration_leave_one_out.h).");
 DEFINE_double(outlier_factor, 3.0, "Factor of --exclude_outliers.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(output, "",
@@ -82,12 +83,11 @@ std::string MethodText(const LandmarkRegistrationOptions& options,
   std::string text = RegistrationMethodName(o.method);
   text += " (closed form)";
   if (o.refine) {
-    text += StringPrintf(", refined with Ceres (loss %s, scale %g mm%s)",
-                         LossTypeToString(o.refine_options.loss.type),
-                         o.refine_options.loss.scale_mm,
-                         FLAGS_covariances.empty()
-                             ? ""
-                             : ", weighted by the inverse covariances");
+    text +=
+        StringPrintf(", refined with Ceres (loss %s, scale %g mm%s)",
+                     LossTypeToString(o.refine_options.loss.type),
+                     o.refine_options.loss.scale_mm,
+                     r.weighted ? ", weighted by the inverse covariances" : "");
     if (r.fit.solver) {
       text += StringPrintf("; %d iterations, %s", r.fit.solver->iterations,
                            r.fit.solver->usable ? "usable" : "NOT usable");
@@ -151,16 +151,17 @@ std::string TextReport(const PointList& moving, const PointList& fixed,
   }
   if (options.exclude_outliers) {
     out << StringPrintf(
-        "outliers rule: leave-one-out residual > max(%g x median, %g mm), "
-        "one at a time, while %d or more pairs remain; excluded %d",
+        "outliers rule: leave-one-out residual, scaled by its expected size "
+        "for the geometry, > %g x their median (and > %g mm), one at a time "
+        "while %d or more pairs remain; excluded %d",
         options.outlier_rule.factor, options.outlier_rule.floor_mm,
         options.outlier_rule.min_points,
         static_cast<int>(r.exclusion.excluded.size()));
     for (size_t e = 0; e < r.exclusion.excluded.size(); ++e) {
-      out << StringPrintf("%s %s (%.4f mm > %.4f mm)", e == 0 ? ":" : ",",
-                          PairName(r, r.exclusion.excluded[e]).c_str(),
-                          r.exclusion.excluded_residual_mm[e],
-                          r.exclusion.threshold_mm[e]);
+      out << StringPrintf(
+          "%s %s (%.4f mm, %.2f x the median)", e == 0 ? ":" : ",",
+          PairName(r, r.exclusion.excluded[e]).c_str(),
+          r.exclusion.excluded_residual_mm[e], r.exclusion.excluded_ratio[e]);
     }
     out << "\n";
   }
@@ -229,7 +230,7 @@ std::string JsonReport(const PointList& moving, const PointList& fixed,
         JsonString(o.refine ? LossTypeToString(o.refine_options.loss.type)
                             : "trivial"));
   field("loss_scale_mm", JsonNumber(o.refine_options.loss.scale_mm));
-  field("weighted", o.refine && !o.covariances.empty() ? "true" : "false");
+  field("weighted", r.weighted ? "true" : "false");
   if (r.fit.solver) {
     field("solver_usable", r.fit.solver->usable ? "true" : "false");
     field("solver_iterations", std::to_string(r.fit.solver->iterations));
@@ -260,7 +261,7 @@ std::string JsonReport(const PointList& moving, const PointList& fixed,
   field("excluded", JsonArray(excluded));
   field("excluded_leave_one_out_mm",
         JsonArray(r.exclusion.excluded_residual_mm));
-  field("excluded_threshold_mm", JsonArray(r.exclusion.threshold_mm));
+  field("excluded_ratio_to_median", JsonArray(r.exclusion.excluded_ratio));
   field("fle_rms_mm", JsonNumber(r.fle_rms_mm));
   field("fle_estimated", r.fle_estimated ? "true" : "false");
   field("predicted_fre_rms_mm", JsonNumber(r.predicted_fre_rms_mm));

@@ -108,6 +108,7 @@ LandmarkRegistration RegisterLandmarks(
   if (covariances != nullptr) {
     registration.covariances = PairCovariances(*covariances, result.pairs);
   }
+  result.weighted = registration.refine && !registration.covariances.empty();
   const std::string context =
       "registration of " + std::to_string(result.pairs.size()) + " pairs";
   WithContext(context, [&] {

@@ -49,6 +49,7 @@ struct TargetPrediction {
 
 struct LandmarkRegistration {
   bool by_label = false;
+  bool weighted = false;            // refined with W_i = Sigma_i^-1
   std::vector<LandmarkPair> pairs;  // every pair, before exclusion
   std::vector<std::string> unpaired_moving, unpaired_fixed;  // labels
   OutlierExclusion exclusion;  // indices into `pairs`; all kept without it

@@ -1,8 +1,10 @@
 #include "solvers/registration_leave_one_out.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
+#include "solvers/registration_error_theory.h"
 #include "solvers/registration_input.h"
 
 namespace ciscal {
@@ -50,20 +52,27 @@ OutlierExclusion ExcludeLeaveOneOutOutliers(
     const std::vector<std::optional<double>> loo = LeaveOneOutResiduals(
         SelectPoints(moving, result.kept), SelectPoints(fixed, result.kept),
         SelectPairs(options, result.kept));
-    std::vector<double> available;
+    const PointCloud kept_fixed = SelectPoints(fixed, result.kept);
+    std::vector<double> scaled(loo.size(), -1.0), available;
     int worst = -1;
     for (size_t k = 0; k < loo.size(); ++k) {
       if (!loo[k]) continue;
-      available.push_back(*loo[k]);
-      if (worst < 0 || *loo[k] > *loo[worst]) worst = static_cast<int>(k);
+      std::vector<int> others;
+      for (size_t j = 0; j < loo.size(); ++j) {
+        if (j != k) others.push_back(static_cast<int>(j));
+      }
+      const double tre = PredictedTreRms(SelectPoints(kept_fixed, others),
+                                         kept_fixed.point(k), 1.0);
+      scaled[k] = *loo[k] / std::sqrt(1.0 + tre * tre);
+      available.push_back(scaled[k]);
+      if (worst < 0 || scaled[k] > scaled[worst]) worst = static_cast<int>(k);
     }
     if (worst < 0) break;
-    const double threshold =
-        std::max(rule.factor * Median(available), rule.floor_mm);
-    if (*loo[worst] <= threshold) break;
+    const double ratio = scaled[worst] / Median(available);
+    if (!(ratio > rule.factor && *loo[worst] > rule.floor_mm)) break;
     result.excluded.push_back(result.kept[worst]);
     result.excluded_residual_mm.push_back(*loo[worst]);
-    result.threshold_mm.push_back(threshold);
+    result.excluded_ratio.push_back(ratio);
     result.kept.erase(result.kept.begin() + worst);
   }
   return result;

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -249,7 +250,7 @@ TEST(LandmarkRegistration, OutlierRuleExcludesTheSlippedLandmarkOnly) {
       RegisterLandmarks(List(p.moving, p.labels), List(p.fixed, p.labels),
                         nullptr, nullptr, options);
   ASSERT_EQ(r.exclusion.excluded, std::vector<int>{6});
-  EXPECT_GT(r.exclusion.excluded_residual_mm[0], r.exclusion.threshold_mm[0]);
+  EXPECT_GT(r.exclusion.excluded_ratio[0], options.outlier_rule.factor);
   EXPECT_EQ(r.exclusion.kept.size(), 9u);
   EXPECT_EQ(r.fit.residuals_mm.size(), 9u);
   // Without the slip, nothing is excluded.
@@ -258,6 +259,48 @@ TEST(LandmarkRegistration, OutlierRuleExcludesTheSlippedLandmarkOnly) {
   const LandmarkRegistration none = RegisterLandmarks(
       List(clean.moving), List(clean.fixed), nullptr, nullptr, options);
   EXPECT_TRUE(none.exclusion.excluded.empty());
+}
+
+// The rule's error rates over seeded problems (the default scenario: FLE
+// 0.39, 0.39, 1.03 mm per axis, 10 landmarks): clean problems rarely lose a
+// landmark (at most 1% of them), a 6 mm slip is found (80%), mostly alone.
+TEST(LandmarkRegistration, OutlierRuleRates) {
+  constexpr uint64_t kSeed = 2013;
+  constexpr int kTrials = 200;
+  LandmarkScenario scenario;
+  scenario.num_landmarks = 10;
+  LandmarkRegistrationOptions options;
+  options.exclude_outliers = true;
+  int false_exclusions = 0, found = 0, found_alone = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng = TrialRng(kSeed, trial);
+    scenario.slip_landmark = -1;
+    const LandmarkProblem clean = GenerateLandmarkProblem(scenario, &rng);
+    false_exclusions += RegisterLandmarks(List(clean.moving), List(clean.fixed),
+                                          nullptr, nullptr, options)
+                            .exclusion.excluded.size();
+    scenario.slip_landmark = trial % 10;
+    scenario.slip_mm = 6.0;
+    const LandmarkProblem slipped = GenerateLandmarkProblem(scenario, &rng);
+    const std::vector<int> excluded =
+        RegisterLandmarks(List(slipped.moving), List(slipped.fixed), nullptr,
+                          nullptr, options)
+            .exclusion.excluded;
+    const bool hit = std::count(excluded.begin(), excluded.end(),
+                                scenario.slip_landmark) == 1;
+    found += hit;
+    found_alone += hit && excluded.size() == 1;
+  }
+  std::printf(
+      "seed %llu, %d problems: %d landmarks excluded from clean "
+      "problems; 6 mm slip found in %d, alone in %d\n",
+      static_cast<unsigned long long>(kSeed), kTrials, false_exclusions, found,
+      found_alone);
+  // Seen: 10 of the 2000 clean landmarks (0.5%; the anisotropic FLE
+  // widens the spread the rule's 1e-4 assumes), 179 and 159 of 200.
+  EXPECT_LE(false_exclusions, kTrials * 10 / 100);
+  EXPECT_GE(found, kTrials * 8 / 10);
+  EXPECT_GE(found_alone, kTrials * 7 / 10);
 }
 
 TEST(LandmarkRegistration, PairsByLabelInTheMovingOrder) {

@@ -114,7 +114,7 @@ PointList ReadCsv(const std::string& path) {
       }
       if (line.find_first_of("0123456789") == std::string::npos) {
         reader.Fail(std::string(kCsvNoneFound) + "; the first line is " +
-                    QuoteForMessage(line));
+                    QuoteForMessage(line, 20));
       }
       layout = LineFields(line, 5).size() == 4 ? 4 : 3;
     }

@@ -53,6 +53,8 @@ class GoodSet {
     WriteOutput1(Path("output1"), data.pa1.truth);
     WriteAuxiliary(Path("auxilliary1"), data.pa1.auxiliary);
     for (const CatalogueReader& reader : CatalogueReaders()) {
+      if (reader.good_text)
+        dir_.Write("good set/s-" + reader.name + ".txt", reader.good_text());
       texts_[reader.name] = ReadFileToString(Path(reader.name));
     }
   }

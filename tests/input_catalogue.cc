@@ -2,6 +2,7 @@
 
 #include "core/pa1_io.h"
 #include "core/pa2_io.h"
+#include "core/point_list_io.h"
 #include "core/string_util.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
@@ -112,6 +113,19 @@ const std::vector<CatalogueReader>& CatalogueReaders() {
        /*counted_header=*/false,
        "expected lines \"k WRT world: x, y, z\" and \"k WRT CT: x, y, z\" "
        "for navigation frames k = 0, 1, ..., found none"},
+      // Point registration (issue 13): register_app's landmark lists.
+      {"landmarks",
+       [](const std::string& path) {
+         return FormatPointList(PointListFormat::kCsv, ReadPointList(path));
+       },
+       /*counted_header=*/false,
+       "expected point lines \"x, y, z\" or \"label, x, y, z\" (after an "
+       "optional header line naming those columns), found none",
+       [] {
+         return std::string(
+             "x, y, z\n12.5, -3.25, 40\n-60, 8, 15.75\n30, 55.5, -20\n"
+             "-15, -45, -35.5\n70.25, 20, 5\n");
+       }},
   };
   return readers;
 }
@@ -361,6 +375,16 @@ const std::vector<CatalogueApp>& CatalogueApps() {
          return std::string(CISCAL_PA2_APP) + " '" + root +
                 "' --budget_trials=20 --output_dir='" + out_dir + "'";
        }},
+      // Point registration (issue 13): a landmark list onto itself.
+      {"register_app",
+       CISCAL_REGISTER_APP,
+       {"landmarks"},
+       {},
+       [](const std::string& root, const std::string&) {
+         return std::string(CISCAL_REGISTER_APP) + " --moving='" + root +
+                "-landmarks.txt' --fixed='" + root + "-landmarks.txt'";
+       },
+       CatalogueOutput::kStdout},
   };
   return apps;
 }

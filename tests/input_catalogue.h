@@ -25,6 +25,9 @@ struct CatalogueReader {
   bool counted_header = true;
   // A free-text reader's refusal of a file without any of its data lines.
   std::string none_found;
+  // The good file's text, for a kind the PA data sets do not hold (its
+  // first line a header, its second a point "..., z"); null: the set's.
+  std::function<std::string()> good_text;
 };
 
 // Every reader of core/pa1_io.h and core/pa2_io.h.

@@ -182,8 +182,8 @@ TEST_P(TreSimulation, PredictionWithinTenPercent) {
       &targets, options);
   std::vector<double> sum_squares(p.targets.size(), 0.0);
   std::vector<Vec3> axis_squares(p.targets.size(), Vec3::Zero());
-  Rng rng(kSeed + 1);
   for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng = TrialRng(kSeed, trial);
     DrawLandmarkNoise(scenario, &p, &rng);
     PointRegistrationOptions fit_options = options.registration;
     if (c.anisotropic) fit_options.covariances = p.covariances;

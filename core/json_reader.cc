@@ -63,6 +63,25 @@ class JsonParser {
     return true;
   }
 
+  // After an opening bracket: `item` per element, separated by commas,
+  // until `close`.
+  template <typename Item>
+  void ParseSequence(char close, const std::string& where, const Item& item) {
+    ++pos_;
+    SkipSpace();
+    if (pos_ < text_.size() && text_[pos_] == close) {
+      ++pos_;
+      return;
+    }
+    while (true) {
+      item();
+      SkipSpace();
+      if (pos_ >= text_.size() || text_[pos_] != ',') break;
+      ++pos_;
+    }
+    Expect(close, "or ',' " + where);
+  }
+
   JsonValue ParseValue(int depth) {
     if (depth > kMaxDepth) {
       Fail("JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
@@ -75,13 +94,7 @@ class JsonParser {
     const char c = text_[pos_];
     if (c == '{') {
       value.type = JsonValue::Type::kObject;
-      ++pos_;
-      SkipSpace();
-      if (pos_ < text_.size() && text_[pos_] == '}') {
-        ++pos_;
-        return value;
-      }
-      while (true) {
+      ParseSequence('}', "in an object", [&] {
         SkipSpace();
         if (pos_ >= text_.size() || text_[pos_] != '"') {
           Fail("expected a member name in quotes, found " + Rest());
@@ -94,33 +107,14 @@ class JsonParser {
         Expect(':', "after a member name");
         JsonValue member = ParseValue(depth + 1);
         value.members.emplace_back(std::move(key), std::move(member));
-        SkipSpace();
-        if (pos_ < text_.size() && text_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        Expect('}', "or ',' in an object");
-        return value;
-      }
+      });
+      return value;
     }
     if (c == '[') {
       value.type = JsonValue::Type::kArray;
-      ++pos_;
-      SkipSpace();
-      if (pos_ < text_.size() && text_[pos_] == ']') {
-        ++pos_;
-        return value;
-      }
-      while (true) {
-        value.items.push_back(ParseValue(depth + 1));
-        SkipSpace();
-        if (pos_ < text_.size() && text_[pos_] == ',') {
-          ++pos_;
-          continue;
-        }
-        Expect(']', "or ',' in an array");
-        return value;
-      }
+      ParseSequence(']', "in an array",
+                    [&] { value.items.push_back(ParseValue(depth + 1)); });
+      return value;
     }
     if (c == '"') {
       value.type = JsonValue::Type::kString;

@@ -17,12 +17,15 @@ namespace {
 using testing::HasSubstr;
 using testing::StartsWith;
 
-// The message of the InputError that reading `name` with `text` throws.
-std::string Refusal(const std::string& name, const std::string& text) {
+// The message of the InputError that reading `name` with `text` throws,
+// after the file's path.
+template <typename Reader>
+std::string RefusalBy(const Reader& read, const std::string& name,
+                      const std::string& text) {
   TempDir dir;
   const std::string path = dir.Write(name, text);
   try {
-    ReadPointList(path);
+    read(path);
   } catch (const InputError& error) {
     const std::string message = error.what();
     EXPECT_THAT(message, StartsWith(path + ":"));
@@ -30,6 +33,10 @@ std::string Refusal(const std::string& name, const std::string& text) {
   }
   ADD_FAILURE() << "accepted " << name;
   return "";
+}
+
+std::string Refusal(const std::string& name, const std::string& text) {
+  return RefusalBy(ReadPointList, name, text);
 }
 
 PointList Read(const std::string& name, const std::string& text) {
@@ -244,15 +251,8 @@ TEST(PointCovariances, OneThreeOrSixNumbers) {
 }
 
 TEST(PointCovariances, BadFiles) {
-  TempDir dir;
-  const auto refusal = [&dir](const std::string& text) {
-    const std::string path = dir.Write("c.csv", text);
-    try {
-      ReadPointCovariances(path);
-    } catch (const InputError& error) {
-      return std::string(error.what()).substr(path.size());
-    }
-    return std::string("accepted");
+  const auto refusal = [](const std::string& text) {
+    return RefusalBy(ReadPointCovariances, "c.csv", text);
   };
   EXPECT_THAT(refusal("0.5\n1,0.1\n"),
               StartsWith(":2: expected 1 (sigma), 3 (sigma_x, sigma_y, "

@@ -58,6 +58,12 @@ int Run(const std::vector<std::string>& args) {
   targets.labels = problem.target_labels;
   WriteFileAtomically(dir + "targets.csv",
                       FormatPointList(PointListFormat::kCsv, targets));
+  // The targets' true positions in the tracker: register_app maps them with
+  // --targets_frame=moving, and their distance from targets.csv is the TRE.
+  targets.points =
+      problem.targets.Transformed(problem.moving_to_fixed.inverse());
+  WriteFileAtomically(dir + "targets_tracker.csv",
+                      FormatPointList(PointListFormat::kCsv, targets));
   std::string fle =
       "# label, sigma x, y, z (mm, model frame): model and "
       "digitizer errors together\n";
@@ -73,8 +79,8 @@ int Run(const std::vector<std::string>& args) {
       "the truth of synth_landmarks_app --seed=" + std::to_string(FLAGS_seed);
   WriteFileAtomically(dir + "truth.txt",
                       FormatRegistration(CalibrationFormat::kMatrix, truth));
-  std::cout << "wrote tracker.csv, model.mrk.json, targets.csv, fle.csv, "
-               "truth.txt to "
+  std::cout << "wrote tracker.csv, model.mrk.json, targets.csv, "
+               "targets_tracker.csv, fle.csv, truth.txt to "
             << FLAGS_out_dir << " (seed " << FLAGS_seed << ")\n";
   return 0;
 }

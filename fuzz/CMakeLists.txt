@@ -30,3 +30,15 @@ foreach(format Matrices Plus Csv Ndi)
   target_link_options(fuzz_pose_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzzers fuzz_pose_${name})
 endforeach()
+
+# Point registration (issue 13): one target per landmark-list format.
+foreach(format Csv Fcsv MarkupsJson PostsJson)
+  string(TOLOWER ${format} name)
+  add_executable(fuzz_points_${name} point_list_fuzzer.cc)
+  target_compile_definitions(fuzz_points_${name} PRIVATE
+    CISCAL_FUZZ_POINT_FORMAT=${format})
+  target_link_libraries(fuzz_points_${name} PRIVATE ciscal_core glog::glog
+                        ciscal_warnings)
+  target_link_options(fuzz_points_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzzers fuzz_points_${name})
+endforeach()

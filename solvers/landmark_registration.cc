@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "solvers/registration_error_theory.h"
+#include "solvers/registration_input.h"
 #include "solvers/registration_tre.h"
 
 namespace ciscal {
@@ -112,7 +113,7 @@ LandmarkRegistration RegisterLandmarks(
   const std::string context =
       "registration of " + std::to_string(result.pairs.size()) + " pairs";
   WithContext(context, [&] {
-    RegisterPointPairs(m, f, registration);  // refuses bad geometry first
+    CheckRegistrationInput(m, f);  // before the outlier rule fits subsets
     return 0;
   });
   if (options.exclude_outliers) {

@@ -411,6 +411,12 @@ PointList ReadPointList(const std::string& path) {
   }
   if (root.Find("markups") != nullptr) return ReadMarkupsJson(path, root);
   if (root.Find("posts") != nullptr) return ReadPostsJson(path, root);
+  if (root.Find("post") != nullptr) {
+    FailAt(path, root,
+           "a report of one pivot (\"post\"); expected \"posts\", the "
+           "landmarks of a multi-pivot digitization, or \"markups\" (3D "
+           "Slicer markups JSON)");
+  }
   FailAt(path, root,
          "expected \"markups\" (3D Slicer markups JSON) or \"posts\" "
          "(digitized posts) in the JSON object, found neither");

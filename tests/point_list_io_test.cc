@@ -184,6 +184,9 @@ TEST(PointListMarkupsJson, BadFilesNameTheLine) {
   EXPECT_THAT(Refusal("f.json", "{\"points\": []}"),
               StartsWith(":1: expected \"markups\" (3D Slicer markups JSON) or "
                          "\"posts\""));
+  EXPECT_THAT(Refusal("f.json", "{\"tip\": [1, 2, 3], \"post\": [4, 5, 6]}"),
+              StartsWith(":1: a report of one pivot (\"post\"); expected "
+                         "\"posts\""));
   EXPECT_THAT(Refusal("f.json", "{\"posts\": [[1, 2, NaN]]}"),
               StartsWith(":1: expected a JSON value, found \"NaN"));
   EXPECT_THAT(Refusal("f.json", "{\"posts\": [[1, 2, 1e999]]}"),

@@ -10,14 +10,14 @@
 #include <vector>
 
 #include "apps/app_main.h"
-#include "core/calibration_writers.h"
-#include "core/error.h"
-#include "core/json_util.h"
-#include "core/point_list_io.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
-#include "solvers/landmark_registration.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/core/calibration_writers.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/point_list_io.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/landmark_registration.h"
+#include "ciscal/solvers/robust_loss.h"
 
 DEFINE_string(moving, "",
               "Landmarks to move (e.g. digitized with a tracked stylus): CSV "

@@ -7,12 +7,12 @@
 #include <iostream>
 
 #include "apps/app_main.h"
-#include "core/calibration_writers.h"
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/point_list_io.h"
-#include "core/string_util.h"
-#include "sim/synthetic_landmarks.h"
+#include "ciscal/core/calibration_writers.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/point_list_io.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/sim/synthetic_landmarks.h"
 
 DEFINE_string(out_dir, "", "Folder to write the files into.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");

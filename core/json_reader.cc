@@ -1,7 +1,7 @@
-#include "core/json_reader.h"
+#include "ciscal/core/json_reader.h"
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

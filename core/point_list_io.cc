@@ -1,4 +1,4 @@
-#include "core/point_list_io.h"
+#include "ciscal/core/point_list_io.h"
 
 #include <glog/logging.h>
 
@@ -9,12 +9,12 @@
 #include <map>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/json_reader.h"
-#include "core/json_util.h"
-#include "core/pose_io_internal.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_reader.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

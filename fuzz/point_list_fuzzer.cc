@@ -15,8 +15,8 @@
 #include <set>
 #include <string>
 
-#include "core/error.h"
-#include "core/point_list_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/point_list_io.h"
 #include "fuzz/work_dir.h"
 
 #define CISCAL_POINT_STRINGIFY_INNER(a) #a

@@ -1,10 +1,10 @@
-#include "sim/synthetic_landmarks.h"
+#include "ciscal/sim/synthetic_landmarks.h"
 
 #include <glog/logging.h>
 
 #include <cmath>
 
-#include "sim/synthetic.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 namespace {

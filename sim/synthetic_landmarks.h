@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "sim/random.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/sim/random.h"
 
 namespace ciscal {
 

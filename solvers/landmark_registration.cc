@@ -1,12 +1,12 @@
-#include "solvers/landmark_registration.h"
+#include "ciscal/solvers/landmark_registration.h"
 
 #include <cmath>
 #include <map>
 
-#include "core/error.h"
-#include "solvers/registration_error_theory.h"
-#include "solvers/registration_input.h"
-#include "solvers/registration_tre.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration_input.h"
+#include "ciscal/solvers/registration_tre.h"
 
 namespace ciscal {
 namespace {

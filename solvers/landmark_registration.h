@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/point_list_io.h"
-#include "solvers/point_registration.h"
-#include "solvers/registration_leave_one_out.h"
+#include "ciscal/core/point_list_io.h"
+#include "ciscal/solvers/point_registration.h"
+#include "ciscal/solvers/registration_leave_one_out.h"
 
 namespace ciscal {
 

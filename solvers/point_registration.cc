@@ -1,10 +1,10 @@
-#include "solvers/point_registration.h"
+#include "ciscal/solvers/point_registration.h"
 
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/registration_input.h"
-#include "solvers/registration_refine.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/registration_input.h"
+#include "ciscal/solvers/registration_refine.h"
 
 namespace ciscal {
 

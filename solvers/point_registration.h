@@ -5,9 +5,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/refine_options.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/refine_options.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

@@ -1,11 +1,11 @@
-#include "solvers/registration_leave_one_out.h"
+#include "ciscal/solvers/registration_leave_one_out.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/registration_error_theory.h"
-#include "solvers/registration_input.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration_input.h"
 
 namespace ciscal {
 namespace {

@@ -4,8 +4,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/point_registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/point_registration.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/registration_tre.h"
+#include "ciscal/solvers/registration_tre.h"
 
 #include <glog/logging.h>
 

@@ -3,7 +3,7 @@
 // independent computation here, the TRE predictions against seeded
 // simulations, the outlier rule, pairing and refusals.
 
-#include "solvers/landmark_registration.h"
+#include "ciscal/solvers/landmark_registration.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,12 +12,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "sim/synthetic_landmarks.h"
-#include "solvers/horn_registration.h"
-#include "solvers/registration_error_theory.h"
-#include "solvers/registration_tre.h"
-#include "solvers/svd_registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic_landmarks.h"
+#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration_tre.h"
+#include "ciscal/solvers/svd_registration.h"
 
 namespace ciscal {
 namespace {

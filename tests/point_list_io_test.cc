@@ -2,13 +2,13 @@
 // under them: good files of every format, round trips through the writers,
 // and bad files refused naming the file and line.
 
-#include "core/point_list_io.h"
+#include "ciscal/core/point_list_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "core/json_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_reader.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -75,3 +75,11 @@ else()
   message(STATUS "OpenIGTLink not found: pivot_live and igtl_replay are not "
           "built (install libopenigtlink-dev to build them)")
 endif()
+# Point registration (issue 13): register_app.
+add_executable(register_app register_app.cc)
+target_link_libraries(register_app PRIVATE ciscal_app_main ciscal_solvers
+                      ciscal_warnings)
+install(TARGETS register_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(synth_landmarks_app synth_landmarks_app.cc)
+target_link_libraries(synth_landmarks_app PRIVATE ciscal_app_main ciscal_sim
+                      ciscal_warnings)

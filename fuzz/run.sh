@@ -13,7 +13,8 @@ targets=("$@")
 ((${#targets[@]})) ||
   targets=(calbody calreadings empivot optpivot output1 auxiliary
            ctfiducials emfiducials emnav output2 auxiliary2 pipeline
-           pose_matrices pose_plus pose_csv pose_ndi)
+           pose_matrices pose_plus pose_csv pose_ndi
+           points_csv points_fcsv points_markupsjson points_postsjson)
 
 # CISCAL_FUZZ_BUILD_DIR names a build folder configured with
 # -DCISCAL_BUILD_FUZZ=ON already (CI's sanitizer build): only the fuzzers are
@@ -65,6 +66,28 @@ for t in "${targets[@]}"; do
     if [ "$t" = pose_ndi ] && [ -f "$ndi" ]; then
       head -n 12 "$ndi" >"$corpus/seed-ndi-head"
     fi
+  elif [ "${t#points_}" != "$t" ]; then
+    # Landmark lists (register_app): data/landmarks, and small written seeds
+    # for the formats it has no file of.
+    dict=fuzz/pose.dict
+    case $t in
+      points_csv)
+        cp -f data/landmarks/tracker.csv "$corpus/seed-tracker.csv"
+        cp -f data/landmarks/targets.csv "$corpus/seed-targets.csv" ;;
+      points_markupsjson)
+        cp -f data/landmarks/model.mrk.json "$corpus/seed-model.mrk.json" ;;
+      points_fcsv)
+        printf '%s\n' '# Markups fiducial file version = 4.11' \
+          '# CoordinateSystem = LPS' \
+          '# columns = id,x,y,z,ow,ox,oy,oz,vis,sel,lock,label,desc,associatedNodeID' \
+          'vtkMRMLMarkupsFiducialNode_0,1.5,2,3,0,0,0,1,1,1,0,F-1,,' \
+          'vtkMRMLMarkupsFiducialNode_1,40,-2,7.25,0,0,0,1,1,1,0,F-2,,' \
+          'vtkMRMLMarkupsFiducialNode_2,3,35,-9,0,0,0,1,1,1,0,F-3,,' \
+          >"$corpus/seed.fcsv" ;;
+      points_postsjson)
+        printf '{"posts": [[1.5, 2, 3], [40, -2, 7.25], [3, 35, -9]]}\n' \
+          >"$corpus/seed.json" ;;
+    esac
   elif [ "$t" = pipeline ]; then
     # The first byte picks the file of data/synth-a that the rest replaces.
     i=0

@@ -149,6 +149,7 @@ PivotInput PoseInputFromFlags() {
       ")";
   input.poses = recording.poses;
   input.frames = recording.markers;
+  input.marker_poses = recording.marker_poses;
   input.frame_numbers = recording.frame_indices;
   input.frame_ids = recording.frame_ids;
   const std::string skipped = DescribeSkipped(recording);
@@ -235,10 +236,20 @@ PivotEstimate EstimatePivotFromInput(const PivotInput& input,
   PivotEstimate estimate =
       use_markers ? EstimatePivot(method, input.frames, options)
                   : EstimatePivotFromPoses(method, input.poses, options);
+  // The frames' numbers in the source, and the poses that have markers.
+  std::vector<int> numbers = input.frame_numbers;
   if (use_markers && !input.poses.empty()) {
+    std::vector<Rigid3> poses;
+    numbers.clear();
+    for (int pose : input.marker_poses) {
+      poses.push_back(input.poses[pose]);
+      if (!input.frame_numbers.empty()) {
+        numbers.push_back(input.frame_numbers[pose]);
+      }
+    }
     // The model's own frame to the tool frame the tracker's poses use.
     const Rigid3 to_tool = ModelToToolFrame(
-        estimate.geometry, MarkersInToolFrame(input.poses, input.frames));
+        estimate.geometry, MarkersInToolFrame(poses, input.frames));
     estimate.pivot.tip = to_tool * estimate.pivot.tip;
     if (estimate.tip.valid) {
       const Eigen::Matrix3d r = to_tool.linear();
@@ -247,10 +258,8 @@ PivotEstimate EstimatePivotFromInput(const PivotInput& input,
     }
   }
   // Report rejected frames by the source's numbering.
-  if (!input.frame_numbers.empty()) {
-    for (int& frame : estimate.rejected_frames) {
-      frame = input.frame_numbers[frame];
-    }
+  if (!numbers.empty()) {
+    for (int& frame : estimate.rejected_frames) frame = numbers[frame];
   }
   return estimate;
 }

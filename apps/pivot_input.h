@@ -21,6 +21,9 @@ struct PivotInput {
   // exported them (NDI ToolTracker), else empty.
   std::vector<PointCloud> frames;
   std::vector<Rigid3> poses;  // pose recording; empty for markers
+  // A pose recording with markers: the pose each of `frames` belongs to
+  // (frames whose markers were not all seen have a pose only).
+  std::vector<int> marker_poses;
   // The source's frame number of each pose (pose recordings skip frames),
   // ascending, and the user's id of it (core/pose_io.h, frame_ids).
   std::vector<int> frame_numbers;
@@ -44,8 +47,9 @@ std::vector<PivotInput> PivotInputsFromFileRoot(
     const std::string& root, RegistrationMethod registration);
 
 // Runs `method` on the input's markers or poses, rejected frames numbered
-// as in the source. The marker model on a pose recording with markers
-// reports the tip in the tool frame of the tracker's poses.
+// as in the source. The marker model on a pose recording with markers runs
+// on the frames that have them, and reports the tip in the tool frame of the
+// tracker's poses.
 PivotEstimate EstimatePivotFromInput(const PivotInput& input,
                                      const PivotMethodInfo& method,
                                      const PivotCalibrationOptions& options);

@@ -196,9 +196,9 @@ PoseRecording ParseNdiToolTrackerCsv(const std::vector<std::string>& header,
   recording.format = PoseFormat::kCsv;
   recording.tool_name = name;
   std::map<std::string, int> lost;  // per state
-  std::string incomplete_markers;   // the first used frame lacking one
-  int num_markers = -1;             // of the used frames, when all agree
-  std::vector<PointCloud> markers;
+  std::string incomplete;  // the first used frame lacking a marker, and why
+  int num_incomplete = 0;
+  int num_markers = -1;  // of the first used frame
   int row = 0;
   std::string line;
   while (reader->NextLine(&line)) {
@@ -276,28 +276,33 @@ PoseRecording ParseNdiToolTrackerCsv(const std::vector<std::string>& header,
           }
           AddPose(pose, row, frame, &recording);
           recording.tracking_error_mm.push_back(error);
+          // A frame whose markers are not all seen (or whose count differs
+          // from the first frame's) keeps its pose but is left out of the
+          // marker frames: the joint model needs every marker of a frame.
+          if (num_markers < 0) num_markers = m;
+          std::string why;
+          if (m != num_markers) {
+            why = "has " + std::to_string(m) + " markers, frame " +
+                  recording.frame_ids[0] + " " + std::to_string(num_markers);
+          }
           Eigen::Matrix3Xd points(3, m);
           for (int k = 0; k < m; ++k) {
             const size_t at = c + kToolFields + kMarkerFields * k;
             const std::string what = "marker " + std::to_string(k + 1);
             if (Lower(fields[at]) != "ok") {
-              if (incomplete_markers.empty()) {
-                incomplete_markers = "frame " + frame + " has " + what +
-                                     " in State " + fields[at];
-              }
-              points.col(k).setConstant(0.0);
+              if (why.empty()) why = "has " + what + " in State " + fields[at];
             } else {
               points.col(k) = parse.Point(at + 1, what);
             }
           }
-          if (num_markers < 0) num_markers = m;
-          if (num_markers != m && incomplete_markers.empty()) {
-            incomplete_markers = "frame " + frame + " has " +
-                                 std::to_string(m) + " markers, frame " +
-                                 recording.frame_ids[0] + " " +
-                                 std::to_string(num_markers);
+          if (why.empty()) {
+            recording.markers.emplace_back(std::move(points));
+            recording.marker_poses.push_back(
+                static_cast<int>(recording.poses.size()) - 1);
+          } else {
+            if (incomplete.empty()) incomplete = "frame " + frame + " " + why;
+            ++num_incomplete;
           }
-          markers.emplace_back(std::move(points));
         }
       }
       c = end;
@@ -325,11 +330,16 @@ PoseRecording ParseNdiToolTrackerCsv(const std::vector<std::string>& header,
     reader->Fail("no row has tool " + QuoteForMessage(name) + " in State OK (" +
                  Join(counts) + "); expected at least one tracked frame");
   }
-  if (!incomplete_markers.empty()) {
-    recording.notes.push_back("marker positions not used (" +
-                              incomplete_markers + ")");
-  } else if (num_markers > 0) {
-    recording.markers = std::move(markers);
+  if (num_markers == 0) {
+    recording.markers.clear();
+    recording.marker_poses.clear();
+  }
+  if (num_incomplete > 0) {
+    recording.notes.push_back(
+        "the marker model leaves out " + std::to_string(num_incomplete) +
+        " of " + std::to_string(recording.poses.size()) +
+        " tracked frames, whose markers were not all seen (" + incomplete +
+        (num_incomplete > 1 ? ", ..." : "") + "); the pose model uses them");
   }
   return recording;
 }

@@ -36,8 +36,8 @@ bool IsNdiToolTrackerHeader(const std::vector<std::string>& header);
 // with several tools the file is refused with their names. Rows in which
 // the tool's State is not OK are skipped and counted by state
 // ("State Too Few Markers"). Returns its poses, the Frame column as frame
-// ids, the Error column as tracking errors and, when every used row has all
-// its markers OK, the markers (for the joint marker model). Throws
+// ids, the Error column as tracking errors and the markers of the rows in
+// which all of them are OK (for the joint marker model). Throws
 // InputError "file:line: ..." for a malformed row (shorter than its Markers
 // count, an unknown tool, a non-number, a lost value in an OK row) and when
 // no row has the tool OK.

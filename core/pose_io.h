@@ -73,11 +73,14 @@ struct PoseRecording {
   // One per pose when the source has a tracking error (CSV "Error" or
   // "RMS Error" column), empty otherwise.
   std::vector<double> tracking_error_mm;
-  // NDI ToolTracker: per pose, the tool's markers as the tracker measured
-  // them (3xM, tracker frame, mm; marker = R(q) m + T), for the joint marker
-  // model. Empty when the file has none or some used frame lacks a marker
-  // (then `notes` says which).
+  // NDI ToolTracker: the tool's markers as the tracker measured them (3xM,
+  // tracker frame, mm; marker = R(q) m + T), for the joint marker model, in
+  // every used frame whose M markers were all seen (M that of the first used
+  // frame); marker_poses[i] is the pose markers[i] belongs to. A frame with
+  // a marker missing keeps its pose (`notes` says how many lack one). Empty
+  // when the file has no markers.
   std::vector<PointCloud> markers;
+  std::vector<int> marker_poses;
   // What the user should know about how the poses were obtained: the chain
   // a PLUS transform was composed from, placeholders left out, missing
   // status fields, unusable marker columns.

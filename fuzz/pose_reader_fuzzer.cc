@@ -44,7 +44,14 @@ void CheckConsistent(const PoseRecording& rec) {
   CHECK_EQ(rec.frame_ids.size(), rec.poses.size());
   CHECK(rec.tracking_error_mm.empty() ||
         rec.tracking_error_mm.size() == rec.poses.size());
-  CHECK(rec.markers.empty() || rec.markers.size() == rec.poses.size());
+  CHECK_EQ(rec.marker_poses.size(), rec.markers.size());
+  for (size_t i = 0; i < rec.marker_poses.size(); ++i) {
+    CHECK(rec.marker_poses[i] >= 0 &&
+          rec.marker_poses[i] < static_cast<int>(rec.poses.size()) &&
+          (i == 0 || rec.marker_poses[i] > rec.marker_poses[i - 1]))
+        << "marker_poses not ascending pose indices";
+    CHECK_EQ(rec.markers[i].size(), rec.markers[0].size());
+  }
   for (const Rigid3& pose : rec.poses) {
     CHECK(pose.matrix().allFinite()) << "non-finite pose";
     const Eigen::Matrix3d r = pose.linear();

@@ -61,6 +61,41 @@ TEST(NdiToolTracker, ReadsTheChosenToolCountsLostRowsAndKeepsMarkers) {
   EXPECT_EQ(ReadPoseRecording(path, options).poses.size(), 5u);
 }
 
+// Every kind of lost row is counted by its State, and a row that does not
+// hold the tool at all as such.
+TEST(NdiToolTracker, CountsEveryLostRowKind) {
+  const int width = 130;
+  std::string text = NdiHeaderRow(2, width);
+  const auto lost = [](int frame, const std::string& state) {
+    std::string fields = NdiToolFields(kNdiTool2, frame, false);
+    fields.replace(fields.find("Too Few Markers"), 15, state);
+    return fields;
+  };
+  int frame = 1;
+  for (const std::string state :
+       {"OK", "Missing", "Interference", "Too Few Markers", "OK",
+        "Out of Volume", "Missing", "OK", "Partially Out of Volume"}) {
+    const std::string tool2 = state == "OK"
+                                  ? NdiToolFields(kNdiTool2, frame, true, frame)
+                                  : lost(frame, state);
+    text += NdiPadded(
+        "2," + NdiToolFields(kNdiTool1, frame, true) + "," + tool2, width);
+    ++frame;
+  }
+  // A row with tool 1 alone.
+  text += NdiPadded("1," + NdiToolFields(kNdiTool1, frame, true), width);
+  TempDir dir;
+  PoseReadOptions options;
+  options.tool = "Port 2";
+  const PoseRecording rec =
+      ReadPoseRecording(dir.Write("tt.csv", text), options);
+  EXPECT_EQ(rec.poses.size(), 3u);
+  EXPECT_EQ(DescribeSkipped(rec),
+            "7 of 10 frames skipped: 1 State Interference, 2 State Missing, 1 "
+            "State Out of Volume, 1 State Partially Out of Volume, 1 State "
+            "Too Few Markers, 1 tool not in the row");
+}
+
 TEST(NdiToolTracker, SeveralToolsWithoutAChoiceAreRefusedListingThem) {
   TempDir dir;
   const std::string path = dir.Write("tt.csv", TwoToolFile());
@@ -79,23 +114,34 @@ TEST(NdiToolTracker, SeveralToolsWithoutAChoiceAreRefusedListingThem) {
                   path + ":1: no tool matches \"Port 3\"; the file holds")));
 }
 
-TEST(NdiToolTracker, AMissingMarkerInATrackedRowLeavesTheMarkersOut) {
+TEST(NdiToolTracker, AFrameMissingAMarkerKeepsItsPoseOnly) {
   const int width = 60;
   std::string text = NdiHeaderRow(1, width);
   text += NdiPadded("1," + NdiToolFields(kNdiTool1, 1, true, 0), width);
+  const std::string complete = NdiToolFields(kNdiTool1, 3, true, 60);
   std::string row = NdiToolFields(kNdiTool1, 2, true, 30);
   // Marker 3 not seen although the tool is.
   const size_t at = row.find(",OK,", row.find(",OK,", row.find(",4,") + 3) + 1);
   row.replace(row.find(",OK,", at + 1), 4, ",Missing,");
   text += NdiPadded("1," + row, width);
+  text += NdiPadded("1," + complete, width);
   TempDir dir;
   const PoseRecording rec = ReadPoseRecording(dir.Write("tt.csv", text));
-  EXPECT_EQ(rec.poses.size(), 2u);
-  EXPECT_TRUE(rec.markers.empty());
+  EXPECT_EQ(rec.poses.size(), 3u);
+  // Frames 1 and 3 keep their markers, frame 2 its pose.
+  ASSERT_EQ(rec.markers.size(), 2u);
+  EXPECT_EQ(rec.marker_poses, (std::vector<int>{0, 2}));
+  for (size_t i = 0; i < rec.markers.size(); ++i) {
+    EXPECT_LT((rec.markers[i].point(3) -
+               rec.poses[rec.marker_poses[i]] * Vec3(10, 10, 40))
+                  .norm(),
+              2e-3);
+  }
   ASSERT_EQ(rec.notes.size(), 1u);
-  EXPECT_THAT(rec.notes[0],
-              HasSubstr("marker positions not used (frame 2 has marker 4 in "
-                        "State Missing)"));
+  EXPECT_EQ(rec.notes[0],
+            "the marker model leaves out 1 of 3 tracked frames, whose markers "
+            "were not all seen (frame 2 has marker 4 in State Missing); the "
+            "pose model uses them");
 }
 
 // The shared sample (../shared/data/formats, data/README.md): NDI's layout,

@@ -277,7 +277,8 @@ TEST_F(PivotAppTest, EveryRegistryMethodRunsByItsId) {
 
 // An NDI ToolTracker file of a synthetic pivot recording (seed 31, 0.1 mm
 // marker noise): tool 2 pivots, tool 1 (a reference) stands still; tool 2
-// is lost in frames 3 and 7.
+// is lost in frames 3 and 7, and tracked without its marker 2 in frames 5
+// and 11.
 class PivotAppExportsTest : public testing::Test {
  protected:
   void SetUp() override {
@@ -306,7 +307,10 @@ class PivotAppExportsTest : public testing::Test {
           const Vec3 p = truth_.frames[k].point(j);
           std::snprintf(buffer, sizeof(buffer), ",OK,%.3f,%.3f,%.3f", p.x(),
                         p.y(), p.z());
-          row += buffer;
+          row += (k == 5 || k == 11) && j == 1
+                     ? std::string(",Missing,") + kNdiLost + "," + kNdiLost +
+                           "," + kNdiLost
+                     : std::string(buffer);
         }
       }
       text += NdiPadded(row, width);
@@ -343,6 +347,11 @@ TEST_F(PivotAppExportsTest,
       Pivot("--tool='Port 2' --model=markers --format=json");
   ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(run.out, HasSubstr("\"model\": \"robust_markers\""));
+  // Frames 5 and 11 lack a marker: the marker model runs on the other 16.
+  EXPECT_THAT(run.out,
+              HasSubstr("the marker model leaves out 2 of 18 tracked frames, "
+                        "whose markers were not all seen (frame 105 has "
+                        "marker 2 in State Missing, ...)"));
   EXPECT_LT((JsonVec3(run.out, "post") - truth_.post).norm(), 0.5);
   // The tip in the tool frame of the tracker's poses, not the model's own.
   EXPECT_LT((JsonVec3(run.out, "tip") - truth_.tip).norm(), 0.5);

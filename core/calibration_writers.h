@@ -43,7 +43,12 @@ struct TipCalibration {
   std::string source;  // what it was computed from, for the file's comment
 };
 
-// The local time as PLUS dates a calibration, e.g. "121226_045959".
+// The local time as PLUS dates a calibration, e.g. "121226_045959" (12 Dec
+// 2026, 04:59:59): the stylus (pivot) calibration stores
+// vtkPlusAccurateTimer::GetDateAndTimeString(), strftime "%m%d%y_%H%M%S" in
+// local time, in the Date attribute (vtkPlusPivotCalibrationAlgo). PLUS
+// reads Date as an opaque string; only a transform saved without one gets
+// the repository's "%Y.%m.%d %X" instead.
 std::string CurrentPlusDate();
 
 // The tip-to-tool transform of `calibration`.

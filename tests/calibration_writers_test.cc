@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 
@@ -172,7 +173,33 @@ TEST(CalibrationWriters, EveryFileSaysWhetherTheRotationWasCalibrated) {
               ThrowsMessage<InputError>(HasSubstr(
                   "frame name \"needle tool\": expected a PLUS coordinate "
                   "frame name")));
-  EXPECT_EQ(CurrentPlusDate().size(), 13u);
+}
+
+// PLUS's stylus calibration dates its transform with strftime
+// "%m%d%y_%H%M%S" of the local time (vtkPlusAccurateTimer::
+// GetDateAndTimeString); CurrentPlusDate is that, to the second.
+TEST(CalibrationWriters, DateIsPlusCalibrationDateOfNow) {
+  const auto format = [](std::time_t t) {
+    std::tm local{};
+    localtime_r(&t, &local);
+    char buffer[32];
+    std::strftime(buffer, sizeof(buffer), "%m%d%y_%H%M%S", &local);
+    return std::string(buffer);
+  };
+  const std::time_t before = std::time(nullptr);
+  const std::string date = CurrentPlusDate();
+  const std::time_t after = std::time(nullptr);
+  EXPECT_THAT(date, testing::MatchesRegex("[0-9]{6}_[0-9]{6}"));
+  EXPECT_TRUE(date == format(before) || date == format(after)) << date;
+  const int month = std::stoi(date.substr(0, 2));
+  const int day = std::stoi(date.substr(2, 2));
+  EXPECT_TRUE(month >= 1 && month <= 12) << date;
+  EXPECT_TRUE(day >= 1 && day <= 31) << date;
+  // The writer puts it into the element as given.
+  TipCalibration c = SampleCalibration();
+  c.date = date;
+  EXPECT_THAT(FormatCalibration(CalibrationFormat::kPlusXml, c),
+              HasSubstr(" Date=\"" + date + "\" />"));
 }
 
 TEST(CalibrationWriters, FormatFromTheNameOrGiven) {

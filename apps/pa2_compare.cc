@@ -15,12 +15,8 @@ std::vector<Pa2Variant> Pa2Variants(
     const Pa2Options& base, const std::vector<const PivotMethodInfo*>& methods,
     const std::vector<LossType>& losses) {
   std::vector<Pa2Variant> variants;
-  Pa2Options course = base;
-  course.pivot_method = "algebraic";
-  course.distortion->max_degree = 5;
-  course.distortion->directions = {DistortionDirection::kCorrection};
-  course.min_pivot_frames_inside = 1000000;  // every frame
-  variants.push_back({"course recipe (correction<=5, algebraic)", course});
+  variants.push_back(
+      {"course recipe (correction<=5, algebraic)", CourseRecipeOptions(base)});
   for (const PivotMethodInfo* method : methods) {
     for (size_t i = 0; i < (method->takes_loss ? losses.size() : 1); ++i) {
       Pa2Options options = base;

@@ -12,6 +12,11 @@ target_link_libraries(ciscal_bench
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)
 
+# PA2 navigation against the truth and the error budget's coverage (issue 14,
+# branch pa2x).
+target_sources(ciscal_bench PRIVATE pa2_sweep.cc)
+target_link_libraries(ciscal_bench PUBLIC ciscal_pa2)
+
 add_executable(accuracy accuracy.cc)
 target_link_libraries(accuracy PRIVATE ciscal_bench ciscal_app_main
                       ciscal_warnings)

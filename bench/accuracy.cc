@@ -15,6 +15,7 @@
 #include "apps/app_main.h"
 #include "bench/accuracy_sweep.h"
 #include "bench/distortion_sweep.h"
+#include "bench/pa2_sweep.h"
 #include "bench/registration_sweep.h"
 #include "core/error.h"
 #include "core/file_util.h"
@@ -48,12 +49,23 @@ DEFINE_string(sweep, "pivot",
               "--seed, --points, --out); distortion: EM post errors with and "
               "without the fitted distortion correction on synthetic PA1 "
               "data (uses --strengths, --sigmas, --trials, --seed, "
-              "--threads, --out).");
+              "--threads, --out); pa2: PA2 navigation error against the "
+              "truth per method and the error budget's coverage on synthetic "
+              "PA2 sets and the course's sets (uses --strengths, --sigmas, "
+              "--trials, --seed, --threads, --budget_trials, --pa2_sets, "
+              "--out).");
 DEFINE_string(points, "4,6,8,16,32",
               "Registration sweep: numbers of fiducials, comma-separated.");
 DEFINE_string(strengths, "0,1,2,4",
               "Distortion sweep: RMS strengths (mm) of the random degree-3 "
               "polynomial distortion over the calibration volume.");
+
+DEFINE_int32(budget_trials, 40,
+             "PA2 sweep: Monte Carlo trials per error source of the budget.");
+DEFINE_string(pa2_sets, "",
+              "PA2 sweep: the course's sets as file roots with an "
+              "auxilliary2 file, comma-separated (e.g. "
+              "../shared/data/pa2/pa2-debug-a,...).");
 
 namespace ciscal {
 namespace {
@@ -142,6 +154,44 @@ int RunDistortion() {
   return 0;
 }
 
+int RunPa2() {
+  Pa2SweepConfig config;
+  if (FlagGiven("strengths")) {
+    config.strengths_mm = ParseList("strengths", FLAGS_strengths);
+  }
+  if (FlagGiven("sigmas")) config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+  if (FlagGiven("trials")) config.trials = FLAGS_trials;
+  if (config.trials < 1 || FLAGS_threads < 1) {
+    throw InputError("--trials and --threads must be >= 1");
+  }
+  config.base_seed = FLAGS_seed;
+  config.threads = FLAGS_threads;
+  config.budget_trials = FLAGS_budget_trials;
+  std::printf(
+      "PA2 sweep: base seed %llu, %d trials per cell, %d threads, "
+      "degree-%d distortion over the calibration volume, %d calibration "
+      "frames, %d navigation frames, budget %d trials per source\n",
+      static_cast<unsigned long long>(config.base_seed), config.trials,
+      config.threads, config.distortion_degree,
+      config.scenario.pa1.num_cal_frames, config.scenario.num_nav_frames,
+      config.budget_trials);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Pa2Summary> rows = RunPa2Sweep(config, ProgressPrinter());
+  if (!FLAGS_pa2_sets.empty()) {
+    const std::vector<Pa2Summary> sets =
+        RunPa2CourseSets(SplitAndTrim(FLAGS_pa2_sets, ','),
+                         config.budget_trials, config.base_seed, FLAGS_threads);
+    rows.insert(rows.end(), sets.begin(), sets.end());
+  }
+  std::printf("ran in %.1f s\n", std::chrono::duration<double>(
+                                     std::chrono::steady_clock::now() - start)
+                                     .count());
+  WriteFile(FLAGS_out, [&](std::ostream& out) { WritePa2Csv(rows, out); });
+  PrintPa2Table(rows, std::cout);
+  std::printf("wrote %s\n", FLAGS_out.c_str());
+  return 0;
+}
+
 int RunRegistration() {
   RegistrationSweepConfig config;
   config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
@@ -181,8 +231,12 @@ int Run(const std::vector<std::string>& args) {
     if (!args.empty()) throw InputError("unexpected arguments (see --help)");
     return RunDistortion();
   }
+  if (FLAGS_sweep == "pa2") {
+    if (!args.empty()) throw InputError("unexpected arguments (see --help)");
+    return RunPa2();
+  }
   if (FLAGS_sweep != "pivot") {
-    throw InputError("--sweep must be pivot, registration or distortion");
+    throw InputError("--sweep must be pivot, registration, distortion or pa2");
   }
   std::vector<TrialRecord> records;
   if (FLAGS_merge) {
@@ -265,6 +319,9 @@ int main(int argc, char** argv) {
       "Distortion: accuracy --sweep=distortion [--strengths=0,1,2,4] "
       "[--sigmas=0.1,0.25,0.5] [--trials=100] [--threads=2] "
       "[--out=distortion.csv]\n"
+      "PA2: accuracy --sweep=pa2 [--strengths=0,1,3] [--sigmas=0.1,0.3] "
+      "[--trials=8] [--budget_trials=40] [--pa2_sets=ROOT,...] "
+      "[--out=pa2.csv]\n"
       "(shards must be run with --trials_out; merged figures equal a single "
       "run's exactly)",
       ciscal::Run);

@@ -61,6 +61,16 @@ DistortionOptions DefaultPa2Distortion() {
   return options;
 }
 
+Pa2Options CourseRecipeOptions(const Pa2Options& base) {
+  Pa2Options course = base;
+  course.pivot_method = "algebraic";
+  if (!course.distortion) course.distortion = DefaultPa2Distortion();
+  course.distortion->max_degree = 5;
+  course.distortion->directions = {DistortionDirection::kCorrection};
+  course.min_pivot_frames_inside = 1000000;  // every frame
+  return course;
+}
+
 void Pa2Options::Validate() const {
   calibration.Validate();
   FindPivotMethod(pivot_method);

@@ -53,6 +53,11 @@ struct Pa2Options {
   void Validate() const;
 };
 
+// The course's recipe on `base`: the correction model up to degree 5, the
+// closed-form pivot on every frame (the baseline compare_app and the PA2
+// benchmark measure the other methods against).
+Pa2Options CourseRecipeOptions(const Pa2Options& base);
+
 // The navigation chain after the distortion fit, on corrected markers.
 struct Pa2Navigation {
   PivotEstimate em_pivot;      // tip (probe frame), post, marker geometry

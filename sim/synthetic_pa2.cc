@@ -60,6 +60,16 @@ Pa2Dataset GeneratePa2Dataset(const Pa2Scenario& scenario, Rng* rng) {
   return data;
 }
 
+void DistortPa2EmMeasurements(const PolynomialDistortion& distortion,
+                              double em_noise_mm, Rng* rng, Pa2Dataset* data) {
+  DistortEmMeasurements(distortion, em_noise_mm, rng, &data->pa1);
+  for (std::vector<PointCloud>* frames : {&data->em_fiducials, &data->em_nav}) {
+    for (PointCloud& frame : *frames) {
+      frame = AddNoise(distortion.Apply(frame), em_noise_mm, rng);
+    }
+  }
+}
+
 void WritePa2Dataset(const std::string& root, const Pa2Dataset& data) {
   const auto path = [&root](const char* kind) {
     return root + "-" + kind + ".txt";

@@ -32,6 +32,13 @@ struct Pa2Dataset {
 
 Pa2Dataset GeneratePa2Dataset(const Pa2Scenario& scenario, Rng* rng);
 
+// Distorts every EM measurement of `data` (calibration C, pivot, fiducial and
+// navigation frames), then adds isotropic EM noise of em_noise_mm, as
+// DistortEmMeasurements does for PA1; the truth stays. Generate `data`
+// without EM noise.
+void DistortPa2EmMeasurements(const PolynomialDistortion& distortion,
+                              double em_noise_mm, Rng* rng, Pa2Dataset* data);
+
 // Writes every file of the set as <root>-<kind>.txt (inputs and truth).
 void WritePa2Dataset(const std::string& root, const Pa2Dataset& data);
 

@@ -212,3 +212,12 @@ foreach(test string_util_test)
                         ciscal_warnings)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endforeach()
+
+# PA2 benchmark (issue 14, branch pa2x): the PA2 sweep of bench/pa2_sweep.h.
+if(CISCAL_BUILD_BENCH)
+  add_executable(pa2_sweep_test pa2_sweep_test.cc)
+  target_link_libraries(pa2_sweep_test PRIVATE ciscal_test_support ciscal_bench
+                        GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(pa2_sweep_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS statistical)
+endif()

@@ -14,6 +14,7 @@
 #include "solvers/pivot_sksurgery_ransac.h"
 #include "solvers/pivot_sphere.h"
 #include "solvers/registration.h"
+#include "solvers/tool_frame.h"
 
 namespace ciscal {
 namespace {
@@ -98,6 +99,17 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
          const RobustPivotEstimate robust =
              EstimatePivotRobustFromPoses(t.poses);
          return Judge(t, robust.estimate, robust.loss);
+       }},
+      // The joint marker model on the markers (issue 12: what NDI
+      // ToolTracker's per-marker columns allow), its tip mapped into the
+      // tool definition's frame, as pivot_app does; no coverage judged.
+      {"robust_markers",
+       [](const Trial& t) {
+         const PivotRecording& rec = t.truth->recording;
+         const PivotEstimate e = EstimatePivotRobust(rec.frames).estimate;
+         PivotResult pivot = e.pivot;
+         pivot.tip = ModelToToolFrame(e.geometry, rec.geometry) * pivot.tip;
+         return FromPivot(t, pivot);
        }},
       {"oracle",
        [](const Trial& t) {

@@ -57,8 +57,9 @@ DEFINE_string(sweep, "pivot",
 DEFINE_string(points, "4,6,8,16,32",
               "Registration sweep: numbers of fiducials, comma-separated.");
 DEFINE_string(strengths, "0,1,2,4",
-              "Distortion sweep: RMS strengths (mm) of the random degree-3 "
-              "polynomial distortion over the calibration volume.");
+              "Distortion and PA2 sweeps: RMS strengths (mm) of the random "
+              "degree-3 polynomial distortion over the calibration volume "
+              "(the PA2 sweep's default when not given: 0,1,3).");
 
 DEFINE_int32(budget_trials, 40,
              "PA2 sweep: Monte Carlo trials per error source of the budget.");
@@ -122,18 +123,29 @@ bool FlagGiven(const char* name) {
   return !gflags::GetCommandLineFlagInfoOrDie(name).is_default;
 }
 
-int RunDistortion() {
-  DistortionSweepConfig config;
-  config.strengths_mm = ParseList("strengths", FLAGS_strengths);
-  // The pivot sweep's defaults for these would make this sweep slow: a trial
-  // here is a distortion fit and two Ceres solves.
-  if (FlagGiven("sigmas")) config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
-  if (FlagGiven("trials")) config.trials = FLAGS_trials;
-  if (config.trials < 1 || FLAGS_threads < 1) {
+// The distortion and PA2 sweeps' cells: --strengths, --sigmas and --trials
+// when given (else the config's own defaults), --seed and --threads.
+template <typename Config>
+void ApplyCellFlags(Config* config) {
+  if (FlagGiven("strengths")) {
+    config->strengths_mm = ParseList("strengths", FLAGS_strengths);
+  }
+  if (FlagGiven("sigmas")) {
+    config->sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
+  }
+  if (FlagGiven("trials")) config->trials = FLAGS_trials;
+  if (config->trials < 1 || FLAGS_threads < 1) {
     throw InputError("--trials and --threads must be >= 1");
   }
-  config.base_seed = FLAGS_seed;
-  config.threads = FLAGS_threads;
+  config->base_seed = FLAGS_seed;
+  config->threads = FLAGS_threads;
+}
+
+int RunDistortion() {
+  DistortionSweepConfig config;
+  // The pivot sweep's defaults for these would make this sweep slow: a trial
+  // here is a distortion fit and two Ceres solves.
+  ApplyCellFlags(&config);
   std::printf(
       "distortion sweep: base seed %llu, %d trials per cell, %d threads, "
       "degree-%d distortion over the calibration volume\n",
@@ -156,16 +168,7 @@ int RunDistortion() {
 
 int RunPa2() {
   Pa2SweepConfig config;
-  if (FlagGiven("strengths")) {
-    config.strengths_mm = ParseList("strengths", FLAGS_strengths);
-  }
-  if (FlagGiven("sigmas")) config.sigmas_mm = ParseList("sigmas", FLAGS_sigmas);
-  if (FlagGiven("trials")) config.trials = FLAGS_trials;
-  if (config.trials < 1 || FLAGS_threads < 1) {
-    throw InputError("--trials and --threads must be >= 1");
-  }
-  config.base_seed = FLAGS_seed;
-  config.threads = FLAGS_threads;
+  ApplyCellFlags(&config);
   config.budget_trials = FLAGS_budget_trials;
   std::printf(
       "PA2 sweep: base seed %llu, %d trials per cell, %d threads, "

@@ -106,16 +106,8 @@ std::vector<DistortionSummary> RunDistortionSweep(
     const DistortionSweepConfig& config, const ProgressCallback& progress) {
   const size_t num_cells = config.strengths_mm.size() * config.sigmas_mm.size();
   const int64_t trials = config.trials;
-  std::vector<TrialResult> results(num_cells * trials);
-  ParallelFor(
-      results.size(), config.threads,
-      [&](int64_t i) {
-        const size_t cell = i / trials;
-        results[i] = RunTrial(
-            config, config.strengths_mm[cell / config.sigmas_mm.size()],
-            config.sigmas_mm[cell % config.sigmas_mm.size()], i % trials);
-      },
-      progress);
+  const std::vector<TrialResult> results =
+      RunCellTrials<TrialResult>(config, RunTrial, progress);
 
   std::vector<DistortionSummary> rows;
   for (size_t cell = 0; cell < num_cells; ++cell) {

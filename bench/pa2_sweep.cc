@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/pa2_io.h"
+#include "core/string_util.h"
 #include "pa2/pa2_error_budget.h"
 #include "pa2/pa2_pipeline.h"
 #include "solvers/bernstein_distortion.h"
@@ -197,16 +198,8 @@ std::vector<Pa2Summary> RunPa2Sweep(const Pa2SweepConfig& config,
   const size_t num_sigmas = config.sigmas_mm.size();
   const size_t num_cells = config.strengths_mm.size() * num_sigmas;
   const int64_t trials = config.trials;
-  std::vector<SetResult> results(num_cells * trials);
-  ParallelFor(
-      results.size(), config.threads,
-      [&](int64_t i) {
-        const size_t cell = i / trials;
-        results[i] = RunTrial(config, config.strengths_mm[cell / num_sigmas],
-                              config.sigmas_mm[cell % num_sigmas],
-                              static_cast<int>(i % trials));
-      },
-      progress);
+  const std::vector<SetResult> results =
+      RunCellTrials<SetResult>(config, RunTrial, progress);
   std::vector<Pa2Summary> rows;
   for (size_t cell = 0; cell < num_cells; ++cell) {
     std::vector<const SetResult*> sets;
@@ -266,39 +259,36 @@ std::vector<Pa2Summary> RunPa2CourseSets(const std::vector<std::string>& roots,
   return rows;
 }
 
+namespace {
+
+std::string RowText(const char* format, const Pa2Summary& r) {
+  return StringPrintf(format, r.source.c_str(), r.method.c_str(), r.strength_mm,
+                      r.sigma_mm, r.trials, r.failures, r.worst_mean_mm,
+                      r.rms_mm, r.worst_ratio_mean, r.worst_ratio_max,
+                      r.coverage, r.median_radius_mm, r.median_error_mm);
+}
+
+}  // namespace
+
 void WritePa2Csv(const std::vector<Pa2Summary>& rows, std::ostream& out) {
   out << "source,method,strength_mm,sigma_mm,trials,failures,worst_mean_mm,"
          "rms_mm,worst_ratio_mean,worst_ratio_max,coverage,median_radius_mm,"
          "median_error_mm\n";
-  char line[512];
   for (const Pa2Summary& r : rows) {
-    std::snprintf(line, sizeof(line),
-                  "%s,%s,%g,%g,%d,%d,%.6g,%.6g,%.4g,%.4g,%.4g,%.6g,%.6g\n",
-                  r.source.c_str(), r.method.c_str(), r.strength_mm, r.sigma_mm,
-                  r.trials, r.failures, r.worst_mean_mm, r.rms_mm,
-                  r.worst_ratio_mean, r.worst_ratio_max, r.coverage,
-                  r.median_radius_mm, r.median_error_mm);
-    out << line;
+    out << RowText("%s,%s,%g,%g,%d,%d,%.6g,%.6g,%.4g,%.4g,%.4g,%.6g,%.6g\n", r);
   }
 }
 
 void PrintPa2Table(const std::vector<Pa2Summary>& rows, std::ostream& out) {
-  char line[512];
-  std::snprintf(line, sizeof(line),
-                "%-14s %-15s %8s %6s %6s %4s %9s %9s %7s %7s %8s %8s %8s\n",
-                "source", "method", "strength", "sigma", "trials", "fail",
-                "worst", "RMS", "ratio", "max", "coverage", "med rad",
-                "med err");
-  out << line;
+  out << StringPrintf(
+      "%-14s %-15s %8s %6s %6s %4s %9s %9s %7s %7s %8s %8s %8s\n", "source",
+      "method", "strength", "sigma", "trials", "fail", "worst", "RMS", "ratio",
+      "max", "coverage", "med rad", "med err");
   for (const Pa2Summary& r : rows) {
-    std::snprintf(line, sizeof(line),
-                  "%-14s %-15s %8.2f %6.3f %6d %4d %9.4f %9.4f %7.3f %7.3f "
-                  "%8.3f %8.4f %8.4f\n",
-                  r.source.c_str(), r.method.c_str(), r.strength_mm, r.sigma_mm,
-                  r.trials, r.failures, r.worst_mean_mm, r.rms_mm,
-                  r.worst_ratio_mean, r.worst_ratio_max, r.coverage,
-                  r.median_radius_mm, r.median_error_mm);
-    out << line;
+    out << RowText(
+        "%-14s %-15s %8.2f %6.3f %6d %4d %9.4f %9.4f %7.3f %7.3f %8.3f "
+        "%8.4f %8.4f\n",
+        r);
   }
   out << "(mm; worst: mean over the trials of the worst navigation point's "
          "error against the truth; ratio: its ratio to the course's recipe "

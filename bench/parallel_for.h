@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 namespace ciscal {
 
@@ -15,6 +16,28 @@ using ProgressCallback = std::function<void(int64_t done, int64_t total)>;
 void ParallelFor(int64_t count, int threads,
                  const std::function<void(int64_t)>& work,
                  const ProgressCallback& progress = {});
+
+// The trials of a sweep over config.strengths_mm x config.sigmas_mm (sigma
+// varying fastest): trial(config, strength, sigma, t) for every cell and t in
+// [0, config.trials) on config.threads threads, results in cell-major, then
+// trial order, whatever the thread count.
+template <typename Result, typename Config, typename Trial>
+std::vector<Result> RunCellTrials(const Config& config, const Trial& trial,
+                                  const ProgressCallback& progress = {}) {
+  const std::vector<double>& sigmas = config.sigmas_mm;
+  const int64_t n = config.trials;
+  std::vector<Result> results(config.strengths_mm.size() * sigmas.size() * n);
+  ParallelFor(
+      static_cast<int64_t>(results.size()), config.threads,
+      [&](int64_t i) {
+        const size_t cell = i / n;
+        results[i] =
+            trial(config, config.strengths_mm[cell / sigmas.size()],
+                  sigmas[cell % sigmas.size()], static_cast<int>(i % n));
+      },
+      progress);
+  return results;
+}
 
 }  // namespace ciscal
 

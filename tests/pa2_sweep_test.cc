@@ -4,8 +4,10 @@
 
 #include "bench/pa2_sweep.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -40,12 +42,17 @@ TEST(Pa2Sweep, RowsComeInCellThenMethodOrder) {
   }
   // The course's recipe is its own baseline.
   EXPECT_DOUBLE_EQ(rows[0].worst_ratio_mean, 1.0);
+  // A header line and one line per row.
   std::ostringstream csv;
   WritePa2Csv(rows, csv);
-  EXPECT_EQ(csv.str().substr(0, csv.str().find('\n')),
-            "source,method,strength_mm,sigma_mm,trials,failures,worst_mean_mm,"
-            "rms_mm,worst_ratio_mean,worst_ratio_max,coverage,"
-            "median_radius_mm,median_error_mm");
+  const std::string text = csv.str();
+  EXPECT_THAT(text, testing::StartsWith(
+                        "source,method,strength_mm,sigma_mm,trials,failures,"
+                        "worst_mean_mm,rms_mm,worst_ratio_mean,worst_ratio_max,"
+                        "coverage,median_radius_mm,median_error_mm\nsynthetic,"
+                        "course_recipe,0,0.1,1,0,"));
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
+            static_cast<std::ptrdiff_t>(rows.size() + 1));
 }
 
 TEST(Pa2Sweep, NoDistortionAndNoNoiseNavigatesExactly) {

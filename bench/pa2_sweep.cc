@@ -97,8 +97,10 @@ SetResult RunTrial(const Pa2SweepConfig& config, double strength, double sigma,
                                  (volume.max - volume.min).maxCoeff() / 2.0,
                                  config.distortion_degree, strength, &rng);
   DistortPa2EmMeasurements(distortion, sigma, &rng, &data);
+  // The budget's own seed, drawn from this trial's engine.
+  const uint64_t budget_seed = rng();
   return EvaluateSet(InputOf(data), data.output2, config.budget_trials,
-                     config.base_seed + trial);
+                     budget_seed);
 }
 
 double Max(const std::vector<double>& v) {

@@ -8,12 +8,12 @@
 #include <cstdio>
 #include <ostream>
 
-#include "core/error.h"
-#include "core/pa2_io.h"
-#include "core/string_util.h"
-#include "pa2/pa2_error_budget.h"
-#include "pa2/pa2_pipeline.h"
-#include "solvers/bernstein_distortion.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/pa2/pa2_error_budget.h"
+#include "ciscal/pa2/pa2_pipeline.h"
+#include "ciscal/solvers/bernstein_distortion.h"
 
 namespace ciscal {
 namespace {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bench/parallel_for.h"
-#include "sim/synthetic_pa2.h"
+#include "ciscal/sim/synthetic_pa2.h"
 
 namespace ciscal {
 

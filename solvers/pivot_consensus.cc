@@ -262,14 +262,16 @@ void ConsensusOptions::Validate() const {
 }
 
 NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
-                             const Vec3& post, const NoiseScale* previous) {
+                             const Vec3& post, const NoiseScale* previous,
+                             const Eigen::Matrix3d& metric) {
   const int n = static_cast<int>(poses.size());
+  const bool isotropic = metric.isIdentity(0.0);
   std::vector<double> norms(n);
   std::vector<Vec3> tool_frame(n);
   for (int k = 0; k < n; ++k) {
     const Vec3 error = poses[k] * tip - post;
-    norms[k] = error.norm();
-    tool_frame[k] = poses[k].linear().transpose() * error;
+    tool_frame[k] = metric * (poses[k].linear().transpose() * error);
+    norms[k] = isotropic ? error.norm() : tool_frame[k].norm();
   }
   double radius;
   NoiseScale noise;

@@ -59,10 +59,12 @@ struct ConsensusOptions {
 // EstimateNoiseScale with it, alternating until the dof settles. sigma is
 // then divided by sqrt(1 - 2 / K) for the K frames inside the radius: a fit
 // of 6 parameters to 3K equations leaves residuals that much smaller than the
-// errors, which matters with few frames.
-NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
-                             const Vec3& post,
-                             const NoiseScale* previous = nullptr);
+// errors, which matters with few frames. With a tool-frame `metric` S
+// (solvers/pivot_pose_metric.h) the residuals are S R_k^T e_k instead.
+NoiseScale EstimatePoseNoise(
+    const std::vector<Rigid3>& poses, const Vec3& tip, const Vec3& post,
+    const NoiseScale* previous = nullptr,
+    const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity());
 
 // The number of 3-frame samples that contain one all-inlier sample with
 // probability `confidence` when a fraction `inlier_fraction` of frames are

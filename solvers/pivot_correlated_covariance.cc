@@ -207,14 +207,33 @@ CorrelatedPivotUncertainty Summarise(
     double leverage, const PivotEstimate& estimate,
     const CorrelatedCovarianceOptions& options) {
   const Eigen::MatrixXd pivot_influence = to_pivot * influence;
+  // The bandwidth from every component; the tip's block takes the longer of
+  // that and its own (orientation error, through the tip's lever, can
+  // correlate the tip's influence far longer than the post's, which the
+  // weighted pose model takes from the positions). Not the post's own: a
+  // small long-correlated part of it hides in its lag-1 autocorrelation yet
+  // dominates its long-run variance.
   const LongRunCovariance lrc =
       EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
+  LongRunCovariance tip_lrc =
+      EstimateLongRunCovariance(pivot_influence, leverage, {0, 1, 2}, options);
+  if (tip_lrc.bandwidth < lrc.bandwidth) tip_lrc = lrc;
   CorrelatedPivotUncertainty result;
   result.covariance = lrc.covariance;
+  result.covariance.topLeftCorner<3, 3>() =
+      tip_lrc.covariance.topLeftCorner<3, 3>();
+  // The cross terms from the longer of the two bandwidths.
+  const Eigen::MatrixXd& cross =
+      tip_lrc.bandwidth > lrc.bandwidth ? tip_lrc.covariance : lrc.covariance;
+  result.covariance.topRightCorner<3, 3>() = cross.topRightCorner<3, 3>();
+  result.covariance.bottomLeftCorner<3, 3>() = cross.bottomLeftCorner<3, 3>();
   result.bandwidth_frames = lrc.bandwidth;
   result.lag1_autocorrelation = lrc.lag1_autocorrelation;
   result.degrees_of_freedom = lrc.degrees_of_freedom;
   result.quantile_95 = Hotelling3Quantile95(lrc.degrees_of_freedom);
+  result.tip_bandwidth_frames = tip_lrc.bandwidth;
+  result.tip_degrees_of_freedom = tip_lrc.degrees_of_freedom;
+  result.tip_quantile_95 = Hotelling3Quantile95(tip_lrc.degrees_of_freedom);
   const int num_frames = static_cast<int>(influence.cols());
   const double trace = lrc.covariance.bottomRightCorner<3, 3>().trace();
   const double trace_iid = lrc.covariance_iid.bottomRightCorner<3, 3>().trace();
@@ -225,16 +244,29 @@ CorrelatedPivotUncertainty Summarise(
   // Floor: never claim more than the independent-noise model, whose
   // pooled sigma has many more degrees of freedom (a short clean recording;
   // 12 frames give the sandwich about 5).
-  if (estimate.post.valid && estimate.tip.valid &&
-      trace < estimate.post.covariance.trace()) {
-    result.covariance.setZero();
-    result.covariance.topLeftCorner<3, 3>() = estimate.tip.covariance;
+  // 12 frames give the sandwich about 5). Per block: the weighted pose
+  // model's post can be far better determined than its tip.
+  const bool floor_post =
+      estimate.post.valid && trace < estimate.post.covariance.trace();
+  const bool floor_tip =
+      estimate.tip.valid && result.covariance.topLeftCorner<3, 3>().trace() <
+                                estimate.tip.covariance.trace();
+  if (floor_post || floor_tip) {
+    result.covariance.topRightCorner<3, 3>().setZero();
+    result.covariance.bottomLeftCorner<3, 3>().setZero();
+  }
+  if (floor_post) {
     result.covariance.bottomRightCorner<3, 3>() = estimate.post.covariance;
     result.quantile_95 = kChiSquare3Dof95;
     result.model_floor = true;
   }
+  if (floor_tip) {
+    result.covariance.topLeftCorner<3, 3>() = estimate.tip.covariance;
+    result.tip_quantile_95 = kChiSquare3Dof95;
+    result.tip_model_floor = true;
+  }
   result.tip = MakePointUncertaintyAt(result.covariance.topLeftCorner<3, 3>(),
-                                      result.quantile_95);
+                                      result.tip_quantile_95);
   result.post = MakePointUncertaintyAt(
       result.covariance.bottomRightCorner<3, 3>(), result.quantile_95);
   return result;
@@ -300,16 +332,23 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
   std::vector<Eigen::MatrixXd> exact, irls;
   exact.reserve(num_frames);
   irls.reserve(num_frames);
+  const Eigen::Matrix3d& metric = estimate.pose_metric;
+  const bool isotropic = metric.isIdentity(0.0);
   for (int k = 0; k < num_frames; ++k) {
     const Eigen::Matrix3d rotation = poses[k].linear();
-    const Vec3 e = rotation * tip + poses[k].translation() - post;
+    Vec3 e = rotation * tip + poses[k].translation() - post;
+    Eigen::Matrix<double, 3, 6> j;
+    j << rotation, -Eigen::Matrix3d::Identity();
+    if (!isotropic) {  // the residual S R_k^T e_k of the weighted model
+      const Eigen::Matrix3d whitening = metric * rotation.transpose();
+      e = whitening * e;
+      j = whitening * j;
+    }
     auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
     if (least_squares &&
         std::binary_search(rejected.begin(), rejected.end(), k)) {
       d1 = d2 = 0.0;  // a method without a loss left this frame out
     }
-    Eigen::Matrix<double, 3, 6> j;
-    j << rotation, -Eigen::Matrix3d::Identity();
     const Eigen::Matrix<double, 6, 1> g = j.transpose() * e;
     irls.push_back(d1 * j.transpose() * j);
     exact.push_back(irls.back() + 2.0 * d2 * g * g.transpose());

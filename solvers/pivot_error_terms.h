@@ -9,30 +9,41 @@
 
 namespace ciscal {
 
-// Pose-level pivot residual of one frame: r = F_k tip - post, with F_k the
-// probe's (fixed) pose. Parameters: tip (3), post (3).
+// Pose-level pivot residual of one frame: r = R_k S R_k^T (F_k tip - post),
+// with F_k the probe's (fixed) pose and S the tool-frame metric
+// (solvers/pivot_pose_metric.h): |r| = |S R_k^T (F_k tip - post)|, and the
+// identity gives r = F_k tip - post exactly. Parameters: tip (3), post (3).
 class PivotPoseErrorTerm {
  public:
-  explicit PivotPoseErrorTerm(const Rigid3& pose)
-      : rotation_(pose.linear()), translation_(pose.translation()) {}
+  PivotPoseErrorTerm(const Rigid3& pose, const Eigen::Matrix3d& metric)
+      : rotation_(pose.linear()),
+        translation_(pose.translation()),
+        whitening_(metric.isIdentity(0.0)
+                       ? Eigen::Matrix3d::Identity()
+                       : Eigen::Matrix3d(pose.linear() * metric *
+                                         pose.linear().transpose())) {}
 
   template <typename T>
   bool operator()(const T* const tip, const T* const post, T* residual) const {
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(tip);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(post);
     Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
-    r = rotation_.cast<T>() * t + translation_.cast<T>() - p;
+    r = whitening_.cast<T>() *
+        (rotation_.cast<T>() * t + translation_.cast<T>() - p);
     return true;
   }
 
-  static ceres::CostFunction* Create(const Rigid3& pose) {
+  static ceres::CostFunction* Create(
+      const Rigid3& pose,
+      const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity()) {
     return new ceres::AutoDiffCostFunction<PivotPoseErrorTerm, 3, 3, 3>(
-        new PivotPoseErrorTerm(pose));
+        new PivotPoseErrorTerm(pose, metric));
   }
 
  private:
   const Eigen::Matrix3d rotation_;
   const Vec3 translation_;
+  const Eigen::Matrix3d whitening_;  // R S R^T
 };
 
 // Marker-level pivot residuals of one frame k (see pivot_joint.h): for every

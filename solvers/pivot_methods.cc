@@ -92,9 +92,12 @@ PivotEstimate Run(const PivotMethodInfo& method, const PivotData& data,
   // profiled sandwich for marker residuals, otherwise the pose model's at
   // the method's solution with the loss it used.
   const bool markers = estimate.residual == PivotResidual::kMarkerDistance;
-  estimate.honest = EstimateHonestUncertainty(
-      estimate, markers, data.frames,
-      method.takes_loss ? options.refine.loss : LossOptions{}, options.tracker);
+  // The robust methods report the loss as used, with the scale they chose.
+  const LossOptions loss = estimate.robust.used ? estimate.robust.loss
+                           : method.takes_loss  ? options.refine.loss
+                                                : LossOptions{};
+  estimate.honest = EstimateHonestUncertainty(estimate, markers, data.frames,
+                                              loss, options.tracker);
   return estimate;
 }
 

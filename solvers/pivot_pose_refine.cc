@@ -8,6 +8,7 @@
 #include "solvers/ceres_solve.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_error_terms.h"
+#include "solvers/pivot_pose_metric.h"
 #include "solvers/refine_epilogue.h"
 
 namespace ciscal {
@@ -21,27 +22,33 @@ constexpr int kMinKeptFrames = 3;
 
 PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const PivotResult& initial,
-                               const RefineOptions& options) {
+                               const RefineOptions& options,
+                               const Eigen::Matrix3d& metric) {
   options.Validate();
   std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
   const ceres::LossFunction* loss_view = loss.get();
   PivotEstimate estimate;
   estimate.pivot = initial;
+  estimate.pose_metric = metric;
   Vec3& tip = estimate.pivot.tip;
   Vec3& post = estimate.pivot.post;
 
   ceres::Problem problem;
   ceres::LossFunction* shared_loss = loss.release();  // owned by `problem`
   for (const Rigid3& pose : poses) {
-    problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose), shared_loss,
-                             tip.data(), post.data());
+    problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose, metric),
+                             shared_loss, tip.data(), post.data());
   }
   estimate.solver = SolveProblem(options, &problem);
   ComputePivotResiduals(poses, &estimate.pivot);
 
   std::vector<double> squared_norms;
-  for (double r : estimate.pivot.frame_residuals_mm) {
-    squared_norms.push_back(std::pow(r, 2));
+  const bool isotropic = metric.isIdentity(0.0);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    squared_norms.push_back(
+        isotropic
+            ? std::pow(estimate.pivot.frame_residuals_mm[k], 2)
+            : WhitenedPoseResidual(poses[k], tip, post, metric).squaredNorm());
   }
   const BlockRejection rejection = RejectBlocks(loss_view, squared_norms);
   FinishRefinement(options, rejection, kMinKeptFrames, 3 * rejection.kept - 6,

@@ -17,11 +17,15 @@ namespace ciscal {
 // SolvePivotAlgebraic's result). The covariances of tip and post come from
 // ceres::Covariance at the solution (robust weights included), scaled by
 // sigma^2 (given, or |r|^2 / (3K' - 6) over the K' frames not rejected).
+// With a tool-frame `metric` S (solvers/pivot_pose_metric.h) the residual
+// is S R_k^T (F_k tip - post): the loss, the rejection and sigma see its norm
+// (frame_residuals_mm stay |F_k tip - post|), and estimate.pose_metric = S.
 // Throws InputError on bad loss options, or when the loss rejected all but
 // two frames or more (CheckKept).
-PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
-                               const PivotResult& initial,
-                               const RefineOptions& options = {});
+PivotEstimate RefinePivotPoses(
+    const std::vector<Rigid3>& poses, const PivotResult& initial,
+    const RefineOptions& options = {},
+    const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity());
 
 }  // namespace ciscal
 

@@ -6,8 +6,10 @@
 #include "core/error.h"
 #include "solvers/pivot_joint.h"
 #include "solvers/pivot_normal_equations.h"
+#include "solvers/pivot_pose_metric.h"
 #include "solvers/pivot_pose_refine.h"
 #include "solvers/probe_poses.h"
+#include "solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
@@ -31,24 +33,46 @@ std::vector<double> MarkerResidualNorms(const std::vector<PointCloud>& frames,
 
 // The M-estimate of the pose model by iteratively reweighted least squares
 // from `start`: weights rho'(s_k) / rho'(0) at the current residuals, then
-// the weighted least-squares pivot, until the solution stops moving.
+// the weighted least-squares pivot, until the solution stops moving. With a
+// `metric` the residuals are S R_k^T e_k, and S is re-estimated from the
+// weighted residuals before every solve (feasible GLS, pivot_pose_metric.h).
 PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
                             const PivotResult& start,
-                            const LossOptions& loss_options) {
+                            const LossOptions& loss_options,
+                            Eigen::Matrix3d* metric = nullptr,
+                            const TrackerErrorModel& tracker = {}) {
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
   // RobustWeight's rho'(s) / rho'(0), with rho'(0) evaluated once.
   double rho[3];
   loss->Evaluate(0.0, rho);
   const double slope_at_zero = rho[1];
   PivotResult result = start;
+  std::vector<double> weights(poses.size());
   for (int i = 0; i < kMaxIrlsIterations; ++i) {
-    PivotNormalEquations equations;
-    for (const Rigid3& pose : poses) {
-      loss->Evaluate((pose * result.tip - result.post).squaredNorm(), rho);
-      equations.Add(pose, rho[1] / slope_at_zero);
-    }
     Vec3 tip, post;
-    if (!equations.Solve(&tip, &post)) break;
+    if (metric == nullptr) {
+      PivotNormalEquations equations;
+      for (const Rigid3& pose : poses) {
+        loss->Evaluate((pose * result.tip - result.post).squaredNorm(), rho);
+        equations.Add(pose, rho[1] / slope_at_zero);
+      }
+      if (!equations.Solve(&tip, &post)) break;
+    } else {
+      for (size_t k = 0; k < poses.size(); ++k) {
+        loss->Evaluate(
+            WhitenedPoseResidual(poses[k], result.tip, result.post, *metric)
+                .squaredNorm(),
+            rho);
+        weights[k] = rho[1] / slope_at_zero;
+      }
+      *metric =
+          EstimatePoseMetric(poses, result.tip, result.post, weights, tracker);
+      PivotMetricNormalEquations equations(*metric);
+      for (size_t k = 0; k < poses.size(); ++k) {
+        equations.Add(poses[k], weights[k]);
+      }
+      if (!equations.Solve(&tip, &post)) break;
+    }
     const double change =
         (tip - result.tip).norm() + (post - result.post).norm();
     result.tip = tip;
@@ -58,6 +82,22 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
   }
   ComputePivotResiduals(poses, &result);
   return result;
+}
+
+// |S R_k^T (F_k tip - post)| per frame: the residual norms the pose model's
+// loss sees.
+std::vector<double> PoseResidualNorms(const PivotEstimate& estimate) {
+  if (estimate.pose_metric.isIdentity(0.0)) {
+    return estimate.pivot.frame_residuals_mm;
+  }
+  std::vector<double> norms;
+  for (const Rigid3& pose : estimate.poses) {
+    norms.push_back(WhitenedPoseResidual(pose, estimate.pivot.tip,
+                                         estimate.pivot.post,
+                                         estimate.pose_metric)
+                        .norm());
+  }
+  return norms;
 }
 
 // Weights, rejected fraction and the scale report's remaining fields;
@@ -169,6 +209,7 @@ void RobustPivotOptions::Validate() const {
     loss.Validate();
   }
   consensus.Validate();
+  ValidateTrackerErrorModel(tracker);
   if (refine.max_iterations < 1) {
     throw InputError("robust pivot: max_iterations must be >= 1");
   }
@@ -193,37 +234,52 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
   RobustPivotEstimate robust;
   robust.loss = options.loss;
   PivotResult start = Start(poses, options, pivot, &robust);
+  Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d* const metric_or_null =
+      options.tool_frame_metric ? &metric : nullptr;
+  if (options.tool_frame_metric) {
+    std::vector<double> inliers;
+    for (bool inlier : robust.consensus.inliers) inliers.push_back(inlier);
+    metric = EstimatePoseMetric(poses, start.tip, start.post, inliers,
+                                options.tracker);
+  }
+  // Keeps the start's rotation spread.
+  auto reweight = [&](const LossOptions& loss) {
+    const double spread_deg = start.rotation_spread_deg;
+    start =
+        ReweightedPivot(poses, start, loss, metric_or_null, options.tracker);
+    start.rotation_spread_deg = spread_deg;
+  };
   if (RejectsFrames(options) && options.auto_scale) {
-    {
-      auto refit = [&](double scale, const NoiseScale& previous) {
-        LossOptions loss = options.loss;
-        loss.scale_mm = scale;
-        const double spread_deg = start.rotation_spread_deg;
-        start = ReweightedPivot(poses, start, loss);
-        start.rotation_spread_deg = spread_deg;
-        return EstimatePoseNoise(poses, start.tip, start.post, &previous);
-      };
-      auto to_scale = [&](double radius) {
-        return AutoLossScale(options.loss.type, radius);
-      };
-      SettleScale(options,
-                  robust.consensus_used
-                      ? robust.consensus.noise
-                      : EstimatePoseNoise(poses, start.tip, start.post),
-                  refit, to_scale, &robust);
-    }
+    auto refit = [&](double scale, const NoiseScale& previous) {
+      LossOptions loss = options.loss;
+      loss.scale_mm = scale;
+      reweight(loss);
+      return EstimatePoseNoise(poses, start.tip, start.post, &previous, metric);
+    };
+    auto to_scale = [&](double radius) {
+      return AutoLossScale(options.loss.type, radius);
+    };
+    SettleScale(
+        options,
+        robust.consensus_used && !options.tool_frame_metric
+            ? robust.consensus.noise
+            : EstimatePoseNoise(poses, start.tip, start.post, nullptr, metric),
+        refit, to_scale, &robust);
   } else {
     DescribeFixedScale(&robust);
+    if (options.tool_frame_metric) reweight(robust.loss);
   }
-  robust.estimate =
-      RefinePivotPoses(poses, start, RefineWith(options, robust.loss, true));
+  robust.estimate = RefinePivotPoses(
+      poses, start, RefineWith(options, robust.loss, true), metric);
   robust.estimate.pivot.rotation_spread_deg = start.rotation_spread_deg;
   robust.estimate.poses = poses;
   const Vec3& tip = robust.estimate.pivot.tip;
   const Vec3& post = robust.estimate.pivot.post;
   FinishReport(
-      robust.estimate.pivot.frame_residuals_mm, 1.0,
-      [&] { return EstimatePoseNoise(poses, tip, post); }, &robust);
+      PoseResidualNorms(robust.estimate), 1.0,
+      [&] { return EstimatePoseNoise(poses, tip, post, nullptr, metric); },
+      &robust);
   return robust;
 }
 
@@ -304,6 +360,9 @@ RobustPivotOptions FromCalibration(const PivotCalibrationOptions& options,
   robust.loss = options.refine.loss;
   robust.auto_scale = options.robust.auto_scale;
   robust.consensus_start = consensus_start;
+  // The registry's Ceres pose model stays the isotropic one.
+  robust.tool_frame_metric = consensus_start;
+  robust.tracker = options.tracker;
   robust.consensus.seed = options.robust.seed;
   robust.refine = options.refine;
   return robust;

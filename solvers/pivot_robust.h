@@ -53,6 +53,14 @@ struct RobustPivotOptions {
   // false starts from the closed form instead of the consensus (the Ceres
   // pose and marker models of the registry).
   bool consensus_start = true;
+  // Pose model: weight the residual by its covariance in the tool frame,
+  // estimated from the data (feasible GLS, solvers/pivot_pose_metric.h), for
+  // every loss; the loss, its scale and the rejection then act on
+  // |S R_k^T (F_k tip - post)|. false: the isotropic |F_k tip - post|.
+  bool tool_frame_metric = true;
+  // The tracker's error field, which the metric allows for (see
+  // EstimatePoseMetric); accuracy 0: none.
+  TrackerErrorModel tracker;
   ConsensusOptions consensus;
   // Iteration limit, noise sigma and covariance of the Ceres refinement;
   // its `loss` is ignored (the loss above, with the chosen scale, is used).

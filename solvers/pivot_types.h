@@ -68,6 +68,10 @@ struct PivotEstimate {
   // marker model; no geometry for a pose recording).
   PointCloud geometry;
   std::vector<Rigid3> poses;
+  // The pose model's tool-frame metric S (solvers/pivot_pose_metric.h): its
+  // residual is S R_k^T (F_k tip - post); the identity for the isotropic
+  // model and every other method.
+  Eigen::Matrix3d pose_metric = Eigen::Matrix3d::Identity();
   // The headline uncertainty: correlation-aware within this recording, and
   // total with the tracker's error field; tip and post above are the
   // independent-noise ones. Filled by the registry (pivot_methods.h).

@@ -16,19 +16,28 @@ namespace ciscal {
 
 // The correlation-aware uncertainty of a pivot estimate.
 struct CorrelatedPivotUncertainty {
-  PointUncertainty tip;   // probe frame, semi-axes at quantile_95
-  PointUncertainty post;  // tracker frame
+  PointUncertainty tip;   // probe frame, semi-axes at tip_quantile_95
+  PointUncertainty post;  // tracker frame, semi-axes at quantile_95
   Eigen::Matrix<double, 6, 6> covariance;  // of [tip; post]
-  int bandwidth_frames = 0;                // L
+  // Bartlett lags L and the lag-1 autocorrelation, chosen from every
+  // component; the tip's block may use more lags (its own choice when
+  // longer: see pivot_correlated_covariance.cc) and so has its own degrees
+  // of freedom and quantile.
+  int bandwidth_frames = 0;
   double lag1_autocorrelation = 0.0;
+  int tip_bandwidth_frames = 0;
   // K tr(C_post, lag 0) / tr(C_post): how many independent frames the
   // recording is worth, in [1, K].
   double effective_frames = 0.0;
-  double degrees_of_freedom = 0.0;
+  double degrees_of_freedom = 0.0;  // of the post's block
   double quantile_95 = kChiSquare3Dof95;
+  double tip_degrees_of_freedom = 0.0;
+  double tip_quantile_95 = kChiSquare3Dof95;
   // The estimate's own independent-noise covariance claimed less
-  // precision than the sandwich and was kept (with chi^2_3(0.95)).
+  // precision than the sandwich and was kept (with chi^2_3(0.95)), for the
+  // post's block and for the tip's.
   bool model_floor = false;
+  bool tip_model_floor = false;
 };
 
 // The tracker's spatially varying error (solvers/tracker_error_model.h).

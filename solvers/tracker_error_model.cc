@@ -80,15 +80,24 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   // stored as columns of 18 numbers (6 x 3, column-major).
   Eigen::MatrixXd g(18, num_frames), q(18, num_frames);
   Mat6 h = Mat6::Zero();
+  // The weighted pose model's metric in the tracker frame, R_k M R_k^T with
+  // M = S^T S (solvers/pivot_pose_metric.h).
+  const Eigen::Matrix3d information =
+      estimate.pose_metric.transpose() * estimate.pose_metric;
+  const bool isotropic = estimate.pose_metric.isIdentity(0.0);
   for (int k = 0; k < num_frames; ++k) {
     const Eigen::Matrix3d rotation = poses[k].linear();
     const Vec3 arm = rotation * tip;
     const Vec3 e = arm + poses[k].translation() - estimate.pivot.post;
-    const double w = RobustWeight(rho.get(), e.squaredNorm());
+    const Eigen::Matrix3d weighting =
+        isotropic
+            ? Eigen::Matrix3d::Identity()
+            : Eigen::Matrix3d(rotation * information * rotation.transpose());
+    const double w = RobustWeight(rho.get(), e.dot(weighting * e));
     Eigen::Matrix<double, 3, 6> a;
     a << rotation, -Eigen::Matrix3d::Identity();
-    h += w * a.transpose() * a;
-    const Eigen::Matrix<double, 6, 3> gk = w * a.transpose();
+    const Eigen::Matrix<double, 6, 3> gk = w * a.transpose() * weighting;
+    h += gk * a;
     const Eigen::Matrix<double, 6, 3> qk = gk * Skew(arm);
     g.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(gk.data());
     q.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(qk.data());
@@ -163,16 +172,24 @@ CorrelatedPivotUncertainty AddTrackerError(
     const Eigen::Matrix<double, 6, 6>& tracker) {
   CorrelatedPivotUncertainty total = within;
   total.covariance = within.covariance + tracker;
-  const double within_trace =
-      within.covariance.bottomRightCorner<3, 3>().trace();
-  const double total_trace = total.covariance.bottomRightCorner<3, 3>().trace();
-  if (!within.model_floor && within_trace > 0.0) {
+  // Satterthwaite per block: block 0 the tip, 3 the post.
+  auto grow = [&](int block, bool floor, double dof, double* total_dof,
+                  double* quantile) {
+    const double within_trace =
+        within.covariance.block<3, 3>(block, block).trace();
+    const double total_trace =
+        total.covariance.block<3, 3>(block, block).trace();
+    if (floor || !(within_trace > 0.0)) return;
     const double ratio = total_trace / within_trace;
-    total.degrees_of_freedom = within.degrees_of_freedom * ratio * ratio;
-    total.quantile_95 = Hotelling3Quantile95(total.degrees_of_freedom);
-  }
+    *total_dof = dof * ratio * ratio;
+    *quantile = Hotelling3Quantile95(*total_dof);
+  };
+  grow(3, within.model_floor, within.degrees_of_freedom,
+       &total.degrees_of_freedom, &total.quantile_95);
+  grow(0, within.tip_model_floor, within.tip_degrees_of_freedom,
+       &total.tip_degrees_of_freedom, &total.tip_quantile_95);
   total.tip = MakePointUncertaintyAt(total.covariance.topLeftCorner<3, 3>(),
-                                     total.quantile_95);
+                                     total.tip_quantile_95);
   total.post = MakePointUncertaintyAt(
       total.covariance.bottomRightCorner<3, 3>(), total.quantile_95);
   return total;

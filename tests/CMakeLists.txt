@@ -92,6 +92,13 @@ foreach(test loss_scale_test pivot_robust_test recording_hygiene_test)
   gtest_discover_tests(${test} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The pose model weighted in the tool frame (issue 11, branch robust2).
+add_executable(pivot_pose_metric_test pivot_pose_metric_test.cc)
+target_link_libraries(pivot_pose_metric_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(pivot_pose_metric_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit)
+
 # Tests that run the apps as a user does.
 foreach(test
     pa1_app_test

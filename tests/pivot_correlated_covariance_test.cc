@@ -207,8 +207,8 @@ TEST(TrackerErrorCovariance, TotalRegionCoversTheTipOverSessions) {
     const Vec3 error = closed.pivot.tip - rec.tip;
     const CorrelatedPivotUncertainty total = AddTrackerError(hac, tracker);
     EXPECT_GE(total.degrees_of_freedom, hac.degrees_of_freedom);
-    covered_total += Covers(total.tip, total.quantile_95, error);
-    covered_within += Covers(hac.tip, hac.quantile_95, error);
+    covered_total += Covers(total.tip, total.tip_quantile_95, error);
+    covered_within += Covers(hac.tip, hac.tip_quantile_95, error);
     predicted += total.tip.covariance.trace();
     observed += error.squaredNorm();
   }

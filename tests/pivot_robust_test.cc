@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/error.h"
 #include "core/pose_io.h"
@@ -19,6 +20,7 @@
 #include "solvers/pivot_sksurgery_ransac.h"
 #include "solvers/probe_poses.h"
 #include "solvers/registration.h"
+#include "solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -255,7 +257,9 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
       EstimatePivotRobustFromPoses(poses, options);
   EXPECT_EQ(given.scale.source, LossScaleSource::kGiven);
   EXPECT_EQ(given.loss.scale_mm, 2.5);
+  // Least squares of the isotropic pose model is the closed form's.
   options.loss.type = LossType::kTrivial;
+  options.tool_frame_metric = false;
   const RobustPivotEstimate least_squares =
       EstimatePivotRobustFromPoses(poses, options);
   EXPECT_FALSE(least_squares.consensus_used);
@@ -266,6 +270,7 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
           .norm(),
       1e-6);
 
+  options.tool_frame_metric = true;
   options.auto_scale = true;
   options.loss.type = LossType::kTolerant;
   EXPECT_THROW(EstimatePivotRobustFromPoses(poses, options), InputError);
@@ -344,8 +349,10 @@ TEST(RobustPivot, RealRecordingRejectsAtMostOneFifth) {
   if (dir.empty()) GTEST_SKIP() << "no shared real recording";
   const PoseRecording recording = ReadPoseRecording(dir);
   ASSERT_EQ(recording.poses.size(), 1151u);
+  RobustPivotOptions options;  // as pivot_app runs it: told the tracker
+  options.tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
   const RobustPivotEstimate robust =
-      EstimatePivotRobustFromPoses(recording.poses);
+      EstimatePivotRobustFromPoses(recording.poses, options);
   const double rejected =
       static_cast<double>(robust.estimate.rejected_frames.size()) / 1151;
   std::printf(
@@ -356,13 +363,45 @@ TEST(RobustPivot, RealRecordingRejectsAtMostOneFifth) {
   EXPECT_LE(rejected, 0.20);
   EXPECT_GT(rejected, 0.0);  // the slip-like segments 489-523, 721-734
   EXPECT_NEAR(robust.scale.inlier_fraction, 1.0 - rejected, 1e-12);
-  // The closed form (scikit-surgery's numbers) is about 1-3 mm away; a
-  // robust fit far from it would be a different answer, not a cleaner one.
+  // The closed form (scikit-surgery's numbers) is 6.7 mm away, 5.8 of them
+  // along x, where this recording's 54 degrees of rotation determine the
+  // post least (the tip's length trades against it): the weighted model
+  // takes the post mostly from the positions, the closed form from the
+  // orientations, and the real data do not make the two agree. Far more
+  // than that would be a different answer, not a cleaner one.
   const Vec3 closed_post(-805.285, -85.448, -2112.066);
-  EXPECT_LT((robust.estimate.pivot.post - closed_post).norm(), 5.0);
+  EXPECT_LT((robust.estimate.pivot.post - closed_post).norm(), 8.0);
   const RobustPivotEstimate again =
-      EstimatePivotRobustFromPoses(recording.poses);
+      EstimatePivotRobustFromPoses(recording.poses, options);
   EXPECT_EQ(again.estimate.pivot.post, robust.estimate.pivot.post);
+
+  // With no ground truth, repeatability is the evidence: the four quarters'
+  // posts lie closer together than the closed form's (RMS distance from
+  // their mean 3.7 against 4.5 mm; along y and z 0.5 against 3.6 mm).
+  auto spread =
+      [&](const std::function<Vec3(const std::vector<Rigid3>&)>& solve) {
+        std::vector<Vec3> posts;
+        for (int q = 0; q < 4; ++q) {
+          const auto begin = recording.poses.begin() + q * 1151 / 4;
+          const auto end = recording.poses.begin() + (q + 1) * 1151 / 4;
+          posts.push_back(solve(std::vector<Rigid3>(begin, end)));
+        }
+        Vec3 mean = Vec3::Zero();
+        for (const Vec3& p : posts) mean += p / 4.0;
+        double sum = 0.0;
+        for (const Vec3& p : posts) sum += (p - mean).squaredNorm();
+        return std::sqrt(sum / 4.0);
+      };
+  const double weighted = spread([&](const std::vector<Rigid3>& part) {
+    return EstimatePivotRobustFromPoses(part, options).estimate.pivot.post;
+  });
+  const double closed = spread([](const std::vector<Rigid3>& part) {
+    return SolvePivotAlgebraic(part).post;
+  });
+  std::printf(
+      "quarters' post spread: weighted default %.2f mm, closed form %.2f mm\n",
+      weighted, closed);
+  EXPECT_LT(weighted, closed);
 }
 
 }  // namespace

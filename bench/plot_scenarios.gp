@@ -4,7 +4,8 @@
 #   dir/scenario_coverage.png  95% coverage of the post (honest and iid) and
 #                              of the tip (total and within-recording) per
 #                              scenario, for ciscal's methods
-#   dir/scenario_rmse.png      post RMSE / the oracle's, per scenario and method
+#   dir/scenario_rmse.png      post RMSE / the oracle's (the default's weighted
+#                              model on the true inliers), per scenario and method
 if (!exists("dir")) dir = 'bench/results'
 csv = dir.'/scenarios.csv'
 rows(m) = sprintf("< awk -F, 'NR>1 && $2==\"%s\"' %s", m, csv)
@@ -30,10 +31,10 @@ plot rows('robust_pose') using (100*$8):xtic(1) title 'post, honest (total)' lc 
      95 with lines lw 2 dt 2 lc 'black' title '95%'
 
 set output dir.'/scenario_rmse.png'
-set title 'Post RMSE relative to the closed form on the true inliers (oracle)'
+set title "Post RMSE relative to the oracle (the default's weighted model, least squares on the true inliers)"
 set ylabel 'post RMSE / oracle'
 set logscale y
-set yrange [0.05:100]
-methods = 'sksurgery_ransac plus_rule sphere algebraic robust_pose'
-colours = '#e6194b #f58231 #911eb4 #808000 #3cb44b'
+set yrange [0.5:1000]
+methods = 'sksurgery_ransac plus_rule sphere algebraic oracle_algebraic robust_pose'
+colours = '#e6194b #f58231 #911eb4 #808000 #a9a9a9 #3cb44b'
 plot for [i=1:words(methods)] rows(word(methods, i)) using 7:xtic(1) title word(methods, i) lc rgb word(colours, i)

@@ -43,6 +43,21 @@ double Ms(Clock::time_point start) {
       .count();
 }
 
+TrackerErrorModel FlagTracker() {
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = FLAGS_tracker_accuracy_mm >= 0.0
+                            ? FLAGS_tracker_accuracy_mm
+                            : TrackerAccuracyMm(FLAGS_tracker);
+  return tracker;
+}
+
+// The default as pivot_app runs it: told the tracker.
+RobustPivotOptions RobustDefault() {
+  RobustPivotOptions options;
+  options.tracker = FlagTracker();
+  return options;
+}
+
 struct Method {
   std::string name;
   PoseCalibration solve;
@@ -58,7 +73,8 @@ const std::vector<Method>& Methods() {
        }},
       {"robust default (pivot_robust.h)",
        [](const std::vector<Rigid3>& poses) {
-         const RobustPivotEstimate r = EstimatePivotRobustFromPoses(poses);
+         const RobustPivotEstimate r =
+             EstimatePivotRobustFromPoses(poses, RobustDefault());
          return std::make_pair(r.estimate, r.loss);
        }},
       {"pose cauchy 1 mm",
@@ -86,10 +102,7 @@ std::vector<int> ParseCounts(const std::string& text) {
 int Run() {
   const PoseRecording recording = ReadPoseRecording(FLAGS_poses);
   const std::vector<Rigid3>& poses = recording.poses;
-  TrackerErrorModel tracker;
-  tracker.accuracy_mm = FLAGS_tracker_accuracy_mm >= 0.0
-                            ? FLAGS_tracker_accuracy_mm
-                            : TrackerAccuracyMm(FLAGS_tracker);
+  const TrackerErrorModel tracker = FlagTracker();
   std::printf(
       "%s: %zu poses; tracker error %.3f mm RMS, correlation length %.0f "
       "mm\n",
@@ -109,8 +122,10 @@ int Run() {
     std::sort(times.begin(), times.end());
     return std::make_pair(times[times.size() / 2], times.front());
   };
-  const RobustPivotEstimate robust = EstimatePivotRobustFromPoses(poses);
-  const auto fit = median_ms([&] { EstimatePivotRobustFromPoses(poses); });
+  const RobustPivotEstimate robust =
+      EstimatePivotRobustFromPoses(poses, RobustDefault());
+  const auto fit =
+      median_ms([&] { EstimatePivotRobustFromPoses(poses, RobustDefault()); });
   const auto hac = median_ms([&] {
     PoseModelCorrelatedUncertainty(poses, robust.estimate, robust.loss);
   });

@@ -10,6 +10,7 @@
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_algebraic_uncertainty.h"
 #include "solvers/pivot_correlated_covariance.h"
+#include "solvers/pivot_plus_rule.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/pivot_sksurgery_ransac.h"
 #include "solvers/pivot_sphere.h"
@@ -57,9 +58,9 @@ Outcome Judge(const Trial& trial, const PivotEstimate& estimate,
   out.post_covered = Inside(total.post, total.quantile_95, out.post_error);
   out.post_covered_iid =
       Inside(estimate.post, kChiSquare3Dof95, out.post_error);
-  out.tip_covered = Inside(total.tip, total.quantile_95, out.tip_error);
+  out.tip_covered = Inside(total.tip, total.tip_quantile_95, out.tip_error);
   out.tip_covered_within =
-      Inside(within.tip, within.quantile_95, out.tip_error);
+      Inside(within.tip, within.tip_quantile_95, out.tip_error);
   out.effective_frames = within.effective_frames;
   return out;
 }
@@ -71,6 +72,25 @@ Outcome FromPivot(const Trial& trial, const PivotResult& pivot) {
   return out;
 }
 
+// The poses of the frames that did not slip or travel.
+std::vector<Rigid3> TrueInliers(const Trial& t) {
+  const std::vector<int>& out = t.truth->recording.outlier_frames;
+  std::vector<Rigid3> inliers;
+  for (size_t k = 0; k < t.poses.size(); ++k) {
+    if (!std::binary_search(out.begin(), out.end(), static_cast<int>(k))) {
+      inliers.push_back(t.poses[k]);
+    }
+  }
+  return inliers;
+}
+
+// The robust default's options, told the tracker the trial models.
+RobustPivotOptions Told(const Trial& t) {
+  RobustPivotOptions options;
+  options.tracker = *t.tracker;
+  return options;
+}
+
 using MethodFunction = std::function<Outcome(const Trial&)>;
 
 const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
@@ -78,6 +98,10 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
       {"sksurgery_ransac",
        [](const Trial& t) {
          return FromPivot(t, SolvePivotSksurgeryRansac(t.poses).pivot);
+       }},
+      {"plus_rule",  // PLUS's 3 sigma row rule
+       [](const Trial& t) {
+         return FromPivot(t, SolvePivotPlusRule(t.poses).pivot);
        }},
       {"sphere",  // on the tool origins, as scikit-surgery fits it
        [](const Trial& t) {
@@ -96,20 +120,21 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
       {"robust_pose",
        [](const Trial& t) {
          const RobustPivotEstimate robust =
-             EstimatePivotRobustFromPoses(t.poses);
+             EstimatePivotRobustFromPoses(t.poses, Told(t));
          return Judge(t, robust.estimate, robust.loss);
        }},
-      {"oracle",
+      {"oracle",  // the default's weighted model, least squares on inliers
        [](const Trial& t) {
-         const std::vector<int>& out = t.truth->recording.outlier_frames;
-         std::vector<Rigid3> inliers;
-         for (size_t k = 0; k < t.poses.size(); ++k) {
-           if (!std::binary_search(out.begin(), out.end(),
-                                   static_cast<int>(k))) {
-             inliers.push_back(t.poses[k]);
-           }
-         }
-         return FromPivot(t, SolvePivotAlgebraic(inliers));
+         RobustPivotOptions least_squares = Told(t);
+         least_squares.loss = LossOptions{};
+         least_squares.refine.compute_covariance = false;
+         return FromPivot(
+             t, EstimatePivotRobustFromPoses(TrueInliers(t), least_squares)
+                    .estimate.pivot);
+       }},
+      {"oracle_algebraic",  // the closed form on the true inliers
+       [](const Trial& t) {
+         return FromPivot(t, SolvePivotAlgebraic(TrueInliers(t)));
        }},
   };
   return methods;

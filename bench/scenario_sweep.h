@@ -35,11 +35,12 @@ std::vector<ScenarioSpec> RealisticScenarios();
 std::vector<ScenarioSpec> SelectScenarios(const std::string& names);
 
 // The methods, in a fixed order: peers (sksurgery_ransac: scikit-surgery's
-// RANSAC with its defaults; sphere: a sphere fitted to the tool origins,
-// as scikit-surgery does), ciscal's closed form
-// (algebraic), its robust default on the poses (robust_pose), and the
-// oracle: the closed form on the true inlier frames (the bound with the
-// inliers known).
+// RANSAC with its defaults; plus_rule: PLUS's 3 sigma row rule; sphere: a
+// sphere fitted to the tool origins, as scikit-surgery does), ciscal's
+// closed form (algebraic), its robust default on the poses (robust_pose),
+// and two bounds with the inliers known: oracle, the default's weighted
+// model by least squares on the true inlier frames, and oracle_algebraic,
+// the closed form on them.
 const std::vector<std::string>& ScenarioMethodNames();
 
 struct ScenarioSweepConfig {

@@ -18,9 +18,11 @@
 #include "solvers/horn_registration.h"
 #include "solvers/pivot_algebraic.h"
 #include "solvers/pivot_joint.h"
+#include "solvers/pivot_methods.h"
 #include "solvers/pivot_robust.h"
 #include "solvers/probe_poses.h"
 #include "solvers/svd_registration.h"
+#include "solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
@@ -216,11 +218,34 @@ void BM_RealRobustDefault(benchmark::State& state) {
     state.SkipWithError("no shared real recording");
     return;
   }
+  RobustPivotOptions options;  // told the tracker, as pivot_app runs it
+  options.tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
   for (auto _ : state) {
-    benchmark::DoNotOptimize(EstimatePivotRobustFromPoses(*poses));
+    benchmark::DoNotOptimize(EstimatePivotRobustFromPoses(*poses, options));
   }
 }
 BENCHMARK(BM_RealRobustDefault)->Unit(benchmark::kMillisecond);
+
+// The default as pivot_app runs it on a pose recording, the headline
+// uncertainty included: the registry's robust pose model, the loss scale
+// from the data, told the tracker (correlation-aware covariance and the
+// tracker's field).
+void BM_RealRobustDefaultHonest(benchmark::State& state) {
+  const std::vector<Rigid3>* poses = RealPoses();
+  if (poses == nullptr) {
+    state.SkipWithError("no shared real recording");
+    return;
+  }
+  PivotCalibrationOptions options;
+  options.refine.loss = RobustPivotOptions().loss;  // arctan, pivot_app's
+  options.robust.auto_scale = true;
+  options.tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
+  const PivotMethodInfo& method = FindPivotMethod("robust_pose");
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(EstimatePivotFromPoses(method, *poses, options));
+  }
+}
+BENCHMARK(BM_RealRobustDefaultHonest)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ciscal

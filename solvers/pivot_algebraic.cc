@@ -1,6 +1,6 @@
 #include "solvers/pivot_algebraic.h"
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -45,12 +45,21 @@ double CheckPivotPoses(const std::vector<Rigid3>& poses,
         StringPrintf("%.1f", options.min_rotation_deg) +
         " are needed (pivot the tool further about its tip)");
   }
-  Eigen::MatrixXd differences(3 * poses.size(), 3);
-  for (size_t k = 0; k < poses.size(); ++k) {
-    differences.block<3, 3>(3 * k, 0) = poses[k].linear() - poses[0].linear();
+  // The singular values of the stacked 3K x 3 matrix D of the R_k - R_1 are
+  // the square roots of the eigenvalues of D^T D, summed in O(K) (a Jacobi
+  // SVD of D took most of the closed form's time on 1151 frames); the ratio
+  // tested, 0.05, is far above where squaring it loses precision.
+  Eigen::Matrix3d gram = Eigen::Matrix3d::Zero();
+  for (const Rigid3& pose : poses) {
+    const Eigen::Matrix3d difference = pose.linear() - poses[0].linear();
+    gram.noalias() += difference.transpose() * difference;
   }
-  const Eigen::Vector3d singular = differences.jacobiSvd().singularValues();
-  const double ratio = singular[0] > 0.0 ? singular[2] / singular[0] : 0.0;
+  const Eigen::Vector3d eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(gram).eigenvalues();
+  const double ratio =
+      eigenvalues[2] > 0.0
+          ? std::sqrt(std::max(0.0, eigenvalues[0]) / eigenvalues[2])
+          : 0.0;
   if (ratio < kMinAxisRatio) {
     throw InputError(
         "pivot calibration is degenerate: the rotations (nearly) share one "

@@ -215,18 +215,15 @@ CorrelatedPivotUncertainty Summarise(
   // dominates its long-run variance.
   const LongRunCovariance lrc =
       EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
-  LongRunCovariance tip_lrc =
-      EstimateLongRunCovariance(pivot_influence, leverage, {0, 1, 2}, options);
-  if (tip_lrc.bandwidth < lrc.bandwidth) tip_lrc = lrc;
+  const LongRunCovariance own_tip = EstimateLongRunCovariance(
+      pivot_influence.topRows(3), leverage, {}, options);
+  const bool tip_longer = own_tip.bandwidth > lrc.bandwidth;
+  const LongRunCovariance& tip_lrc = tip_longer ? own_tip : lrc;
   CorrelatedPivotUncertainty result;
   result.covariance = lrc.covariance;
-  result.covariance.topLeftCorner<3, 3>() =
-      tip_lrc.covariance.topLeftCorner<3, 3>();
-  // The cross terms from the longer of the two bandwidths.
-  const Eigen::MatrixXd& cross =
-      tip_lrc.bandwidth > lrc.bandwidth ? tip_lrc.covariance : lrc.covariance;
-  result.covariance.topRightCorner<3, 3>() = cross.topRightCorner<3, 3>();
-  result.covariance.bottomLeftCorner<3, 3>() = cross.bottomLeftCorner<3, 3>();
+  if (tip_longer) {
+    result.covariance.topLeftCorner<3, 3>() = own_tip.covariance;
+  }
   result.bandwidth_frames = lrc.bandwidth;
   result.lag1_autocorrelation = lrc.lag1_autocorrelation;
   result.degrees_of_freedom = lrc.degrees_of_freedom;

@@ -78,7 +78,7 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
     result.tip = tip;
     result.post = post;
     // Ceres polishes the last digits.
-    if (change <= 1e-6) break;
+    if (change <= 1e-4) break;
   }
   ComputePivotResiduals(poses, &result);
   return result;

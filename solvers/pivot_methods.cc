@@ -60,7 +60,7 @@ constexpr PivotMethodInfo kPivotMethods[] = {
   {"sphere", "sphere", "sphere", "one sphere centre fitted to every marker's trajectory, least squares", Kind::kMarkers, false, "sphere", 0.0, RunSphere},
   {"pose", "ceres", "pose", "Ceres pose model sum_k rho(|F_k tip - post|^2), loss {loss}", Kind::kPoses, true, "ceres_pose", 3.0, RunPoseModel},
   {"markers", "ceres", "markers", "Ceres joint marker model (maximum likelihood), loss {loss}", Kind::kMarkers, true, "ceres_joint", 1.5, RunMarkerModel},
-  {"robust_pose", "robust", "robust pose", "consensus start (LO-MSAC over frames, seed {seed}), then the Ceres pose model, loss {loss}", Kind::kPoses, true, "robust_pose", 3.0, RunRobustPoseModel},
+  {"robust_pose", "robust", "robust pose", "consensus start (LO-MSAC over frames, seed {seed}), then the Ceres pose model weighted by its residual's covariance in the tool frame, loss {loss}", Kind::kPoses, true, "robust_pose", 3.0, RunRobustPoseModel},
   {"robust_markers", "robust", "robust markers", "consensus start (LO-MSAC over frames, seed {seed}), then the Ceres joint marker model, loss {loss}", Kind::kMarkers, true, "robust_joint", 1.5, RunRobustMarkerModel},
   {"plus_rule", "plus_rule", "plus_rule", "PLUS's rule: algebraic least squares, equation rows 3 sigma from the mean residual dropped until none are", Kind::kPoses, false, "plus_rule", 0.0, PlusRulePivotMethod},
 };

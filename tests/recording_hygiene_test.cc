@@ -9,7 +9,9 @@
 #include "core/error.h"
 #include "core/pose_io.h"
 #include "sim/synthetic.h"
+#include "solvers/pivot_consensus.h"
 #include "solvers/pivot_robust.h"
+#include "solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -88,11 +90,17 @@ TEST(CheckRecordingHygiene, RealRecordingHasAStaticTail) {
   const std::string dir = RealPivotRecordingDir();
   if (dir.empty()) GTEST_SKIP() << "no shared real recording";
   const PoseRecording recording = ReadPoseRecording(dir);
+  RobustPivotOptions options;  // as pivot_app runs it: told the tracker
+  options.tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
   const RobustPivotEstimate robust =
-      EstimatePivotRobustFromPoses(recording.poses);
+      EstimatePivotRobustFromPoses(recording.poses, options);
+  // Gated by the noise at the tip, |F_k tip - post| (apps/pivot_report.cc),
+  // not by the default's tool-frame-weighted residual.
+  const NoiseScale noise = EstimatePoseNoise(
+      recording.poses, robust.estimate.pivot.tip, robust.estimate.pivot.post);
   const RecordingHygiene hygiene = CheckRecordingHygiene(
       recording.poses, robust.estimate.pivot.tip, robust.estimate.pivot.post,
-      robust.scale.noise.sigma_mm, robust.scale.noise.Radius(0.999));
+      noise.sigma_mm, noise.Radius(0.999));
   std::printf("real recording: gate %.2f mm, static %s, transit %s\n",
               hygiene.gate_mm, FormatFrameRanges(hygiene.static_frames).c_str(),
               FormatFrameRanges(hygiene.transit_frames).c_str());

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 DECLARE_bool(help);
 DECLARE_bool(helpshort);

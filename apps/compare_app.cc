@@ -12,9 +12,9 @@
 #include "apps/pa2_compare.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
-#include "core/error.h"
-#include "core/text_reader.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/robust_loss.h"
 
 DEFINE_string(methods, "all",
               "Comma-separated pivot method ids (solvers/pivot_methods.cc), "

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 
 namespace ciscal {
 

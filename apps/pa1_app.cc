@@ -10,12 +10,12 @@
 
 #include "apps/app_main.h"
 #include "apps/course_report.h"
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/output_files.h"
-#include "core/pa1_io.h"
-#include "core/text_reader.h"
-#include "pa1/pa1_pipeline.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/output_files.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 
 DEFINE_string(output_dir, "OUTPUT",
               "Folder for <name>-output1.txt; created if missing.");

@@ -11,10 +11,10 @@
 #include "apps/course_report.h"
 #include "apps/pa2_report.h"
 #include "apps/pivot_input.h"
-#include "core/error.h"
-#include "core/pa2_io.h"
-#include "pa2/pa2_error_budget.h"
-#include "pa2/pa2_pipeline.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/pa2/pa2_error_budget.h"
+#include "ciscal/pa2/pa2_pipeline.h"
 
 DEFINE_string(output_dir, "OUTPUT",
               "Folder for <name>-output1.txt, <name>-output2.txt and "

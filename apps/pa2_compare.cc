@@ -5,9 +5,9 @@
 
 #include "apps/course_report.h"
 #include "apps/pa2_report.h"
-#include "core/error.h"
-#include "core/json_util.h"
-#include "core/string_util.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/string_util.h"
 
 namespace ciscal {
 

@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "apps/course_report.h"
-#include "core/error.h"
-#include "core/json_util.h"
-#include "core/string_util.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/string_util.h"
 
 namespace ciscal {
 namespace {

@@ -4,10 +4,10 @@
 #include <optional>
 #include <string>
 
-#include "core/pa1_io.h"
-#include "core/pa2_io.h"
-#include "pa2/pa2_error_budget.h"
-#include "pa2/pa2_pipeline.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/pa2/pa2_error_budget.h"
+#include "ciscal/pa2/pa2_pipeline.h"
 
 namespace ciscal {
 

@@ -12,7 +12,7 @@
 #include "apps/pivot_export.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 // apps/pivot_input.cc: the recordings read (never overwritten by --output).
 DECLARE_string(poses);

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 DEFINE_string(output, "",
               "Write the calibration to FILE: a PLUS <Transform> element "

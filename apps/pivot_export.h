@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/calibration_writers.h"
+#include "ciscal/core/calibration_writers.h"
 
 namespace ciscal {
 

@@ -6,13 +6,13 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "core/error.h"
-#include "core/pa1_io.h"
-#include "core/pose_io.h"
-#include "pa1/pa1_pipeline.h"
-#include "solvers/pose_quality.h"
-#include "solvers/tool_frame.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/solvers/pose_quality.h"
+#include "ciscal/solvers/tool_frame.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 DEFINE_string(empivot, "", "EM pivot recording (PA1 empivot format).");
 DEFINE_string(optpivot, "",

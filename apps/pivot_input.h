@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

@@ -6,15 +6,15 @@
 #include <optional>
 #include <sstream>
 
-#include "core/json_util.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
-#include "solvers/pivot_consensus.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pose_quality.h"
-#include "solvers/pose_spread.h"
-#include "solvers/recording_hygiene.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/core/json_util.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/pivot_consensus.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pose_quality.h"
+#include "ciscal/solvers/pose_spread.h"
+#include "ciscal/solvers/recording_hygiene.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 namespace {

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "apps/pivot_input.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "apps/app_main.h"
-#include "core/error.h"
-#include "core/pa1_io.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/sim/synthetic.h"
 
 DEFINE_string(out_root, "", "File root to write, e.g. data/synth-a.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");

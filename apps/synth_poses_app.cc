@@ -11,12 +11,12 @@
 #include <numeric>
 
 #include "apps/app_main.h"
-#include "core/error.h"
-#include "core/output_files.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/output_files.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/registration.h"
 
 DEFINE_string(out_dir, "", "Folder to write the recordings into.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");

@@ -16,9 +16,9 @@
 #include "bench/accuracy_sweep.h"
 #include "bench/distortion_sweep.h"
 #include "bench/registration_sweep.h"
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/text_reader.h"
 
 DEFINE_string(sigmas, "0,0.1,0.25,0.5,1",
               "Isotropic marker noise sigmas (mm per axis), comma-separated.");

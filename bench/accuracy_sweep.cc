@@ -10,9 +10,9 @@
 #include <ostream>
 #include <tuple>
 
-#include "core/error.h"
-#include "core/text_reader.h"
-#include "solvers/pivot_crlb.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/pivot_crlb.h"
 
 namespace ciscal {
 namespace {

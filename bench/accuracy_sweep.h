@@ -8,7 +8,7 @@
 
 #include "bench/bench_methods.h"
 #include "bench/parallel_for.h"
-#include "sim/synthetic.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "core/error.h"
-#include "solvers/horn_registration.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {

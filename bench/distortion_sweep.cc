@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <ostream>
 
-#include "core/error.h"
-#include "pa1/pa1_pipeline.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/error.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "bench/parallel_for.h"
-#include "sim/synthetic.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/registration.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/distortion_fit.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

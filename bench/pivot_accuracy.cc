@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "apps/app_main.h"
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");
 DEFINE_uint64(seed, 1, "seed of the first trial; trial i uses seed + i");

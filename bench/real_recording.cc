@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_types.h"
-#include "solvers/split_consistency.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/split_consistency.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 DEFINE_string(poses, "../shared/data/real/sksurgery-pivot-1151",
               "the pose recording (file or folder)");

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <ostream>
 
-#include "sim/random.h"
-#include "solvers/registration_error_theory.h"
+#include "ciscal/sim/random.h"
+#include "ciscal/solvers/registration_error_theory.h"
 
 namespace ciscal {
 

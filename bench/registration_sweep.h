@@ -5,8 +5,8 @@
 #include <iosfwd>
 #include <vector>
 
-#include "sim/synthetic.h"
-#include "solvers/registration.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

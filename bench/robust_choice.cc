@@ -15,14 +15,14 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_sksurgery_ransac.h"
-#include "solvers/probe_poses.h"
-#include "solvers/registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/registration.h"
 
 DEFINE_int32(trials, 100, "Trials per scenario.");
 DEFINE_uint64(seed, 5000, "Seed of trial 0.");

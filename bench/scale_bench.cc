@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "core/pa1_io.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pose_spread.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pose_spread.h"
 
 DEFINE_uint64(seed, 1, "Seed of the recordings (std::mt19937_64).");
 DEFINE_int32(max_pose_frames, 1000000, "Largest pose recording (10^k).");

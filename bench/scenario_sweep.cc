@@ -6,15 +6,15 @@
 #include <ostream>
 
 #include "bench/accuracy_sweep.h"
-#include "core/error.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_plus_rule.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_sksurgery_ransac.h"
-#include "solvers/pivot_sphere.h"
-#include "solvers/registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_plus_rule.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/pivot_sphere.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 namespace {

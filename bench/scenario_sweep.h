@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/synthetic_realistic.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/sim/synthetic_realistic.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 

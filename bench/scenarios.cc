@@ -12,7 +12,7 @@
 
 #include "apps/app_main.h"
 #include "bench/scenario_sweep.h"
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 DEFINE_string(scenarios, "all",
               "all, or comma-separated: clean, segments, transit_tail, "

@@ -11,18 +11,18 @@
 #include <string>
 
 #include "apps/app_main.h"
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "pa1/pa1_pipeline.h"
-#include "sim/synthetic.h"
-#include "solvers/horn_registration.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/probe_poses.h"
-#include "solvers/svd_registration.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/svd_registration.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {

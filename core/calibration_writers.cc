@@ -1,4 +1,4 @@
-#include "core/calibration_writers.h"
+#include "ciscal/core/calibration_writers.h"
 
 #include <glog/logging.h>
 
@@ -7,11 +7,11 @@
 #include <ctime>
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/pa1_io.h"
-#include "core/pose_io_internal.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

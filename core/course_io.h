@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/file_util.h"
-#include "core/point_cloud.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -1,6 +1,6 @@
-#include "core/file_util.h"
+#include "ciscal/core/file_util.h"
 
-#include "core/output_files.h"
+#include "ciscal/core/output_files.h"
 
 namespace ciscal {
 

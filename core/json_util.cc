@@ -1,4 +1,4 @@
-#include "core/json_util.h"
+#include "ciscal/core/json_util.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,11 +1,11 @@
-#include "core/ndi_tooltracker_csv.h"
+#include "ciscal/core/ndi_tooltracker_csv.h"
 
 #include <cmath>
 #include <map>
 
-#include "core/error.h"
-#include "core/pose_io_internal.h"
-#include "core/string_util.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/string_util.h"
 
 namespace ciscal {
 namespace {

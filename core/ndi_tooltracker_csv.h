@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/pose_io.h"
-#include "core/text_reader.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 

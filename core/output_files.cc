@@ -1,4 +1,4 @@
-#include "core/output_files.h"
+#include "ciscal/core/output_files.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,8 +12,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

@@ -1,14 +1,14 @@
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 
 #include <glog/logging.h>
 
 #include <sstream>
 
-#include "core/course_io.h"
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/output_files.h"
-#include "core/text_reader.h"
+#include "ciscal/core/course_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/output_files.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/course_io.h"
-#include "core/point_cloud.h"
+#include "ciscal/core/course_io.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "core/pa2_io.h"
+#include "ciscal/core/pa2_io.h"
 
 #include <Eigen/Dense>
 #include <array>
@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "core/course_io.h"
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/course_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 #include <glog/logging.h>
 

@@ -1,4 +1,4 @@
-#include "core/pose_io.h"
+#include "ciscal/core/pose_io.h"
 
 #include <glog/logging.h>
 
@@ -12,14 +12,14 @@
 #include <set>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/file_util.h"
-#include "core/ndi_tooltracker_csv.h"
-#include "core/pa1_io.h"
-#include "core/pose_io_internal.h"
-#include "core/string_util.h"
-#include "core/text_reader.h"
-#include "core/transform_repository.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/core/ndi_tooltracker_csv.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/core/transform_repository.h"
 
 namespace ciscal {
 namespace {

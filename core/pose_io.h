@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "core/text_reader.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "core/pose_io_internal.h"
+#include "ciscal/core/pose_io_internal.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "core/string_util.h"
-#include "core/text_reader.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace pose_io_internal {

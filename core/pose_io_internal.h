@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pose_io.h"
+#include "ciscal/core/pose_io.h"
 
 namespace ciscal {
 namespace pose_io_internal {

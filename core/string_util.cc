@@ -1,4 +1,4 @@
-#include "core/string_util.h"
+#include "ciscal/core/string_util.h"
 
 #include <cstdarg>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "core/text_reader.h"
+#include "ciscal/core/text_reader.h"
 
 #include <sys/stat.h>
 
@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

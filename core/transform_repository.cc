@@ -1,4 +1,4 @@
-#include "core/transform_repository.h"
+#include "ciscal/core/transform_repository.h"
 
 #include <glog/logging.h>
 

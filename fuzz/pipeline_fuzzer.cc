@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 #include "fuzz/work_dir.h"
-#include "pa1/pa1_pipeline.h"
 
 namespace {
 

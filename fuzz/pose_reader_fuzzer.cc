@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/pose_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
 #include "fuzz/work_dir.h"
 
 #define CISCAL_POSE_STRINGIFY_INNER(a) #a

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/pa1_io.h"
-#include "core/pa2_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pa2_io.h"
 #include "fuzz/work_dir.h"
 
 #define CISCAL_CONCAT_INNER(a, b) a##b

@@ -1,7 +1,7 @@
-#include "pa1/pa1_input.h"
+#include "ciscal/pa1/pa1_input.h"
 
-#include "core/error.h"
-#include "core/text_reader.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 namespace {

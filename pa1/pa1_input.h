@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 
 namespace ciscal {
 

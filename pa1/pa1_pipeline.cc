@@ -1,7 +1,7 @@
-#include "pa1/pa1_pipeline.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 
-#include "core/error.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 namespace {

@@ -4,12 +4,12 @@
 #include <optional>
 #include <vector>
 
-#include "core/pa1_io.h"
-#include "pa1/pa1_input.h"
-#include "solvers/distortion_correction.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/registration.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/pa1/pa1_input.h"
+#include "ciscal/solvers/distortion_correction.h"
+#include "ciscal/solvers/distortion_fit.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

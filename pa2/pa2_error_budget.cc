@@ -1,14 +1,14 @@
-#include "pa2/pa2_error_budget.h"
+#include "ciscal/pa2/pa2_error_budget.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/point_uncertainty.h"
-#include "solvers/registration_error_theory.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/point_uncertainty.h"
+#include "ciscal/solvers/registration_error_theory.h"
 
 namespace ciscal {
 namespace {

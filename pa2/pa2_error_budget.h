@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pa2/pa2_pipeline.h"
+#include "ciscal/pa2/pa2_pipeline.h"
 
 namespace ciscal {
 

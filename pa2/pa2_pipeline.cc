@@ -1,11 +1,11 @@
-#include "pa2/pa2_pipeline.h"
+#include "ciscal/pa2/pa2_pipeline.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "core/error.h"
-#include "core/pa2_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pa2_io.h"
 
 namespace ciscal {
 namespace {

@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "core/pa1_io.h"
-#include "pa1/pa1_input.h"
-#include "pa1/pa1_pipeline.h"
-#include "solvers/distortion_fit.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/registration.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/pa1/pa1_input.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/solvers/distortion_fit.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "sim/distortion.h"
+#include "ciscal/sim/distortion.h"
 
 #include <glog/logging.h>
 

@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "sim/random.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/sim/random.h"
 
 namespace ciscal {
 

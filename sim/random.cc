@@ -1,4 +1,4 @@
-#include "sim/random.h"
+#include "ciscal/sim/random.h"
 
 namespace ciscal {
 

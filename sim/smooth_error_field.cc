@@ -1,4 +1,4 @@
-#include "sim/smooth_error_field.h"
+#include "ciscal/sim/smooth_error_field.h"
 
 #include <glog/logging.h>
 

@@ -1,8 +1,8 @@
 #ifndef CISCAL_CORE_SMOOTH_ERROR_FIELD_H_
 #define CISCAL_CORE_SMOOTH_ERROR_FIELD_H_
 
-#include "core/point_cloud.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "sim/synthetic.h"
+#include "ciscal/sim/synthetic.h"
 
 #include <glog/logging.h>
 

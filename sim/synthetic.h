@@ -3,10 +3,10 @@
 
 #include <vector>
 
-#include "core/pa1_io.h"
-#include "core/point_cloud.h"
-#include "sim/distortion.h"
-#include "sim/random.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/sim/distortion.h"
+#include "ciscal/sim/random.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "sim/synthetic_pa2.h"
+#include "ciscal/sim/synthetic_pa2.h"
 
 #include <cmath>
 

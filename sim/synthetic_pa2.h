@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/pa2_io.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 

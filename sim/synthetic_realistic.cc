@@ -1,4 +1,4 @@
-#include "sim/synthetic_realistic.h"
+#include "ciscal/sim/synthetic_realistic.h"
 
 #include <glog/logging.h>
 

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "sim/smooth_error_field.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/sim/smooth_error_field.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/bernstein_distortion.h"
+#include "ciscal/solvers/bernstein_distortion.h"
 
 #include <glog/logging.h>
 

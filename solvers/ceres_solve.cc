@@ -1,4 +1,4 @@
-#include "solvers/ceres_solve.h"
+#include "ciscal/solvers/ceres_solve.h"
 
 #include <ceres/covariance.h>
 #include <ceres/solver.h>

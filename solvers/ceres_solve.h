@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "solvers/refine_options.h"
+#include "ciscal/solvers/refine_options.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/distortion_correction.h"
+#include "ciscal/solvers/distortion_correction.h"
 
 #include <algorithm>
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/bernstein_distortion.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/bernstein_distortion.h"
 
 namespace ciscal {
 

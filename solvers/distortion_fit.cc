@@ -1,4 +1,4 @@
-#include "solvers/distortion_fit.h"
+#include "ciscal/solvers/distortion_fit.h"
 
 #include <glog/logging.h>
 
@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

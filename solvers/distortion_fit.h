@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/bernstein_distortion.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/bernstein_distortion.h"
 
 namespace ciscal {
 

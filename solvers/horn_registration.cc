@@ -1,8 +1,8 @@
-#include "solvers/horn_registration.h"
+#include "ciscal/solvers/horn_registration.h"
 
 #include <Eigen/Eigenvalues>
 
-#include "solvers/registration_input.h"
+#include "ciscal/solvers/registration_input.h"
 
 namespace ciscal {
 

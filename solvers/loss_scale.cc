@@ -1,11 +1,11 @@
-#include "solvers/loss_scale.h"
+#include "ciscal/solvers/loss_scale.h"
 
 #include <glog/logging.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

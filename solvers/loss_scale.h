@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/robust_loss.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 

@@ -1,10 +1,10 @@
-#include "solvers/marker_conditioning.h"
+#include "ciscal/solvers/marker_conditioning.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 

@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 

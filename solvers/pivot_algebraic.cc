@@ -1,14 +1,14 @@
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/string_util.h"
-#include "solvers/pivot_normal_equations.h"
-#include "solvers/pose_spread.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
+#include "ciscal/solvers/pose_spread.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
 
 #include <glog/logging.h>
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_consensus.h"
+#include "ciscal/solvers/pivot_consensus.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -7,8 +7,8 @@
 #include <limits>
 #include <random>
 
-#include "core/error.h"
-#include "solvers/pivot_normal_equations.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
 
 namespace ciscal {
 namespace {

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/loss_scale.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/loss_scale.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 namespace ciscal {
 

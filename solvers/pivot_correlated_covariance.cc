@@ -1,4 +1,4 @@
-#include "solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
 
 #include <glog/logging.h>
 

@@ -4,12 +4,12 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
-#include "solvers/pivot_uncertainty_types.h"
-#include "solvers/point_uncertainty.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/pivot_uncertainty_types.h"
+#include "ciscal/solvers/point_uncertainty.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_crlb.h"
+#include "ciscal/solvers/pivot_crlb.h"
 
 #include <glog/logging.h>
 

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -5,7 +5,7 @@
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/rotation.h>
 
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_honest_uncertainty.h"
+#include "ciscal/solvers/pivot_honest_uncertainty.h"
 
 namespace ciscal {
 

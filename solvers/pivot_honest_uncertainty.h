@@ -3,13 +3,13 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
-#include "solvers/pivot_uncertainty_types.h"
-#include "solvers/robust_loss.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/pivot_uncertainty_types.h"
+#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_joint.h"
 
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
@@ -8,11 +8,11 @@
 #include <array>
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/ceres_solve.h"
-#include "solvers/pivot_error_terms.h"
-#include "solvers/refine_epilogue.h"
-#include "solvers/schur_covariance.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/pivot_error_terms.h"
+#include "ciscal/solvers/refine_epilogue.h"
+#include "ciscal/solvers/schur_covariance.h"
 
 namespace ciscal {
 namespace {

@@ -1,19 +1,19 @@
-#include "solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 #include <iterator>
 
-#include "core/error.h"
-#include "core/string_util.h"
-#include "solvers/marker_conditioning.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_honest_uncertainty.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_plus_rule.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_sphere.h"
-#include "solvers/probe_geometry_average.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
+#include "ciscal/solvers/marker_conditioning.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_honest_uncertainty.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_plus_rule.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_sphere.h"
+#include "ciscal/solvers/probe_geometry_average.h"
 
 namespace ciscal {
 namespace {

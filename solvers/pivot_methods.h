@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_types.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
 
 #include <Eigen/Eigenvalues>
 

@@ -1,12 +1,12 @@
-#include "solvers/pivot_plus_rule.h"
+#include "ciscal/solvers/pivot_plus_rule.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {

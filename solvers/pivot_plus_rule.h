@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
 
 namespace ciscal {
 

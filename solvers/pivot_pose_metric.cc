@@ -1,4 +1,4 @@
-#include "solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/pivot_pose_metric.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_uncertainty_types.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_uncertainty_types.h"
 
 namespace ciscal {
 

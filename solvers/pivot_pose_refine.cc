@@ -1,15 +1,15 @@
-#include "solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
 
 #include <ceres/problem.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "solvers/ceres_solve.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_error_terms.h"
-#include "solvers/pivot_pose_metric.h"
-#include "solvers/refine_epilogue.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_error_terms.h"
+#include "ciscal/solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/refine_epilogue.h"
 
 namespace ciscal {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_types.h"
-#include "solvers/refine_options.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/refine_options.h"
 
 namespace ciscal {
 

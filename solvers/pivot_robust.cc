@@ -1,15 +1,15 @@
-#include "solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_robust.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_normal_equations.h"
-#include "solvers/pivot_pose_metric.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/probe_poses.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {

@@ -4,14 +4,14 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/loss_scale.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_consensus.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
-#include "solvers/refine_options.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/loss_scale.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_consensus.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/refine_options.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/pivot_sksurgery_ransac.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <optional>
 #include <random>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

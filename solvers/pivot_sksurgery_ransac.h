@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 namespace ciscal {
 

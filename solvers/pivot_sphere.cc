@@ -1,11 +1,11 @@
-#include "solvers/pivot_sphere.h"
+#include "ciscal/solvers/pivot_sphere.h"
 
 #include <glog/logging.h>
 
 #include <Eigen/QR>
 
-#include "core/error.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {

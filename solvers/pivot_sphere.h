@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_types.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_types.h"
 
 namespace ciscal {
 

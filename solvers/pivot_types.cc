@@ -1,10 +1,10 @@
-#include "solvers/pivot_types.h"
+#include "ciscal/solvers/pivot_types.h"
 
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 

@@ -3,12 +3,12 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/loss_scale.h"
-#include "solvers/pivot_uncertainty_types.h"
-#include "solvers/point_uncertainty.h"
-#include "solvers/refine_options.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/loss_scale.h"
+#include "ciscal/solvers/pivot_uncertainty_types.h"
+#include "ciscal/solvers/point_uncertainty.h"
+#include "ciscal/solvers/refine_options.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

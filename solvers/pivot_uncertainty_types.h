@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "solvers/point_uncertainty.h"
+#include "ciscal/solvers/point_uncertainty.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/point_uncertainty.h"
+#include "ciscal/solvers/point_uncertainty.h"
 
 #include <glog/logging.h>
 

@@ -1,12 +1,12 @@
-#include "solvers/pose_quality.h"
+#include "ciscal/solvers/pose_quality.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "core/error.h"
-#include "solvers/pose_spread.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/pose_spread.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/pose_spread.h"
+#include "ciscal/solvers/pose_spread.h"
 
 #include <algorithm>
 #include <array>

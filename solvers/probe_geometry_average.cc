@@ -1,6 +1,6 @@
-#include "solvers/probe_geometry_average.h"
+#include "ciscal/solvers/probe_geometry_average.h"
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/probe_poses.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

@@ -1,6 +1,6 @@
-#include "solvers/probe_poses.h"
+#include "ciscal/solvers/probe_poses.h"
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 

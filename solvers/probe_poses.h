@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/registration.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

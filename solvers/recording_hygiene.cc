@@ -1,9 +1,9 @@
-#include "solvers/recording_hygiene.h"
+#include "ciscal/solvers/recording_hygiene.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

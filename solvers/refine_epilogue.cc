@@ -1,11 +1,11 @@
-#include "solvers/refine_epilogue.h"
+#include "ciscal/solvers/refine_epilogue.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
-#include "solvers/ceres_solve.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 

@@ -8,8 +8,8 @@
 #include <array>
 #include <vector>
 
-#include "solvers/pivot_types.h"
-#include "solvers/refine_options.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/refine_options.h"
 
 namespace ciscal {
 

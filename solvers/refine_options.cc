@@ -1,8 +1,8 @@
-#include "solvers/refine_options.h"
+#include "ciscal/solvers/refine_options.h"
 
 #include <cmath>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 

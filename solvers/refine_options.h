@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "solvers/robust_loss.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 

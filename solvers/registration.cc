@@ -1,8 +1,8 @@
-#include "solvers/registration.h"
+#include "ciscal/solvers/registration.h"
 
-#include "core/error.h"
-#include "solvers/horn_registration.h"
-#include "solvers/svd_registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/svd_registration.h"
 
 namespace ciscal {
 

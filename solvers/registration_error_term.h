@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration_error_theory.h"
 
 #include <glog/logging.h>
 

@@ -1,10 +1,10 @@
-#include "solvers/registration_input.h"
+#include "ciscal/solvers/registration_input.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <sstream>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

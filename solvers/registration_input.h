@@ -1,7 +1,7 @@
 #ifndef CISCAL_SOLVERS_REGISTRATION_INPUT_H_
 #define CISCAL_SOLVERS_REGISTRATION_INPUT_H_
 
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

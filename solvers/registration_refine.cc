@@ -1,4 +1,4 @@
-#include "solvers/registration_refine.h"
+#include "ciscal/solvers/registration_refine.h"
 
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
@@ -7,11 +7,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/ceres_solve.h"
-#include "solvers/refine_epilogue.h"
-#include "solvers/registration_error_term.h"
-#include "solvers/registration_input.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/refine_epilogue.h"
+#include "ciscal/solvers/registration_error_term.h"
+#include "ciscal/solvers/registration_input.h"
 
 namespace ciscal {
 namespace {

@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/refine_options.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/refine_options.h"
 
 namespace ciscal {
 

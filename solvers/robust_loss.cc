@@ -1,12 +1,12 @@
-#include "solvers/robust_loss.h"
+#include "ciscal/solvers/robust_loss.h"
 
 #include <glog/logging.h>
 
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
-#include "core/string_util.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "solvers/schur_covariance.h"
+#include "ciscal/solvers/schur_covariance.h"
 
 #include <ceres/cost_function.h>
 #include <glog/logging.h>

@@ -1,4 +1,4 @@
-#include "solvers/split_consistency.h"
+#include "ciscal/solvers/split_consistency.h"
 
 #include <glog/logging.h>
 

@@ -5,12 +5,12 @@
 #include <utility>
 #include <vector>
 
-#include "core/point_cloud.h"
-#include "solvers/pivot_honest_uncertainty.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_types.h"
-#include "solvers/robust_loss.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_honest_uncertainty.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 

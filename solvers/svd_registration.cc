@@ -1,8 +1,8 @@
-#include "solvers/svd_registration.h"
+#include "ciscal/solvers/svd_registration.h"
 
 #include <Eigen/SVD>
 
-#include "solvers/registration_input.h"
+#include "ciscal/solvers/registration_input.h"
 
 namespace ciscal {
 

@@ -1,7 +1,7 @@
-#include "solvers/tool_frame.h"
+#include "ciscal/solvers/tool_frame.h"
 
-#include "core/error.h"
-#include "solvers/registration.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 

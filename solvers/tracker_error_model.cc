@@ -1,11 +1,11 @@
-#include "solvers/tracker_error_model.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 #include <array>
 #include <cmath>
 #include <map>
 #include <random>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 
 namespace ciscal {
 namespace {

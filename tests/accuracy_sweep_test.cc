@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "bench/registration_sweep.h"
-#include "core/error.h"
+#include "ciscal/core/error.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

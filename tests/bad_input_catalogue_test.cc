@@ -15,10 +15,10 @@
 #include <map>
 #include <optional>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "sim/synthetic_pa2.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/sim/synthetic_pa2.h"
 #include "tests/input_catalogue.h"
 #include "tests/test_support.h"
 

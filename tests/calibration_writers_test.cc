@@ -1,4 +1,4 @@
-#include "core/calibration_writers.h"
+#include "ciscal/core/calibration_writers.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

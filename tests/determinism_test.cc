@@ -7,8 +7,8 @@
 
 #include <filesystem>
 
-#include "pa1/pa1_pipeline.h"
-#include "sim/synthetic.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

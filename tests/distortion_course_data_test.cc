@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include "core/pa1_io.h"
-#include "pa1/pa1_pipeline.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

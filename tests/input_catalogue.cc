@@ -1,8 +1,8 @@
 #include "tests/input_catalogue.h"
 
-#include "core/pa1_io.h"
-#include "core/pa2_io.h"
-#include "core/string_util.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/core/string_util.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 

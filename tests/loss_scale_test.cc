@@ -1,15 +1,15 @@
 // The loss scale from the data: chi-square quantiles, the robust noise
 // estimate, each loss's rejection point.
 
-#include "solvers/loss_scale.h"
+#include "ciscal/solvers/loss_scale.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 namespace {

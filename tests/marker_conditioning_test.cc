@@ -1,11 +1,11 @@
-#include "solvers/marker_conditioning.h"
+#include "ciscal/solvers/marker_conditioning.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 namespace {

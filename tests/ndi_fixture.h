@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "core/point_cloud.h"
+#include "ciscal/core/point_cloud.h"
 
 namespace ciscal {
 

@@ -1,4 +1,4 @@
-#include "core/ndi_tooltracker_csv.h"
+#include "ciscal/core/ndi_tooltracker_csv.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,11 +7,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/robust_loss.h"
-#include "solvers/tool_frame.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/tool_frame.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 

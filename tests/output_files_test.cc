@@ -1,4 +1,4 @@
-#include "core/output_files.h"
+#include "ciscal/core/output_files.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

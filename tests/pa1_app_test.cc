@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,9 +1,9 @@
-#include "pa1/pa1_input.h"
+#include "ciscal/pa1/pa1_input.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

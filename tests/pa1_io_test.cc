@@ -1,12 +1,12 @@
-#include "core/pa1_io.h"
+#include "ciscal/core/pa1_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include "core/error.h"
-#include "core/file_util.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/file_util.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

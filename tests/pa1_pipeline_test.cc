@@ -1,10 +1,10 @@
-#include "pa1/pa1_pipeline.h"
+#include "ciscal/pa1/pa1_pipeline.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

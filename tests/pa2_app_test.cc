@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/pa2_io.h"
-#include "sim/synthetic_pa2.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/sim/synthetic_pa2.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

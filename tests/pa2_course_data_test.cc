@@ -9,9 +9,9 @@
 #include <cmath>
 #include <string>
 
-#include "core/pa2_io.h"
-#include "pa2/pa2_error_budget.h"
-#include "pa2/pa2_pipeline.h"
+#include "ciscal/core/pa2_io.h"
+#include "ciscal/pa2/pa2_error_budget.h"
+#include "ciscal/pa2/pa2_pipeline.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,11 +1,11 @@
-#include "core/pa2_io.h"
+#include "ciscal/core/pa2_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/course_io.h"
-#include "core/error.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/course_io.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,12 +1,12 @@
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "pa1/pa1_pipeline.h"
-#include "sim/synthetic.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/error.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 namespace {

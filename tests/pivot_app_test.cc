@@ -7,9 +7,9 @@
 #include <regex>
 #include <sstream>
 
-#include "core/pa1_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_methods.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 

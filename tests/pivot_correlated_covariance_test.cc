@@ -2,24 +2,24 @@
 // error model (issue 11, items 4 and 5), on seeded simulations: coverage of
 // the 95% regions, with independent and with time-correlated errors.
 
-#include "solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "sim/synthetic_realistic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/probe_poses.h"
-#include "solvers/registration.h"
-#include "solvers/split_consistency.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/sim/synthetic_realistic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/split_consistency.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {

@@ -9,9 +9,9 @@
 #include <ostream>
 #include <string>
 
-#include "core/pa1_io.h"
-#include "pa1/pa1_pipeline.h"
-#include "solvers/pivot_methods.h"
+#include "ciscal/core/pa1_io.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/solvers/pivot_methods.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

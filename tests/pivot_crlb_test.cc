@@ -1,10 +1,10 @@
-#include "solvers/pivot_crlb.h"
+#include "ciscal/solvers/pivot_crlb.h"
 
 #include <gtest/gtest.h>
 
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 namespace {

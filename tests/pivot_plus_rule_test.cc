@@ -1,4 +1,4 @@
-#include "solvers/pivot_plus_rule.h"
+#include "ciscal/solvers/pivot_plus_rule.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,10 +6,10 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 namespace {

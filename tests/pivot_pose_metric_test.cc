@@ -3,20 +3,20 @@
 // solve, the metric's shape, and the weighted default against the
 // isotropic closed form and a sphere fit on recordings with a 400 mm tip.
 
-#include "solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/pivot_pose_metric.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "sim/synthetic_realistic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_normal_equations.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_sphere.h"
-#include "solvers/registration.h"
+#include "ciscal/sim/synthetic_realistic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_sphere.h"
+#include "ciscal/solvers/registration.h"
 
 namespace ciscal {
 namespace {

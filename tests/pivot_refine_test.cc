@@ -11,15 +11,15 @@
 #include <set>
 #include <string>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_error_terms.h"
-#include "solvers/pivot_joint.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_error_terms.h"
+#include "ciscal/solvers/pivot_joint.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/probe_poses.h"
 #include "tests/jacobian_check.h"
 
 namespace ciscal {

@@ -2,7 +2,7 @@
 // scikit-surgery RANSAC peer, the robust estimator on synthetic recordings
 // and on the shared real recording.
 
-#include "solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_robust.h"
 
 #include <gtest/gtest.h>
 
@@ -12,15 +12,15 @@
 #include <cmath>
 #include <functional>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_consensus.h"
-#include "solvers/pivot_normal_equations.h"
-#include "solvers/pivot_sksurgery_ransac.h"
-#include "solvers/probe_poses.h"
-#include "solvers/registration.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_consensus.h"
+#include "ciscal/solvers/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,12 +1,12 @@
-#include "solvers/pivot_sphere.h"
+#include "ciscal/solvers/pivot_sphere.h"
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/horn_registration.h"
-#include "solvers/probe_geometry_average.h"
-#include "solvers/probe_poses.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/probe_geometry_average.h"
+#include "ciscal/solvers/probe_poses.h"
 
 namespace ciscal {
 namespace {

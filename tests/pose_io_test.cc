@@ -1,4 +1,4 @@
-#include "core/pose_io.h"
+#include "ciscal/core/pose_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
-#include "solvers/pivot_algebraic_uncertainty.h"
-#include "solvers/pivot_pose_refine.h"
-#include "solvers/pose_quality.h"
-#include "solvers/registration.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/pose_quality.h"
+#include "ciscal/solvers/registration.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

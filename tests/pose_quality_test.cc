@@ -1,4 +1,4 @@
-#include "solvers/pose_quality.h"
+#include "ciscal/solvers/pose_quality.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {

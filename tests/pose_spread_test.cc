@@ -1,4 +1,4 @@
-#include "solvers/pose_spread.h"
+#include "ciscal/solvers/pose_spread.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-#include "sim/synthetic.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 namespace {

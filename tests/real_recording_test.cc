@@ -9,13 +9,13 @@
 #include <functional>
 #include <string>
 
-#include "core/pose_io.h"
-#include "solvers/pivot_correlated_covariance.h"
-#include "solvers/pivot_methods.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/pivot_types.h"
-#include "solvers/split_consistency.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/split_consistency.h"
+#include "ciscal/solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

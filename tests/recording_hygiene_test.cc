@@ -1,17 +1,17 @@
 // Recording hygiene: static and transit frames, frame lists as ranges.
 
-#include "solvers/recording_hygiene.h"
+#include "ciscal/solvers/recording_hygiene.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_consensus.h"
-#include "solvers/pivot_robust.h"
-#include "solvers/tracker_error_model.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_consensus.h"
+#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,11 +1,11 @@
-#include "solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration_error_theory.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "sim/synthetic.h"
-#include "solvers/horn_registration.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/horn_registration.h"
 
 namespace ciscal {
 namespace {

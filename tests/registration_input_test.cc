@@ -1,9 +1,9 @@
-#include "solvers/registration_input.h"
+#include "ciscal/solvers/registration_input.h"
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 namespace {

@@ -1,12 +1,12 @@
-#include "solvers/robust_loss.h"
+#include "ciscal/solvers/robust_loss.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.h"
-#include "solvers/point_uncertainty.h"
+#include "ciscal/core/error.h"
+#include "ciscal/solvers/point_uncertainty.h"
 
 namespace ciscal {
 namespace {

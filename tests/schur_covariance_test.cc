@@ -1,4 +1,4 @@
-#include "solvers/schur_covariance.h"
+#include "ciscal/solvers/schur_covariance.h"
 
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
@@ -6,10 +6,10 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "sim/synthetic.h"
-#include "solvers/ceres_solve.h"
-#include "solvers/pivot_error_terms.h"
-#include "solvers/robust_loss.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/ceres_solve.h"
+#include "ciscal/solvers/pivot_error_terms.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 namespace {

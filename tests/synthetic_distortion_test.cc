@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/synthetic.h"
+#include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
 namespace {

@@ -1,7 +1,7 @@
 // The realistic pivot recordings (issue 11, item 8): slipped runs,
 // transit, static tail, correlated orientation error, tracker error field.
 
-#include "sim/synthetic_realistic.h"
+#include "ciscal/sim/synthetic_realistic.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/text_reader.h"
+#include "ciscal/core/text_reader.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "core/error.h"
+#include "ciscal/core/error.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,4 +1,4 @@
-#include "core/transform_repository.h"
+#include "ciscal/core/transform_repository.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <map>
 #include <sstream>
 
-#include "core/error.h"
-#include "core/pose_io.h"
-#include "sim/synthetic.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/sim/synthetic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,8 +1,8 @@
 #include <cstdio>
 
-#include "pa1/pa1_pipeline.h"
-#include "sim/synthetic.h"
-#include "solvers/pivot_algebraic.h"
+#include "ciscal/pa1/pa1_pipeline.h"
+#include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot_algebraic.h"
 
 int main() {
   ciscal::Rng rng(1);

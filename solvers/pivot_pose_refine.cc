@@ -8,6 +8,7 @@
 #include "ciscal/solvers/ceres_solve.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/pivot_error_terms.h"
+#include "ciscal/solvers/pivot_pose_metric.h"
 #include "ciscal/solvers/refine_epilogue.h"
 
 namespace ciscal {
@@ -21,20 +22,22 @@ constexpr int kMinKeptFrames = 3;
 
 PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const PivotResult& initial,
-                               const RefineOptions& options) {
+                               const RefineOptions& options,
+                               const Eigen::Matrix3d& metric) {
   options.Validate();
   std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
   const ceres::LossFunction* loss_view = loss.get();
   PivotEstimate estimate;
   estimate.pivot = initial;
+  estimate.pose_metric = metric;
   Vec3& tip = estimate.pivot.tip;
   Vec3& post = estimate.pivot.post;
 
   ceres::Problem problem;
   ceres::LossFunction* shared_loss = loss.release();  // owned by `problem`
   for (const Rigid3& pose : poses) {
-    problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose), shared_loss,
-                             tip.data(), post.data());
+    problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose, metric),
+                             shared_loss, tip.data(), post.data());
   }
   // Six unknowns: the normal equations, not a QR of the dense 3K x 6
   // Jacobian's copy (144 bytes a frame).
@@ -43,8 +46,12 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
   ComputePivotResiduals(poses, &estimate.pivot);
 
   std::vector<double> squared_norms;
-  for (double r : estimate.pivot.frame_residuals_mm) {
-    squared_norms.push_back(std::pow(r, 2));
+  const bool isotropic = metric.isIdentity(0.0);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    squared_norms.push_back(
+        isotropic
+            ? std::pow(estimate.pivot.frame_residuals_mm[k], 2)
+            : WhitenedPoseResidual(poses[k], tip, post, metric).squaredNorm());
   }
   const BlockRejection rejection = RejectBlocks(loss_view, squared_norms);
   FinishRefinement(options, rejection, kMinKeptFrames, 3 * rejection.kept - 6,

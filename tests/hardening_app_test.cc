@@ -229,7 +229,7 @@ TEST_F(HardeningAppTest, FlagsOutOfRangeAreRefusedWithAMessage) {
        "minimum rotation"},
       {std::string(CISCAL_PA1_APP) + " " + Quoted(root_) +
            " --min_rotation_deg=nan --output_dir=" + Quoted(dir_.path() + "/o"),
-       "--min_rotation_deg"},
+       "minimum rotation"},
       {std::string(CISCAL_COMPARE_APP) + " " + Quoted(root_) +
            " --timing_runs=1 --losses=trivial,hubber",
        "hubber"},

@@ -104,7 +104,7 @@ TEST(PivotAccuracyApp, BadFlagsAreReportedWithExitStatus1) {
   const CommandResult run = RunCommand(std::string(CISCAL_PIVOT_ACCURACY_APP) +
                                        " --trials=2 --seed=3");
   ASSERT_EQ(run.exit_code, 0) << run.output();
-  EXPECT_THAT(run.output(), HasSubstr("seeds 3..4"));
+  EXPECT_THAT(run.output(), HasSubstr("seed 3, trials 0..1"));
   EXPECT_THAT(run.output(), HasSubstr("markers"));
 }
 

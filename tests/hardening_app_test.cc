@@ -51,8 +51,14 @@ TEST_F(HardeningAppTest, AFullStdoutFailsTheRun) {
   }
 }
 
-// AddressSanitizer reserves terabytes of address space: no limit possible.
-#if !defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer reserves terabytes of address space: no limit possible
+// (gcc defines __SANITIZE_ADDRESS__, clang reports it by __has_feature).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CISCAL_UNDER_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(CISCAL_UNDER_ASAN)
 // Item 2: an allocation failure is a one-line message and exit 1 (the joint
 // model's covariance at 10^4 frames ended in an uncaught std::bad_alloc,
 // exit 134). 10^5 frames in 60 MB of address space.

@@ -27,15 +27,20 @@ Rigid3 PivotPose(double angle_deg, double spin_deg, double sigma_mm, Rng* rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::normal_distribution<double> noise(0.0, sigma_mm);
   const double to_rad = M_PI / 180.0;
-  const Eigen::Matrix3d r =
-      (Eigen::AngleAxisd(unit(*rng) * angle_deg * to_rad, Vec3::UnitX()) *
-       Eigen::AngleAxisd(unit(*rng) * angle_deg * to_rad, Vec3::UnitY()) *
-       Eigen::AngleAxisd(unit(*rng) * spin_deg * to_rad, Vec3::UnitZ()))
-          .toRotationMatrix();
+  // One draw per statement: the order of operands' evaluation within an
+  // expression is unspecified, and compilers differ.
+  const double tilt_x = unit(*rng) * angle_deg * to_rad;
+  const double tilt_y = unit(*rng) * angle_deg * to_rad;
+  const double spin = unit(*rng) * spin_deg * to_rad;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(tilt_x, Vec3::UnitX()) *
+                             Eigen::AngleAxisd(tilt_y, Vec3::UnitY()) *
+                             Eigen::AngleAxisd(spin, Vec3::UnitZ()))
+                                .toRotationMatrix();
   Rigid3 pose = Rigid3::Identity();
   pose.linear() = r;
-  pose.translation() =
-      kPost - r * kTip + Vec3(noise(*rng), noise(*rng), noise(*rng));
+  Vec3 noise_mm;
+  for (int a = 0; a < 3; ++a) noise_mm[a] = noise(*rng);
+  pose.translation() = kPost - r * kTip + noise_mm;
   return pose;
 }
 
@@ -131,7 +136,14 @@ TEST(LivePivotTest, DropsStillAndTransitFrames) {
   Rng rng = TrialRng(5, 0);
   LivePivot live(Options(0.0));
   int frame = 0;
-  for (int k = 0; k < 100; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  // Pivoting frames gated as transit by the noise alone (its 99.9% radius):
+  // rare, and counted below.
+  int early_transits = 0;
+  for (int k = 0; k < 100; ++k) {
+    early_transits += live.Add(PivotPose(30, 30, 0.3, &rng), frame++) ==
+                      GateDecision::kTransit;
+  }
+  EXPECT_LE(early_transits, 2);
   ASSERT_TRUE(live.estimate()) << live.ProgressLine();
   // The tool rests: 50 copies of one pose are one kept frame.
   const Rigid3 rest = PivotPose(30, 30, 0.3, &rng);
@@ -147,10 +159,10 @@ TEST(LivePivotTest, DropsStillAndTransitFrames) {
   }
   const LiveStatus& status = live.status();
   EXPECT_EQ(status.still, 49);
-  EXPECT_EQ(status.transit, 20);
-  EXPECT_EQ(status.kept, 101);
+  EXPECT_EQ(status.transit, 20 + early_transits);
+  EXPECT_EQ(status.kept, 101 - early_transits);
   EXPECT_EQ(status.received, 170);
-  EXPECT_EQ(live.kept_frames().back(), 100);
+  EXPECT_EQ(live.kept_frames().back(), 100);  // the resting pose
 }
 
 TEST(LivePivotTest, HintsTheAxisWithTooLittleRotation) {

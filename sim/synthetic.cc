@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "ciscal/sim/random.h"
+
 namespace ciscal {
 namespace {
 
@@ -19,7 +21,7 @@ Vec3 RandomUnitVector(Rng* rng) {
   std::normal_distribution<double> normal;
   Vec3 v;
   do {
-    v = Vec3(normal(*rng), normal(*rng), normal(*rng));
+    v = DrawZyx([&] { return normal(*rng); });
   } while (v.norm() < 1e-9);
   return v.normalized();
 }
@@ -48,24 +50,40 @@ Eigen::Matrix3d PivotRotation(double max_angle_deg, Rng* rng) {
   const double a = max_angle_deg * kDegToRad;
   const double heading = Uniform(0.0, 2.0 * M_PI, rng);
   const Vec3 tilt_axis(std::cos(heading), std::sin(heading), 0.0);
-  return (Eigen::AngleAxisd(Uniform(-a, a, rng), tilt_axis) *
-          Eigen::AngleAxisd(Uniform(-a, a, rng), Vec3::UnitZ()))
+  // Spin before tilt, as gcc drew the two factors of one product.
+  const double spin = Uniform(-a, a, rng);
+  const double tilt = Uniform(-a, a, rng);
+  return (Eigen::AngleAxisd(tilt, tilt_axis) *
+          Eigen::AngleAxisd(spin, Vec3::UnitZ()))
       .toRotationMatrix();
+}
+
+// A pose turned by up to max_angle about a random axis; axis and angle are
+// drawn after the translation, in gcc's order for the nested expression the
+// committed data came from.
+Rigid3 TiltedPose(double max_angle, const Vec3& translation, Rng* rng) {
+  const Vec3 axis = RandomUnitVector(rng);
+  const double angle = Uniform(-max_angle, max_angle, rng);
+  return MakeRigid(Eigen::AngleAxisd(angle, axis).toRotationMatrix(),
+                   translation);
 }
 
 }  // namespace
 
 Eigen::Matrix3d RandomRotation(Rng* rng) {
   std::normal_distribution<double> normal;
-  Eigen::Quaterniond q(normal(*rng), normal(*rng), normal(*rng), normal(*rng));
-  return q.normalized().toRotationMatrix();
+  // z, y, x, then w (gcc's argument order; see DrawZyx).
+  const Vec3 xyz = DrawZyx([&] { return normal(*rng); });
+  const double w = normal(*rng);
+  return Eigen::Quaterniond(w, xyz.x(), xyz.y(), xyz.z())
+      .normalized()
+      .toRotationMatrix();
 }
 
 Rigid3 RandomRigid(double translation_range_mm, Rng* rng) {
   const double r = translation_range_mm;
-  return MakeRigid(
-      RandomRotation(rng),
-      Vec3(Uniform(-r, r, rng), Uniform(-r, r, rng), Uniform(-r, r, rng)));
+  const Vec3 translation = DrawZyx([&] { return Uniform(-r, r, rng); });
+  return MakeRigid(RandomRotation(rng), translation);
 }
 
 PointCloud RandomPoints(int num_points, double half_size_mm, Rng* rng) {
@@ -112,8 +130,9 @@ PointCloud MeasureMarkers(const PointCloud& truth, double sigma_mm,
     std::bernoulli_distribution glitch(model.glitch_fraction);
     for (int i = 0; i < points.cols(); ++i) {
       if (!glitch(*rng)) continue;
-      points.col(i) += RandomUnitVector(rng) *
-                       Uniform(model.glitch_min_mm, model.glitch_max_mm, rng);
+      const double size =
+          Uniform(model.glitch_min_mm, model.glitch_max_mm, rng);
+      points.col(i) += RandomUnitVector(rng) * size;
       if (num_glitches != nullptr) ++*num_glitches;
     }
   }
@@ -147,8 +166,9 @@ PivotRecording GeneratePivotRecording(const PivotScenario& scenario, Rng* rng) {
     Vec3 contact = scenario.post;
     if (std::binary_search(recording.outlier_frames.begin(),
                            recording.outlier_frames.end(), k)) {
-      contact += RandomUnitVector(rng) *
-                 Uniform(scenario.slip_min_mm, scenario.slip_max_mm, rng);
+      const double size =
+          Uniform(scenario.slip_min_mm, scenario.slip_max_mm, rng);
+      contact += RandomUnitVector(rng) * size;
     }
     // The pose that puts the tip on the contact point: R t + x = contact.
     const Eigen::Matrix3d rotation =
@@ -192,21 +212,15 @@ Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng) {
 
   // EM base about 1.5 m in front of the optical tracker.
   const auto em_base_pose = [rng]() {
-    return MakeRigid(
-        Eigen::AngleAxisd(Uniform(-0.05, 0.05, rng), RandomUnitVector(rng))
-            .toRotationMatrix(),
-        Vec3(Uniform(-20, 20, rng), Uniform(-20, 20, rng),
-             -1500.0 + Uniform(-20, 20, rng)));
+    const Vec3 offset = DrawZyx([&] { return Uniform(-20, 20, rng); });
+    return TiltedPose(0.05, offset + Vec3(0, 0, -1500.0), rng);
   };
   const double opt_noise = scenario.optical_noise_mm;
   for (int k = 0; k < scenario.num_cal_frames; ++k) {
     const Rigid3 f_d = em_base_pose();
     // Calibration object pose in EM base coordinates.
-    const Rigid3 object_in_base = MakeRigid(
-        Eigen::AngleAxisd(Uniform(-0.3, 0.3, rng), RandomUnitVector(rng))
-            .toRotationMatrix(),
-        Vec3(Uniform(150, 250, rng), Uniform(150, 250, rng),
-             Uniform(150, 250, rng)));
+    const Rigid3 object_in_base =
+        TiltedPose(0.3, DrawZyx([&] { return Uniform(150, 250, rng); }), rng);
     const PointCloud c_true =
         data.calbody.object_em.Transformed(object_in_base);
     CalFrame frame;
@@ -223,8 +237,7 @@ Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng) {
   PivotScenario em;
   em.num_frames = scenario.num_pivot_frames;
   em.pivot_angle_deg = scenario.pivot_angle_deg;
-  em.post = Vec3(Uniform(180, 220, rng), Uniform(180, 220, rng),
-                 Uniform(180, 220, rng));
+  em.post = DrawZyx([&] { return Uniform(180, 220, rng); });
   em.noise_sigma_mm = scenario.em_noise_mm;
   const PivotRecording em_recording = GeneratePivotRecording(em, rng);
   data.empivot.frames = em_recording.frames;
@@ -234,8 +247,9 @@ Pa1Dataset GeneratePa1Dataset(const Pa1Scenario& scenario, Rng* rng) {
   // tracker sees it through the EM base's pose in each frame.
   PivotScenario opt = em;
   opt.num_markers = 6;
-  opt.post = Vec3(Uniform(380, 420, rng), Uniform(380, 420, rng),
-                  Uniform(180, 220, rng));
+  const double post_z = Uniform(180, 220, rng);  // z first, as DrawZyx
+  const double post_y = Uniform(380, 420, rng);
+  opt.post = Vec3(Uniform(380, 420, rng), post_y, post_z);
   opt.noise_sigma_mm = 0.0;
   const PivotRecording opt_recording = GeneratePivotRecording(opt, rng);
   for (const PointCloud& probe_in_base : opt_recording.frames) {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ciscal/sim/random.h"
+
 namespace ciscal {
 namespace {
 
@@ -17,7 +19,7 @@ double Uniform(double lo, double hi, Rng* rng) {
 
 Vec3 Gaussian3(Rng* rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
-  return Vec3(normal(*rng), normal(*rng), normal(*rng));
+  return DrawZyx([&] { return normal(*rng); });
 }
 
 Eigen::Matrix3d RotationVector(const Vec3& v) {

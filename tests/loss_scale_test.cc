@@ -9,6 +9,7 @@
 #include <random>
 
 #include "ciscal/core/error.h"
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
@@ -33,7 +34,7 @@ std::vector<double> Residuals(int inliers, int outliers, double sigma,
   std::uniform_real_distribution<double> slip(5.0, 20.0);
   std::vector<double> norms;
   for (int i = 0; i < inliers; ++i) {
-    norms.push_back(Vec3(gauss(rng), gauss(rng), gauss(rng)).norm());
+    norms.push_back(DrawZyx([&] { return gauss(rng); }).norm());
   }
   for (int i = 0; i < outliers; ++i) norms.push_back(slip(rng));
   return norms;

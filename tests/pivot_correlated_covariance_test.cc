@@ -10,6 +10,7 @@
 #include <random>
 
 #include "ciscal/core/error.h"
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/sim/synthetic_realistic.h"
 #include "ciscal/solvers/pivot_algebraic.h"
@@ -275,8 +276,7 @@ TEST(SplitScatter, IsAboutOneForHonestSigmasAndPartsAreContiguous) {
     for (int i = 0; i < 4; ++i) {
       const Vec3 sigma(0.5 + i, 1.0, 2.0);
       sigmas.push_back(sigma);
-      posts.push_back(
-          Vec3(normal(rng), normal(rng), normal(rng)).cwiseProduct(sigma));
+      posts.push_back(DrawZyx([&] { return normal(rng); }).cwiseProduct(sigma));
     }
     const double s = SplitScatter(posts, sigmas);
     sum += s * s;

@@ -180,12 +180,15 @@ std::string TwoTransformPlus(const TempDir& dir, const std::string& source) {
   };
   for (size_t k = 0; k < recording.poses.size(); ++k) {
     Rigid3 reference = Rigid3::Identity();
+    // One draw a statement, in the order gcc drew the data this was tuned on.
+    const double axis_y = unit(rng);
+    const double axis_x = unit(rng);
+    const double angle = 0.2 * unit(rng);
     reference.linear() =
-        Eigen::AngleAxisd(0.2 * unit(rng),
-                          Vec3(unit(rng), unit(rng), 1.0).normalized())
+        Eigen::AngleAxisd(angle, Vec3(axis_x, axis_y, 1.0).normalized())
             .toRotationMatrix();
     reference.translation() =
-        Vec3(50 * unit(rng), 50 * unit(rng), 1000 + 50 * unit(rng));
+        DrawZyx([&] { return 50 * unit(rng); }) + Vec3(0, 0, 1000);
     const std::string frame = StringPrintf("Seq_Frame%04zu_", k);
     const bool missing = k == 7;
     text +=

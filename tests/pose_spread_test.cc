@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
@@ -25,7 +26,7 @@ double Uniform(double a, double b, Rng* rng) {
 
 Vec3 UnitVector(Rng* rng) {
   std::normal_distribution<double> normal;
-  return Vec3(normal(*rng), normal(*rng), normal(*rng)).normalized();
+  return DrawZyx([&] { return normal(*rng); }).normalized();
 }
 
 using Generator = std::function<Rigid3(int i, int n, Rng* rng)>;
@@ -85,18 +86,20 @@ TEST(PoseSpread, EqualsAllPairsOnRandomAndAdversarialSets) {
        [](int, int, Rng* rng) { return RandomRigid(100.0, rng); }},
       {"pivot +-30 deg about a post (PivotScenario)",
        [](int, int, Rng* rng) {
-         const Eigen::Matrix3d r =
-             (Eigen::AngleAxisd(Uniform(-0.5, 0.5, rng), Vec3::UnitX()) *
-              Eigen::AngleAxisd(Uniform(-0.5, 0.5, rng), Vec3::UnitZ()))
-                 .toRotationMatrix();
+         const double about_z = Uniform(-0.5, 0.5, rng);
+         const double about_x = Uniform(-0.5, 0.5, rng);
+         const Eigen::Matrix3d r = (Eigen::AngleAxisd(about_x, Vec3::UnitX()) *
+                                    Eigen::AngleAxisd(about_z, Vec3::UnitZ()))
+                                       .toRotationMatrix();
          return MakeRigid(r, Vec3(200, 200, 200) - r * Vec3(0, 0, -150));
        }},
       {"full spin about the tool axis with a small tilt",
        [](int, int, Rng* rng) {
-         const Eigen::Matrix3d r =
-             (Eigen::AngleAxisd(Uniform(-0.3, 0.3, rng), Vec3::UnitX()) *
-              Eigen::AngleAxisd(Uniform(-M_PI, M_PI, rng), Vec3::UnitZ()))
-                 .toRotationMatrix();
+         const double spin = Uniform(-M_PI, M_PI, rng);
+         const double tilt = Uniform(-0.3, 0.3, rng);
+         const Eigen::Matrix3d r = (Eigen::AngleAxisd(tilt, Vec3::UnitX()) *
+                                    Eigen::AngleAxisd(spin, Vec3::UnitZ()))
+                                       .toRotationMatrix();
          return MakeRigid(r, r * Vec3(0, 0, 150));
        }},
       {"positions on a whole sphere, rotations through 180 deg",
@@ -108,21 +111,21 @@ TEST(PoseSpread, EqualsAllPairsOnRandomAndAdversarialSets) {
       {"rotations just below 179 deg apart, many near the best",
        [](int i, int, Rng* rng) {
          const double side = i % 2 ? 1.0 : -1.0;
-         return MakeRigid(
-             Eigen::AngleAxisd(
-                 side * 89.4 * M_PI / 180 + Uniform(-0.005, 0.005, rng),
-                 (Vec3::UnitZ() + 0.01 * UnitVector(rng)).normalized())
-                 .toRotationMatrix(),
-             Vec3::Zero());
+         const Vec3 axis =
+             (Vec3::UnitZ() + 0.01 * UnitVector(rng)).normalized();
+         const double angle =
+             side * 89.4 * M_PI / 180 + Uniform(-0.005, 0.005, rng);
+         return MakeRigid(Eigen::AngleAxisd(angle, axis).toRotationMatrix(),
+                          Vec3::Zero());
        }},
       {"two tight clusters far apart",
        [](int i, int, Rng* rng) {
          const double side = i % 2 ? 1.0 : -1.0;
+         const Vec3 shift = 1e-6 * UnitVector(rng);
+         const double angle = side * 1.5 + Uniform(-1e-6, 1e-6, rng);
          return MakeRigid(
-             Eigen::AngleAxisd(side * 1.5 + Uniform(-1e-6, 1e-6, rng),
-                               Vec3::UnitY())
-                 .toRotationMatrix(),
-             Vec3(side * 500, 0, 0) + 1e-6 * UnitVector(rng));
+             Eigen::AngleAxisd(angle, Vec3::UnitY()).toRotationMatrix(),
+             Vec3(side * 500, 0, 0) + shift);
        }},
       {"collinear, evenly spaced (many equal pairs)",
        [](int i, int n, Rng*) {
@@ -151,9 +154,9 @@ TEST(PoseSpread, EqualsAllPairsOnRandomAndAdversarialSets) {
        }},
       {"coordinates near the readers' limit (1e9 mm)",
        [](int, int, Rng* rng) {
-         return MakeRigid(RandomRotation(rng),
-                          Vec3(Uniform(-1e9, 1e9, rng), Uniform(-1e9, 1e9, rng),
-                               Uniform(-1e9, 1e9, rng)));
+         const Vec3 translation =
+             DrawZyx([&] { return Uniform(-1e9, 1e9, rng); });
+         return MakeRigid(RandomRotation(rng), translation);
        }},
   };
   for (const auto& [name, generate] : cases) {

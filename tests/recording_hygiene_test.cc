@@ -8,6 +8,7 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/core/pose_io.h"
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/solvers/pivot_consensus.h"
 #include "ciscal/solvers/pivot_robust.h"
@@ -52,13 +53,13 @@ TEST(CheckRecordingHygiene, FindsTheTransitAndTheStaticTail) {
   }
   for (int k = 0; k < 40; ++k) {
     poses.push_back(pose_at(0.3 * std::sin(0.3 * k), 0.3 * std::cos(0.2 * k),
-                            Vec3(jitter(rng), jitter(rng), jitter(rng))));
+                            DrawZyx([&] { return jitter(rng); })));
   }
   const Rigid3 rest = poses.back();
   for (int k = 0; k < 10; ++k) {
-    poses.push_back(MakeRigid(
-        rest.linear(),
-        rest.translation() + Vec3(jitter(rng), jitter(rng), jitter(rng))));
+    poses.push_back(MakeRigid(rest.linear(), rest.translation() + DrawZyx([&] {
+                                               return jitter(rng);
+                                             })));
   }
   const RecordingHygiene hygiene = CheckRecordingHygiene(
       poses, tip, Vec3::Zero(), /*noise_sigma_mm=*/0.05, /*off_post_mm=*/1.0);

@@ -155,6 +155,20 @@ std::string PivotReportText(const PivotInput& input, const PivotRun& run,
     }
     out << "\n";
   }
+  const PoseMetricCheck& check = estimate.metric_check;
+  if (check.done) {
+    out << "model    tool-frame weighting "
+        << (check.rejected ? "rejected" : "kept")
+        << StringPrintf(
+               " (Hausman test at %g: the weighted and isotropic posts lie "
+               "%.3f mm apart, T^2 %.1f with %.0f dof, p %.2g)",
+               check.level, check.post_difference_mm.norm(), check.statistic,
+               check.degrees_of_freedom, check.p_value)
+        << (check.rejected ? "; half the difference is added to the "
+                             "uncertainty below as model error"
+                           : "")
+        << "\n";
+  }
   out << "post     " << Triple(pivot.post) << "  mm (tracker frame)\n";
   const PointUncertainty& post = HeadlinePost(estimate);
   const HonestUncertainty& honest = estimate.honest;
@@ -262,6 +276,19 @@ std::string PivotReportJson(const PivotInput& input, const PivotRun& run,
     field("seed", std::to_string(robust.seed));
     field("consensus_samples", std::to_string(robust.consensus_samples));
     field("mean_loss_weight", JsonNumber(robust.mean_loss_slope));
+  }
+  const PoseMetricCheck& check = estimate.metric_check;
+  if (check.done) {
+    field(
+        "metric_check",
+        "{\"weighting\": " + JsonString(check.rejected ? "rejected" : "kept") +
+            ", \"level\": " + JsonNumber(check.level) +
+            ", \"statistic\": " + JsonNumber(check.statistic) +
+            ", \"dof\": " + JsonNumber(check.degrees_of_freedom) +
+            ", \"p_value\": " + JsonNumber(check.p_value) +
+            ", \"post_difference_mm\": " + JsonArray(check.post_difference_mm) +
+            ", \"tip_difference_mm\": " + JsonArray(check.tip_difference_mm) +
+            "}");
   }
   field("registration",
         JsonString(RegistrationMethodName(run.options.registration)));

@@ -10,6 +10,7 @@
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/pivot_algebraic_uncertainty.h"
 #include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/pivot_honest_uncertainty.h"
 #include "ciscal/solvers/pivot_plus_rule.h"
 #include "ciscal/solvers/pivot_robust.h"
 #include "ciscal/solvers/pivot_sksurgery_ransac.h"
@@ -29,6 +30,7 @@ struct Outcome {
   bool post_covered = false, post_covered_iid = false;
   bool tip_covered = false, tip_covered_within = false;
   double effective_frames = 0.0;
+  bool checked = false, weighting_rejected = false;  // robust_pose's check
 };
 
 // One recording as the methods see it.
@@ -50,11 +52,12 @@ Outcome Judge(const Trial& trial, const PivotEstimate& estimate,
   Outcome out;
   out.post_error = estimate.pivot.post - rec.post;
   out.tip_error = estimate.pivot.tip - rec.tip;
-  const CorrelatedPivotUncertainty within =
-      PoseModelCorrelatedUncertainty(trial.poses, estimate, loss);
-  const CorrelatedPivotUncertainty total = AddTrackerError(
-      within,
-      TrackerErrorCovariance(trial.poses, estimate, loss, *trial.tracker));
+  PivotEstimate on_trial = estimate;
+  on_trial.poses = trial.poses;
+  const HonestUncertainty honest =
+      EstimateHonestUncertainty(on_trial, false, {}, loss, *trial.tracker);
+  const CorrelatedPivotUncertainty& within = honest.within;
+  const CorrelatedPivotUncertainty& total = honest.total;
   out.has_uncertainty = true;
   out.post_covered = Inside(total.post, total.quantile_95, out.post_error);
   out.post_covered_iid =
@@ -122,7 +125,10 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
        [](const Trial& t) {
          const RobustPivotEstimate robust =
              EstimatePivotRobustFromPoses(t.poses, Told(t));
-         return Judge(t, robust.estimate, robust.loss);
+         Outcome out = Judge(t, robust.estimate, robust.loss);
+         out.checked = robust.estimate.metric_check.done;
+         out.weighting_rejected = robust.estimate.metric_check.rejected;
+         return out;
        }},
       // The joint marker model on the markers (issue 12: what NDI
       // ToolTracker's per-marker columns allow), its tip mapped into the
@@ -139,6 +145,7 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
        [](const Trial& t) {
          RobustPivotOptions least_squares = Told(t);
          least_squares.loss = LossOptions{};
+         least_squares.metric_check_level = 0.0;
          least_squares.refine.compute_covariance = false;
          return FromPivot(
              t, EstimatePivotRobustFromPoses(TrueInliers(t), least_squares)
@@ -257,6 +264,7 @@ std::vector<ScenarioSummary> RunScenarioSweep(
       row.method = methods[m].first;
       double post2 = 0.0, tip2 = 0.0, neff = 0.0, frames = 0.0;
       int covered = 0, covered_iid = 0, tip_covered = 0, tip_within = 0;
+      int checked = 0, rejected = 0;
       bool has_uncertainty = false;
       for (int t = 0; t < config.trials; ++t) {
         const int64_t cell = static_cast<int64_t>(s) * config.trials + t;
@@ -273,6 +281,8 @@ std::vector<ScenarioSummary> RunScenarioSweep(
         tip_covered += o.tip_covered;
         tip_within += o.tip_covered_within;
         neff += o.effective_frames;
+        checked += o.checked;
+        rejected += o.weighting_rejected;
         frames += frame_counts[cell];
         has_uncertainty = o.has_uncertainty;
       }
@@ -286,6 +296,7 @@ std::vector<ScenarioSummary> RunScenarioSweep(
       row.tip_cover_within = has_uncertainty ? tip_within / double(n) : nan;
       row.mean_effective_frames = has_uncertainty ? neff / n : nan;
       row.mean_frames = n > 0 ? frames / n : nan;
+      row.weighting_rejected = checked > 0 ? rejected / double(checked) : nan;
       rows.push_back(row);
     }
   }
@@ -309,16 +320,18 @@ void WriteScenarioCsv(const std::vector<ScenarioSummary>& rows,
   out << "scenario,method,trials,failures,post_rmse_mm,tip_rmse_mm,"
          "post_ratio_to_oracle,post_cover_honest,post_cover_iid,"
          "tip_cover_total,tip_cover_within,mean_effective_frames,"
-         "mean_frames\n";
+         "mean_frames,weighting_rejected\n";
   char line[512];
   for (const ScenarioSummary& r : rows) {
     std::snprintf(line, sizeof(line),
-                  "%s,%s,%d,%d,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g\n",
+                  "%s,%s,%d,%d,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,"
+                  "%.4g\n",
                   r.scenario.c_str(), r.method.c_str(), r.trials, r.failures,
                   r.post_rmse_mm, r.tip_rmse_mm,
                   r.post_rmse_mm / OracleRmse(rows, r.scenario),
                   r.post_cover_honest, r.post_cover_iid, r.tip_cover_total,
-                  r.tip_cover_within, r.mean_effective_frames, r.mean_frames);
+                  r.tip_cover_within, r.mean_effective_frames, r.mean_frames,
+                  r.weighting_rejected);
     out << line;
   }
 }
@@ -327,9 +340,10 @@ void PrintScenarioTable(const std::vector<ScenarioSummary>& rows,
                         std::ostream& out) {
   char line[512];
   std::snprintf(line, sizeof(line),
-                "%-13s %-17s %5s %9s %8s %7s %8s %8s %8s %8s %6s\n", "scenario",
-                "method", "fail", "post RMSE", "/oracle", "tip RMSE", "cover",
-                "iid", "tip tot", "tip in", "Neff");
+                "%-13s %-17s %5s %9s %8s %7s %8s %8s %8s %8s %6s %8s\n",
+                "scenario", "method", "fail", "post RMSE", "/oracle",
+                "tip RMSE", "cover", "iid", "tip tot", "tip in", "Neff",
+                "isotrop");
   out << line;
   for (const ScenarioSummary& r : rows) {
     auto percent = [](double v) {
@@ -338,14 +352,15 @@ void PrintScenarioTable(const std::vector<ScenarioSummary>& rows,
       std::snprintf(buffer, sizeof(buffer), "%.1f%%", 100.0 * v);
       return std::string(buffer);
     };
-    std::snprintf(line, sizeof(line),
-                  "%-13s %-17s %5d %9.4f %8.3f %7.4f %8s %8s %8s %8s %6.1f\n",
-                  r.scenario.c_str(), r.method.c_str(), r.failures,
-                  r.post_rmse_mm, r.post_rmse_mm / OracleRmse(rows, r.scenario),
-                  r.tip_rmse_mm, percent(r.post_cover_honest).c_str(),
-                  percent(r.post_cover_iid).c_str(),
-                  percent(r.tip_cover_total).c_str(),
-                  percent(r.tip_cover_within).c_str(), r.mean_effective_frames);
+    std::snprintf(
+        line, sizeof(line),
+        "%-13s %-17s %5d %9.4f %8.3f %7.4f %8s %8s %8s %8s %6.1f "
+        "%8s\n",
+        r.scenario.c_str(), r.method.c_str(), r.failures, r.post_rmse_mm,
+        r.post_rmse_mm / OracleRmse(rows, r.scenario), r.tip_rmse_mm,
+        percent(r.post_cover_honest).c_str(), percent(r.post_cover_iid).c_str(),
+        percent(r.tip_cover_total).c_str(), percent(r.tip_cover_within).c_str(),
+        r.mean_effective_frames, percent(r.weighting_rejected).c_str());
     out << line;
   }
 }

@@ -66,6 +66,9 @@ struct ScenarioSummary {
   double tip_cover_within = 0.0;  // the correlation-aware part alone
   double mean_effective_frames = 0.0;
   double mean_frames = 0.0;
+  // robust_pose: the share of trials whose check rejected the tool-frame
+  // weighting (the isotropic fit reported); NAN for the other methods.
+  double weighting_rejected = 0.0;
 };
 
 std::vector<ScenarioSummary> RunScenarioSweep(
@@ -73,7 +76,7 @@ std::vector<ScenarioSummary> RunScenarioSweep(
 
 // CSV: scenario,method,trials,failures,post_rmse_mm,tip_rmse_mm,
 // post_ratio_to_oracle,post_cover_honest,post_cover_iid,tip_cover_total,
-// tip_cover_within,mean_effective_frames,mean_frames.
+// tip_cover_within,mean_effective_frames,mean_frames,weighting_rejected.
 void WriteScenarioCsv(const std::vector<ScenarioSummary>& rows,
                       std::ostream& out);
 void PrintScenarioTable(const std::vector<ScenarioSummary>& rows,

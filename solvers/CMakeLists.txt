@@ -17,6 +17,7 @@ add_library(ciscal_solvers
   pivot_normal_equations.cc
   pivot_plus_rule.cc
   pivot_pose_metric.cc
+  pose_metric_check.cc
   pivot_pose_refine.cc
   pivot_robust.cc
   pivot_sksurgery_ransac.cc

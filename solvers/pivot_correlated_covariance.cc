@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 namespace ciscal {
 namespace {
@@ -168,6 +169,12 @@ double Hotelling3Quantile95(double nu) {
     (FisherCdf(std::exp(mid), 3.0, d2) < 0.95 ? lo : hi) = mid;
   }
   return 3.0 * nu / d2 * std::exp(0.5 * (lo + hi));
+}
+
+double Hotelling3PValue(double t2, double nu) {
+  CHECK_GT(nu, 2.0) << "Hotelling p-value needs more than 2 degrees of freedom";
+  const double d2 = std::min(nu, 1e7) - 2.0;
+  return 1.0 - FisherCdf(t2 * d2 / (3.0 * (d2 + 2.0)), 3.0, d2);
 }
 
 PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
@@ -349,27 +356,25 @@ Eigen::Matrix3d Skew(const Vec3& v) {
   return m;
 }
 
-}  // namespace
-
-CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
-    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
-    const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
-  const int num_frames = static_cast<int>(poses.size());
-  CHECK_GE(num_frames, 3);
-  const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
-  const Vec3& tip = estimate.pivot.tip;
-  const Vec3& post = estimate.pivot.post;
+// Frame k's terms of the pose model at `estimate`'s solution with the loss it
+// was fitted with: e_k = R_k tip + p_k - post, J_k = [R_k  -I], whitened by
+// S R_k^T for the weighted model. Refers to poses and estimate.
+FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
+                                 const PivotEstimate& estimate,
+                                 const LossOptions& loss) {
+  const std::shared_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const bool least_squares =
       dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
-  const std::vector<int>& rejected = estimate.rejected_frames;
-  const Eigen::Matrix3d& metric = estimate.pose_metric;
-  const bool isotropic = metric.isIdentity(0.0);
-  const auto frame_terms = [&](int k, FrameTerms* terms) {
+  return [&poses, &estimate, rho, least_squares](int k, FrameTerms* terms) {
+    const Vec3& tip = estimate.pivot.tip;
+    const Vec3& post = estimate.pivot.post;
+    const std::vector<int>& rejected = estimate.rejected_frames;
+    const Eigen::Matrix3d& metric = estimate.pose_metric;
     const Eigen::Matrix3d rotation = poses[k].linear();
     Vec3 e = rotation * tip + poses[k].translation() - post;
     Eigen::Matrix<double, 3, 6> j;
     j << rotation, -Eigen::Matrix3d::Identity();
-    if (!isotropic) {  // the residual S R_k^T e_k of the weighted model
+    if (!metric.isIdentity(0.0)) {  // the residual S R_k^T e_k
       const Eigen::Matrix3d whitening = metric * rotation.transpose();
       e = whitening * e;
       j = whitening * j;
@@ -384,8 +389,46 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
     terms->score = d1 * g;
   };
-  return Sandwich(num_frames, 6, frame_terms, Eigen::MatrixXd::Identity(6, 6),
-                  estimate, options);
+}
+
+}  // namespace
+
+CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
+  const int num_frames = static_cast<int>(poses.size());
+  CHECK_GE(num_frames, 3);
+  return Sandwich(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
+                  Eigen::MatrixXd::Identity(6, 6), estimate, options);
+}
+
+CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
+    const std::vector<Rigid3>& poses, const PivotEstimate& a,
+    const LossOptions& loss_a, const PivotEstimate& b,
+    const LossOptions& loss_b, const CorrelatedCovarianceOptions& options) {
+  const int num_frames = static_cast<int>(poses.size());
+  CHECK_GE(num_frames, 3);
+  const FrameTermsFn terms_a = PoseModelFrameTerms(poses, a, loss_a);
+  const FrameTermsFn terms_b = PoseModelFrameTerms(poses, b, loss_b);
+  FrameTerms part_a, part_b;
+  const auto stacked = [&](int k, FrameTerms* terms) {
+    terms_a(k, &part_a);
+    terms_b(k, &part_b);
+    terms->irls = Eigen::MatrixXd::Zero(12, 12);
+    terms->exact = Eigen::MatrixXd::Zero(12, 12);
+    terms->irls.topLeftCorner<6, 6>() = part_a.irls;
+    terms->irls.bottomRightCorner<6, 6>() = part_b.irls;
+    terms->exact.topLeftCorner<6, 6>() = part_a.exact;
+    terms->exact.bottomRightCorner<6, 6>() = part_b.exact;
+    terms->score.resize(12);
+    terms->score << part_a.score, part_b.score;
+  };
+  Eigen::MatrixXd to_difference(6, 12);
+  to_difference << Eigen::MatrixXd::Identity(6, 6),
+      -Eigen::MatrixXd::Identity(6, 6);
+  // No floor: the independent-noise covariance of a difference is not known.
+  return Sandwich(num_frames, 12, stacked, to_difference, PivotEstimate{},
+                  options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(

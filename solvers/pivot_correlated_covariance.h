@@ -101,6 +101,10 @@ Eigen::MatrixXd BartlettSum(const Eigen::MatrixXd& x, double m);
 // of freedom: 3 nu / (nu - 2) F_{3, nu - 2}(0.95); 7.815 as nu -> infinity.
 double Hotelling3Quantile95(double nu);
 
+// P(T^2 > t2) for Hotelling's T^2 of a 3D mean whose covariance has nu
+// degrees of freedom (chi^2_3 as nu -> infinity). CHECKs nu > 2.
+double Hotelling3PValue(double t2, double nu);
+
 // A 3D point's uncertainty with its 95% ellipsoid taken at `quantile`
 // instead of chi^2_3(0.95).
 PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
@@ -114,6 +118,16 @@ PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
 CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const CorrelatedCovarianceOptions& options = {});
+
+// The covariance of a - b, (tip_a - tip_b, post_a - post_b), for two
+// pose-model estimates from the same poses (e.g. the weighted and the
+// isotropic model), each with the loss it was fitted with: the sandwich of
+// their stacked estimating equations, so what they share cancels. With no
+// independent-noise floor.
+CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
+    const std::vector<Rigid3>& poses, const PivotEstimate& a,
+    const LossOptions& loss_a, const PivotEstimate& b,
+    const LossOptions& loss_b, const CorrelatedCovarianceOptions& options = {});
 
 // The joint marker model (RefinePivotJoint's estimate: its geometry, poses,
 // tip and post): theta = (h_1..h_n, post), h_j = g_j - tip, e_kj = G_kj -

@@ -1,5 +1,7 @@
 #include "ciscal/solvers/pivot_honest_uncertainty.h"
 
+#include "ciscal/solvers/pose_metric_check.h"
+
 namespace ciscal {
 
 HonestUncertainty EstimateHonestUncertainty(
@@ -9,10 +11,12 @@ HonestUncertainty EstimateHonestUncertainty(
     const CorrelatedCovarianceOptions& options) {
   HonestUncertainty result;
   if (estimate.poses.size() < 3) return result;
-  result.within = marker_model ? MarkerModelCorrelatedUncertainty(
-                                     frames, estimate, loss, options)
-                               : PoseModelCorrelatedUncertainty(
-                                     estimate.poses, estimate, loss, options);
+  result.within =
+      marker_model
+          ? MarkerModelCorrelatedUncertainty(frames, estimate, loss, options)
+          : AddModelDisagreement(PoseModelCorrelatedUncertainty(
+                                     estimate.poses, estimate, loss, options),
+                                 estimate.metric_check);
   // The marker model's poses follow a smooth field as a pose recording's
   // do; its loss acts on marker residuals, so the field is propagated
   // through the pose model without one.

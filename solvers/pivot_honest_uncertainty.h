@@ -20,7 +20,9 @@ namespace ciscal {
 //            profiled sandwich when the estimate came from it, otherwise
 //            the pose model's sandwich at the estimate's solution with the
 //            loss it was fitted with (unit weights for methods without a
-//            loss, the frames they rejected left out);
+//            loss, the frames they rejected left out), plus the
+//            disagreement of the weighted and isotropic pose models where
+//            estimate.metric_check rejected the weighting;
 //   total  = within + the tracker's error field (tracker_error_model.h),
 //            what another recording of the same tool could differ by.
 // `frames` are the marker frames when `marker_model` (the estimate is

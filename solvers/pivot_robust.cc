@@ -8,6 +8,7 @@
 #include "ciscal/solvers/pivot_normal_equations.h"
 #include "ciscal/solvers/pivot_pose_metric.h"
 #include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/pose_metric_check.h"
 #include "ciscal/solvers/probe_poses.h"
 #include "ciscal/solvers/tracker_error_model.h"
 
@@ -163,13 +164,16 @@ void DescribeFixedScale(RobustPivotEstimate* robust) {
   report.refinements = 1;
 }
 
-// Stage 1: the consensus start, with the recording's rotation spread.
+// Stage 1: the consensus start, with the recording's rotation spread;
+// `robust` may hold a consensus of these poses already (done).
 PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
                            const RobustPivotOptions& options,
                            const PivotOptions& pivot,
                            RobustPivotEstimate* robust) {
   const double spread = CheckPivotPoses(poses, pivot);
-  robust->consensus = PivotConsensus(poses, options.consensus);
+  if (!robust->consensus_used) {
+    robust->consensus = PivotConsensus(poses, options.consensus);
+  }
   robust->consensus_used = true;
   PivotResult start = robust->consensus.pivot;
   start.rotation_spread_deg = spread;
@@ -225,13 +229,24 @@ void RobustPivotOptions::Validate() const {
   if (!(scale_tolerance > 0.0)) {
     throw InputError("robust pivot: scale_tolerance must be > 0");
   }
+  if (!(metric_check_level >= 0.0 && metric_check_level < 1.0)) {
+    throw InputError("robust pivot: metric_check_level must lie in [0, 1)");
+  }
 }
 
-RobustPivotEstimate EstimatePivotRobustFromPoses(
-    const std::vector<Rigid3>& poses, const RobustPivotOptions& options,
-    const PivotOptions& pivot) {
-  options.Validate();
+namespace {
+
+// Stages 1-3 on poses, with the metric the options ask for; the consensus
+// of `reuse` when it has one.
+RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
+                                 const RobustPivotOptions& options,
+                                 const PivotOptions& pivot,
+                                 const RobustPivotEstimate* reuse = nullptr) {
   RobustPivotEstimate robust;
+  if (reuse != nullptr && reuse->consensus_used) {
+    robust.consensus = reuse->consensus;
+    robust.consensus_used = true;
+  }
   robust.loss = options.loss;
   PivotResult start = Start(poses, options, pivot, &robust);
   Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();
@@ -281,6 +296,29 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
       [&] { return EstimatePoseNoise(poses, tip, post, nullptr, metric); },
       &robust);
   return robust;
+}
+
+}  // namespace
+
+RobustPivotEstimate EstimatePivotRobustFromPoses(
+    const std::vector<Rigid3>& poses, const RobustPivotOptions& options,
+    const PivotOptions& pivot) {
+  options.Validate();
+  RobustPivotEstimate weighted = FitPoseModel(poses, options, pivot);
+  if (!options.tool_frame_metric || options.metric_check_level == 0.0) {
+    return weighted;
+  }
+  // Stage 4: the isotropic fit, against which the weighting is checked.
+  // The check needs its solution only.
+  RobustPivotOptions without_metric = options;
+  without_metric.tool_frame_metric = false;
+  without_metric.refine.compute_covariance = false;
+  const RobustPivotEstimate isotropic =
+      FitPoseModel(poses, without_metric, pivot, &weighted);
+  weighted.estimate.metric_check = CheckPoseMetric(
+      poses, weighted.estimate, weighted.loss, isotropic.estimate,
+      isotropic.loss, options.tracker, options.metric_check_level);
+  return weighted;
 }
 
 namespace {
@@ -364,6 +402,7 @@ RobustPivotOptions FromCalibration(const PivotCalibrationOptions& options,
   robust.tool_frame_metric = consensus_start;
   robust.tracker = options.tracker;
   robust.consensus.seed = options.robust.seed;
+  robust.metric_check_level = options.robust.metric_check_level;
   robust.refine = options.refine;
   return robust;
 }

@@ -10,6 +10,7 @@
 #include "ciscal/solvers/pivot_consensus.h"
 #include "ciscal/solvers/pivot_methods.h"
 #include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/pivot_uncertainty_types.h"
 #include "ciscal/solvers/refine_options.h"
 #include "ciscal/solvers/registration.h"
 
@@ -28,7 +29,13 @@ namespace ciscal {
 //   3. the robust refinement from that start with that loss: RefinePivotPoses
 //      (pose model) or RefinePivotJoint (marker model; the consensus runs on
 //      the Horn poses of the frames, the scale on the frames' marker
-//      residuals, dof 3n - 3 for n markers).
+//      residuals, dof 3n - 3 for n markers);
+//   4. pose model weighted in the tool frame: the same stages with the
+//      isotropic residual, and CheckPoseMetric (Hausman's test) of the two;
+//      where it rejects the weighting, the estimate stays the weighted one
+//      and its honest covariance takes in the two models' disagreement
+//      (ModelDisagreementCovariance). On the real scikit-surgery recording
+//      it rejects (the posts lie 5.7 mm apart, p 2e-8).
 // Why re-estimate sigma rather than an M-estimator with concomitant scale
 // (Huber's proposal 2): the median inside the 95% radius is not moved by the
 // outliers at all, while a concomitant scale is an average over the
@@ -68,6 +75,10 @@ struct RobustPivotOptions {
   // The auto scale puts the loss's rejection point at the radius holding
   // this fraction of the inlier noise.
   double rejection_quantile = 0.999;
+  // Pose model with the metric: also fit the isotropic model and check the
+  // weighting against it at this level (solvers/pose_metric_check.h);
+  // 0: no check.
+  double metric_check_level = 1e-3;
   int max_scale_refinements = 10;
   double scale_tolerance = 0.01;
 

@@ -24,6 +24,9 @@ void PivotCalibrationOptions::Validate() const {
   pivot.Validate();
   refine.Validate();
   ValidateTrackerErrorModel(tracker);
+  if (!(robust.metric_check_level >= 0.0 && robust.metric_check_level < 1.0)) {
+    throw InputError("metric check level must lie in [0, 1)");
+  }
 }
 
 const PointUncertainty& HeadlineTip(const PivotEstimate& estimate) {

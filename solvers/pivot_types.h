@@ -79,6 +79,9 @@ struct PivotEstimate {
   // The loss scale and consensus of the methods that choose them from the
   // data (solvers/pivot_robust.h).
   RobustReport robust;
+  // The robust pose model's check of its tool-frame weighting
+  // (solvers/pose_metric_check.h); done = false for other methods.
+  PoseMetricCheck metric_check;
 };
 
 // The robust method's settings (solvers/pivot_robust.h), beside the loss in
@@ -88,6 +91,9 @@ struct PivotEstimate {
 struct RobustSettings {
   bool auto_scale = false;
   uint64_t seed = 1;  // of the consensus over frames
+  // The robust pose model checks its tool-frame weighting against the
+  // isotropic fit at this level (solvers/pose_metric_check.h); 0: no check.
+  double metric_check_level = 1e-3;
 };
 
 // Every option of a pivot calibration, as the registry's methods

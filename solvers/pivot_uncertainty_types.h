@@ -59,6 +59,20 @@ struct HonestUncertainty {
   double tracker_accuracy_mm = 0.0;
 };
 
+// The outcome of CheckPoseMetric (solvers/pose_metric_check.h): whether the
+// tool-frame weighting of the pose model held on the recording.
+struct PoseMetricCheck {
+  bool done = false;  // false: not run (another method, or switched off)
+  Eigen::Vector3d post_difference_mm = Eigen::Vector3d::Zero();  // weighted
+  Eigen::Vector3d tip_difference_mm = Eigen::Vector3d::Zero();   // - isotropic
+  double statistic = 0.0;           // Hotelling's T^2 of the post difference
+  double degrees_of_freedom = 0.0;  // of its covariance
+  double p_value = 1.0;
+  double level = 0.0;  // the test's size
+  // p_value < level: the honest covariance takes in the disagreement.
+  bool rejected = false;
+};
+
 }  // namespace ciscal
 
 #endif  // CISCAL_SOLVERS_PIVOT_UNCERTAINTY_TYPES_H_

@@ -64,12 +64,13 @@ void ValidateTrackerErrorModel(const TrackerErrorModel& model) {
   }
 }
 
-Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
-    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
-    const LossOptions& loss, const TrackerErrorModel& model) {
+Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
+                                     const PivotEstimate& estimate,
+                                     const LossOptions& loss,
+                                     const TrackerErrorModel& model) {
   ValidateTrackerErrorModel(model);
   using Mat6 = Eigen::Matrix<double, 6, 6>;
-  if (model.accuracy_mm == 0.0) return Mat6::Zero();
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(6, 0);
   const int num_frames = static_cast<int>(poses.size());
   const int modes = model.num_modes;
   const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
@@ -149,8 +150,12 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   const Eigen::MatrixXd q_cos = q_cells * cosines;
   const Eigen::MatrixXd q_sin = q_cells * sines;
 
-  // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient.
-  Mat6 spread = Mat6::Zero();
+  // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient; the
+  // estimate moves by -s H^-1 d(sum).
+  const double s =
+      model.accuracy_mm / std::sqrt(3.0 * static_cast<double>(modes));
+  const Mat6 h_inverse = h.inverse();
+  Eigen::MatrixXd response(6, 6 * modes);
   for (int m = 0; m < modes; ++m) {
     using Map63 = Eigen::Map<const Eigen::Matrix<double, 6, 3>>;
     const Eigen::Matrix3d f = Skew(frequencies.col(m));
@@ -158,13 +163,18 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
         Map63(g_cos.col(m).data()) + 0.5 * Map63(q_sin.col(m).data()) * f;
     const Eigen::Matrix<double, 6, 3> sin_coefficient =
         Map63(g_sin.col(m).data()) - 0.5 * Map63(q_cos.col(m).data()) * f;
-    spread += cos_coefficient * cos_coefficient.transpose() +
-              sin_coefficient * sin_coefficient.transpose();
+    response.middleCols<3>(6 * m) = -s * h_inverse * cos_coefficient;
+    response.middleCols<3>(6 * m + 3) = -s * h_inverse * sin_coefficient;
   }
-  const double s2 =
-      model.accuracy_mm * model.accuracy_mm / 3.0 / static_cast<double>(modes);
-  const Mat6 h_inverse = h.inverse();
-  return s2 * h_inverse * spread * h_inverse;
+  return response;
+}
+
+Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const TrackerErrorModel& model) {
+  const Eigen::MatrixXd response =
+      TrackerErrorResponse(poses, estimate, loss, model);
+  return response * response.transpose();
 }
 
 CorrelatedPivotUncertainty AddTrackerError(

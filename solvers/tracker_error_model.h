@@ -54,6 +54,15 @@ const std::vector<std::string>& TrackerNames();
 // correlation length or fewer than 1 mode.
 void ValidateTrackerErrorModel(const TrackerErrorModel& model);
 
+// How [tip; post] responds to the field's coefficients: a 6 x 6M matrix
+// (6 x 0 when accuracy_mm is 0) whose product with its transpose is
+// TrackerErrorCovariance. Two estimates from the same poses share the field,
+// so their difference responds with the difference of their responses.
+Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
+                                     const PivotEstimate& estimate,
+                                     const LossOptions& loss,
+                                     const TrackerErrorModel& model);
+
 // The covariance of [tip; post] (6 x 6, mm^2) that the model's field adds to
 // a pose-model estimate (algebraic, pose or marker model: the marker model
 // responds to a smooth field as its poses do) fitted with `loss`. Zero when

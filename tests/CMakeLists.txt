@@ -98,6 +98,12 @@ target_link_libraries(pivot_pose_metric_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 gtest_discover_tests(pivot_pose_metric_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit)
+# Its check against the isotropic model (Hausman's test, session 4).
+add_executable(pose_metric_check_test pose_metric_check_test.cc)
+target_link_libraries(pose_metric_check_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(pose_metric_check_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS statistical)
 
 # Tests that run the apps as a user does.
 foreach(test

@@ -14,6 +14,7 @@
 #include "ciscal/solvers/pivot_methods.h"
 #include "ciscal/solvers/pivot_robust.h"
 #include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/pose_metric_check.h"
 #include "ciscal/solvers/split_consistency.h"
 #include "ciscal/solvers/tracker_error_model.h"
 #include "tests/test_support.h"
@@ -87,6 +88,41 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
       EXPECT_GT(s.iid, 4.0);
     }
   }
+}
+
+// The weighted default and the isotropic fit (which agrees with the closed
+// form and scikit-surgery) disagree by 5.7 mm, far beyond what either's
+// errors allow: the check rejects the weighting, and the headline region
+// then holds the closed form's (scikit-surgery's) post and tip.
+TEST_F(RealRecording, WeightingCheckRejectsAndTheRegionHoldsThePeersAnswer) {
+  PivotCalibrationOptions options;
+  options.robust.auto_scale = true;
+  options.refine.loss = {LossType::kArctan, 1.0, 1.0};
+  options.tracker.accuracy_mm = TrackerAccuracyMm("polaris_spectra");
+  const PivotEstimate robust =
+      EstimatePivotFromPoses(FindPivotMethod("robust_pose"), poses_, options);
+  const PoseMetricCheck& check = robust.metric_check;
+  ASSERT_TRUE(check.done);
+  EXPECT_TRUE(check.rejected);
+  EXPECT_LT(check.p_value, 1e-6);
+  EXPECT_GT(check.post_difference_mm.norm(), 4.0);
+  const PivotEstimate closed =
+      EstimatePivotFromPoses(FindPivotMethod("algebraic"), poses_);
+  const HonestUncertainty& honest = robust.honest;
+  ASSERT_TRUE(honest.valid);
+  EXPECT_LT(
+      MahalanobisSquared(honest.post, closed.pivot.post - robust.pivot.post),
+      honest.total.quantile_95);
+  EXPECT_LT(MahalanobisSquared(honest.tip, closed.pivot.tip - robust.pivot.tip),
+            honest.total.tip_quantile_95);
+  // Without the model error the closed form lies far outside.
+  const CorrelatedPivotUncertainty without = AddTrackerError(
+      PoseModelCorrelatedUncertainty(poses_, robust, robust.robust.loss),
+      TrackerErrorCovariance(poses_, robust, robust.robust.loss,
+                             options.tracker));
+  EXPECT_GT(
+      MahalanobisSquared(without.post, closed.pivot.post - robust.pivot.post),
+      3.0 * without.quantile_95);
 }
 
 TEST_F(RealRecording, AboutFiftyIndependentFrames) {

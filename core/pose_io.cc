@@ -143,6 +143,25 @@ void ReadMatrixFile(const std::string& path, const std::string& stem,
   }
 }
 
+// The times that scikit-surgery's file names give: every name (a used
+// frame's id) a time in nanoseconds since the Unix epoch, 19 digits (2001 to
+// 2286), increasing. Empty when any name is not.
+std::vector<double> TimesFromFileNames(const std::vector<std::string>& ids) {
+  std::vector<double> times;
+  uint64_t previous = 0;
+  for (const std::string& id : ids) {
+    uint64_t ns = 0;
+    if (id.size() != 19 || !ParseUnsignedInteger(id, &ns) || ns <= previous) {
+      return {};
+    }
+    previous = ns;
+    // Whole seconds apart: a double keeps the nanoseconds of the fraction.
+    times.push_back(static_cast<double>(ns / 1000000000) +
+                    static_cast<double>(ns % 1000000000) * 1e-9);
+  }
+  return times;
+}
+
 bool IsBlankLine(const std::string& line) {
   return line.find_first_not_of(" \t\r\n\v\f") == std::string::npos;
 }
@@ -458,6 +477,7 @@ PoseRecording ReadPoseMatrices(const std::string& path) {
     ReadMatrixFile(file, std::filesystem::path(file).stem().string(),
                    &next_frame, &recording);
   }
+  recording.timestamps_s = TimesFromFileNames(recording.frame_ids);
   return recording;
 }
 
@@ -483,6 +503,7 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
   const size_t parsed_size =
       cut ? header.find_last_of("\r\n") + 1 : header.size();
   PlusFields transforms, statuses;
+  std::map<int, PlusField> timestamps;
   std::set<int> frames;
   long long line_number = 0;
   bool ended = false;  // at ElementDataFile, or NRRD's blank line
@@ -531,17 +552,19 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
     const int frame = std::stoi(digits);
     frames.insert(frame);
     const std::string field = key.substr(underscore + 1);
-    PlusFields* target = nullptr;
-    std::string name;
-    if (EndsWith(field, "TransformStatus")) {
-      target = &statuses;
-      name = field.substr(0, field.size() - 15);
-    } else if (EndsWith(field, "Transform")) {
-      target = &transforms;
-      name = field.substr(0, field.size() - 9);
+    std::map<int, PlusField>* target = nullptr;
+    if (field == "Timestamp") {
+      target = &timestamps;
+    } else if (EndsWith(field, "TransformStatus") && field.size() > 15) {
+      target = &statuses[field.substr(0, field.size() - 15)];
+    } else if (EndsWith(field, "Transform") && field.size() > 9) {
+      target = &transforms[field.substr(0, field.size() - 9)];
     }
-    if (target == nullptr || name.empty()) continue;
-    if (!(*target)[name].emplace(frame, PlusField{value, line_number}).second) {
+    if (target == nullptr) continue;
+    const auto [at, added] =
+        target->emplace(frame, PlusField{value, line_number});
+    // A frame's transforms may each repeat its one Timestamp.
+    if (!added && !(target == &timestamps && at->second.value == value)) {
       FailAt(source, line_number,
              "frame " + std::to_string(frame) + " has a second " + field +
                  " field; expected one");
@@ -567,6 +590,7 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
                               " (composed per frame)");
   }
   int frames_without_status = 0;
+  bool frames_without_time = false;
   std::vector<double> values;
   std::vector<Rigid3> parts(chain.size());
   for (int frame : frames) {
@@ -615,7 +639,21 @@ PoseRecording ParsePlusSequenceHeader(const std::string& source,
     frames_without_status += !has_status;
     AddPose(ComposeTransformChain(chain, parts), frame, std::to_string(frame),
             &recording);
+    const auto time = timestamps.find(frame);
+    if (time == timestamps.end()) {
+      frames_without_time = true;
+      continue;
+    }
+    double seconds = 0.0;
+    if (!ParseFiniteDouble(time->second.value, &seconds)) {
+      FailAt(source, time->second.line,
+             "expected a number (Timestamp, seconds), found " +
+                 QuoteForMessage(time->second.value, 40));
+    }
+    recording.timestamps_s.push_back(seconds);
   }
+  // Timed only when every used frame is.
+  if (frames_without_time) recording.timestamps_s.clear();
   if (frames_without_status > 0) {
     recording.notes.push_back(
         std::to_string(frames_without_status) + " of " +
@@ -711,9 +749,15 @@ std::string PlusSequenceText(const PoseRecording& recording,
     for (int row = 0; row < 4; ++row) {
       numbers += (row == 0 ? "" : " ") + FormatMatrixRow(m, row);
     }
-    out += prefix + std::string("FrameNumber = ") + std::to_string(frame) +
-           "\n" + prefix + transform_name + "Transform = " + numbers + "\n" +
-           prefix + transform_name +
+    out +=
+        prefix + std::string("FrameNumber = ") + std::to_string(frame) + "\n";
+    if (pose_index >= 0 && !recording.timestamps_s.empty()) {
+      // 17 digits: the double read back is the one written.
+      out += prefix + StringPrintf("Timestamp = %.17g\n",
+                                   recording.timestamps_s[pose_index]);
+    }
+    out += prefix + transform_name + "Transform = " + numbers + "\n" + prefix +
+           transform_name +
            "TransformStatus = " + (pose_index < 0 ? "MISSING" : "OK") + "\n" +
            prefix + "ImageStatus = INVALID\n";
   }

@@ -69,6 +69,12 @@ struct PoseRecording {
   // several), the matrix number (0-based) in one file, PLUS's frame number,
   // the CSV's "Frame" column (the data row when it has none).
   std::vector<std::string> frame_ids;
+  // For each pose, when the source times every used frame: its time in
+  // seconds, PLUS's Seq_FrameNNNN_Timestamp, or in a folder of matrices the
+  // file name when every name is a time in nanoseconds since the Unix epoch
+  // (19 digits, increasing; scikit-surgery names saved matrices so). Empty
+  // otherwise (igtl_replay streams such a recording at --rate_hz).
+  std::vector<double> timestamps_s;
   std::vector<SkippedFrame> skipped;  // ascending frame index
   // One per pose when the source has a tracking error (CSV "Error" or
   // "RMS Error" column), empty otherwise.
@@ -154,7 +160,8 @@ PoseRecording ReadPoseCsv(const std::string& path,
 // as rows with State Missing and empty pose fields.
 void WritePoseMatrices(const std::string& path, const PoseRecording& recording);
 // A header-only MetaImage (no image data, DimSize 0 0 N), as PLUS writes a
-// tracking-only sequence; `transform_name` as "StylusToReference".
+// tracking-only sequence; `transform_name` as "StylusToReference". A
+// recording with timestamps_s writes each used frame's Timestamp.
 void WritePlusSequence(const std::string& path, const PoseRecording& recording,
                        const std::string& transform_name);
 // Columns Frame, State, Q0, Qx, Qy, Qz, Tx, Ty, Tz and, when the recording

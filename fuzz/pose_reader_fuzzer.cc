@@ -44,6 +44,8 @@ void CheckConsistent(const PoseRecording& rec) {
   CHECK_EQ(rec.frame_ids.size(), rec.poses.size());
   CHECK(rec.tracking_error_mm.empty() ||
         rec.tracking_error_mm.size() == rec.poses.size());
+  CHECK(rec.timestamps_s.empty() ||
+        rec.timestamps_s.size() == rec.poses.size());
   CHECK_EQ(rec.marker_poses.size(), rec.markers.size());
   for (size_t i = 0; i < rec.marker_poses.size(); ++i) {
     CHECK(rec.marker_poses[i] >= 0 &&

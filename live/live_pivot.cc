@@ -25,6 +25,11 @@ void LivePivotOptions::Validate() const {
         "the re-estimation schedule needs first_estimate_frames >= 3, "
         "min_step_frames >= 1 and growth > 0");
   }
+  if (max_kept_frames < 2 * first_estimate_frames) {
+    throw InputError("max_kept_frames must be >= 2 * first_estimate_frames (" +
+                     std::to_string(2 * first_estimate_frames) + "), got " +
+                     std::to_string(max_kept_frames));
+  }
   if (!(hint_ratio >= 0.0 && hint_ratio <= 1.0)) {
     throw InputError("the hint ratio must be between 0 and 1, got " +
                      std::to_string(hint_ratio));
@@ -35,19 +40,17 @@ LivePivot::LivePivot(const LivePivotOptions& options) : options_(options) {
   options_.Validate();
 }
 
-GateDecision LivePivot::Gate(const Rigid3& pose) const {
-  if (!options_.gate || !estimate_ || kept_.empty()) {
-    return GateDecision::kKept;
-  }
+GateDecision LivePivot::Gate(const Rigid3& pose, const Rigid3& anchor,
+                             const Rigid3& previous) const {
+  if (!options_.gate || !estimate_) return GateDecision::kKept;
   const Vec3& tip = estimate_->pivot.tip;
-  const Rigid3& anchor = kept_.back();
   const double moved =
       std::max((pose.translation() - anchor.translation()).norm(),
                (pose * tip - anchor * tip).norm());
   if (moved < gate_mm_) return GateDecision::kStill;
-  if (off_post_mm_ > 0.0 && previous_ &&
+  if (off_post_mm_ > 0.0 &&
       (pose * tip - estimate_->pivot.post).norm() > off_post_mm_ &&
-      (pose * tip - *previous_ * tip).norm() > gate_mm_) {
+      (pose * tip - previous * tip).norm() > gate_mm_) {
     return GateDecision::kTransit;
   }
   return GateDecision::kKept;
@@ -69,9 +72,44 @@ void LivePivot::UpdateAxisRotation(const Rigid3& pose) {
                      : "";
 }
 
-GateDecision LivePivot::Add(const Rigid3& pose, int frame) {
+GateDecision LivePivot::Keep(const Rigid3& pose, int frame,
+                             double timestamp_s) {
+  anchor_ = pose;
+  if (kept_.empty()) kept_.reserve(options_.max_kept_frames);
+  const int passed = status_.kept + status_.thinned;  // this pose's ordinal
+  if (passed % status_.stride != 0) {
+    ++status_.thinned;
+    return GateDecision::kThinned;
+  }
+  if (status_.kept == options_.max_kept_frames) {
+    // Every second pose: the kept ordinals stay the multiples of the stride.
+    size_t to = 0;
+    for (size_t from = 0; from < kept_.size(); from += 2, ++to) {
+      kept_[to] = kept_[from];
+      kept_frames_[to] = kept_frames_[from];
+      kept_timestamps_s_[to] = kept_timestamps_s_[from];
+    }
+    status_.thinned += static_cast<int>(kept_.size() - to);
+    kept_.resize(to);
+    kept_frames_.resize(to);
+    kept_timestamps_s_.resize(to);
+    status_.stride *= 2;
+    if (passed % status_.stride != 0) {
+      ++status_.thinned;
+      return GateDecision::kThinned;
+    }
+  }
+  kept_.push_back(pose);
+  kept_frames_.push_back(frame);
+  kept_timestamps_s_.push_back(timestamp_s);
+  status_.kept = static_cast<int>(kept_.size());
+  return GateDecision::kKept;
+}
+
+GateDecision LivePivot::Add(const Rigid3& pose, int frame, double timestamp_s) {
   ++status_.received;
-  const GateDecision decision = Gate(pose);
+  GateDecision decision = GateDecision::kKept;
+  if (anchor_) decision = Gate(pose, *anchor_, *previous_);
   previous_ = pose;
   if (decision == GateDecision::kStill) {
     ++status_.still;
@@ -81,23 +119,47 @@ GateDecision LivePivot::Add(const Rigid3& pose, int frame) {
     ++status_.transit;
     return decision;
   }
-  kept_.push_back(pose);
-  kept_frames_.push_back(frame);
-  status_.kept = static_cast<int>(kept_.size());
+  decision = Keep(pose, frame, timestamp_s);
   UpdateAxisRotation(pose);
-  const int since = status_.kept - status_.estimated_frames;
-  const int step = status_.estimates == 0
-                       ? options_.first_estimate_frames
-                       : std::max<int>(options_.min_step_frames,
-                                       std::ceil(options_.growth *
-                                                 status_.estimated_frames));
-  if (since >= step) Reestimate();
+  const int passed = status_.kept + status_.thinned;
+  const int step =
+      status_.estimates == 0
+          ? options_.first_estimate_frames
+          : std::max<int>(options_.min_step_frames,
+                          std::ceil(options_.growth * passed_at_estimate_));
+  if (passed - passed_at_estimate_ >= step) Reestimate();
   return decision;
+}
+
+int LivePivot::GateEarlyFrames() {
+  if (!options_.gate || kept_.empty()) return 0;
+  size_t to = 1;
+  for (size_t from = 1; from < kept_.size(); ++from) {
+    // Before the gate, every pose received was kept (up to the stride).
+    const GateDecision decision =
+        Gate(kept_[from], kept_[to - 1], kept_[from - 1]);
+    if (decision == GateDecision::kKept) {
+      kept_[to] = kept_[from];
+      kept_frames_[to] = kept_frames_[from];
+      kept_timestamps_s_[to] = kept_timestamps_s_[from];
+      ++to;
+    } else {
+      ++(decision == GateDecision::kStill ? status_.still : status_.transit);
+    }
+  }
+  const int dropped = static_cast<int>(kept_.size() - to);
+  kept_.resize(to);
+  kept_frames_.resize(to);
+  kept_timestamps_s_.resize(to);
+  status_.kept = static_cast<int>(to);
+  anchor_ = kept_.back();
+  return dropped;
 }
 
 void LivePivot::Reestimate() {
   ++status_.estimates;
   status_.estimated_frames = status_.kept;
+  passed_at_estimate_ = status_.kept + status_.thinned;
   try {
     estimate_ =
         EstimatePivotFromPoses(*options_.method, kept_, options_.calibration);
@@ -123,15 +185,21 @@ void LivePivot::Reestimate() {
                            r95 < options_.target_r95_mm &&
                            status_.rotation_spread_deg >=
                                options_.calibration.pivot.min_rotation_deg;
+  if (!early_gated_) {
+    early_gated_ = true;
+    if (GateEarlyFrames() > 0) Reestimate();
+  }
 }
 
 std::string LivePivot::ProgressLine() const {
   const LiveStatus& s = status_;
   std::string line = StringPrintf(
-      "frames %d kept / %d received (still %d, transit %d); rotation about "
+      "frames %d kept / %d received (still %d, transit %d%s); rotation about "
       "tool x y z %.0f %.0f %.0f deg",
-      s.kept, s.received, s.still, s.transit, s.axis_rotation_deg.x(),
-      s.axis_rotation_deg.y(), s.axis_rotation_deg.z());
+      s.kept, s.received, s.still, s.transit,
+      s.thinned > 0 ? StringPrintf(", thinned %d", s.thinned).c_str() : "",
+      s.axis_rotation_deg.x(), s.axis_rotation_deg.y(),
+      s.axis_rotation_deg.z());
   if (!s.hint.empty()) line += " (" + s.hint + ")";
   if (!s.estimate_problem.empty()) {
     line += "; not yet: " + s.estimate_problem;

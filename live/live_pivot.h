@@ -1,6 +1,7 @@
 #ifndef CISCAL_LIVE_LIVE_PIVOT_H_
 #define CISCAL_LIVE_LIVE_PIVOT_H_
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,12 +27,24 @@ namespace ciscal {
 //   that noise and the tip moved more than the gate since the pose before
 //   (the tool travelling to or from the post), once the estimate's 95%
 //   radii are inside that radius (the post is known well enough to judge).
-// Before the first estimate every pose is kept.
+// Poses that arrived before the first estimate (nothing to gate them by
+// yet) are gated then, in their order, by the same rule, and the estimate is
+// re-run on those that pass.
 //
-// Schedule. The method re-runs on the kept poses when they have grown by
-// max(min_step_frames, growth * kept) since the last estimate, the first
-// time at first_estimate_frames: the estimate sizes grow geometrically, so
-// N poses cost O(N / growth) pose-evaluations in all, not O(N^2).
+// Memory. At most max_kept_frames poses are kept: when that many are, every
+// second one is dropped (thinned) and from then on only every second pose
+// that passes the gate is kept, and so on, doubling the stride. The kept
+// poses stay spread evenly over the whole stream; an hour at 60 Hz (216000
+// poses) with the default 16384 keeps one pose in 16, 0.27 s apart, inside
+// the ~1 s over which tracker error is correlated, so the estimate loses
+// little. Memory and the cost of one estimate stay bounded for any stream.
+//
+// Schedule. The method re-runs on the kept poses when the poses that passed
+// the gate (kept or thinned) have grown by max(min_step_frames, growth * n)
+// since the last estimate at n, the first time at first_estimate_frames: the
+// estimate sizes grow geometrically, so N poses cost O(N / growth)
+// pose-evaluations in all, not O(N^2), and O(log N) estimates of at most
+// max_kept_frames poses each.
 //
 // Stop. TargetReached() when the last estimate's honest 95% radii of tip and
 // post (HeadlineTip/HeadlinePost) are both below target_r95_mm and its
@@ -52,17 +65,22 @@ struct LivePivotOptions {
   bool gate = true;
   HygieneOptions hygiene;  // gate_sigmas
   double hint_ratio = 0.5;
-  void Validate() const;  // throws InputError
+  int max_kept_frames = 16384;  // >= 2 * first_estimate_frames
+  void Validate() const;        // throws InputError
 };
 
-enum class GateDecision { kKept, kStill, kTransit };
+// kThinned: passed the gate but not kept, by the memory bound's stride.
+enum class GateDecision { kKept, kStill, kTransit, kThinned };
 
 struct LiveStatus {
+  // received = kept + still + transit + thinned.
   int received = 0;
   int kept = 0;
   int still = 0;
   int transit = 0;
-  int estimates = 0;             // runs of the method so far
+  int thinned = 0;    // passed the gate, dropped by the memory bound
+  int stride = 1;     // of the memory bound: 1 keeps every pose that passes
+  int estimates = 0;  // runs of the method so far
   int estimated_frames = 0;      // kept poses of the last estimate; 0: none yet
   std::string estimate_problem;  // why the last run refused, else empty
   double rotation_spread_deg = 0.0;       // of the last estimate
@@ -78,29 +96,46 @@ class LivePivot {
   explicit LivePivot(const LivePivotOptions& options);  // validates
 
   // Gates one pose, re-estimating when the schedule says so. `frame` is the
-  // caller's number for it (kept_frames()).
-  GateDecision Add(const Rigid3& pose, int frame);
+  // caller's number for it (kept_frames()), `timestamp_s` its time
+  // (kept_timestamps_s()).
+  GateDecision Add(const Rigid3& pose, int frame, double timestamp_s = NAN);
 
   const LiveStatus& status() const { return status_; }
   bool TargetReached() const { return status_.target_reached; }
-  // The last estimate, on the first status().estimated_frames kept poses.
+  // The last estimate, on the status().estimated_frames poses kept then.
   const std::optional<PivotEstimate>& estimate() const { return estimate_; }
+  // In the order they arrived; at most max_kept_frames.
   const std::vector<Rigid3>& kept_poses() const { return kept_; }
   const std::vector<int>& kept_frames() const { return kept_frames_; }
+  const std::vector<double>& kept_timestamps_s() const {
+    return kept_timestamps_s_;
+  }
 
   // One line for the terminal: frames, rotation, hint, radii.
   std::string ProgressLine() const;
 
  private:
-  GateDecision Gate(const Rigid3& pose) const;
+  // `anchor` the last pose that passed the gate, `previous` the pose
+  // received before.
+  GateDecision Gate(const Rigid3& pose, const Rigid3& anchor,
+                    const Rigid3& previous) const;
+  // Keeps a pose that passed the gate, unless the stride thins it.
+  GateDecision Keep(const Rigid3& pose, int frame, double timestamp_s);
   void Reestimate();
+  // Gates the poses kept before the first estimate; returns how many it
+  // dropped.
+  int GateEarlyFrames();
   void UpdateAxisRotation(const Rigid3& pose);
 
   LivePivotOptions options_;
   LiveStatus status_;
   std::vector<Rigid3> kept_;
   std::vector<int> kept_frames_;
+  std::vector<double> kept_timestamps_s_;
+  std::optional<Rigid3> anchor_;    // the last pose that passed the gate
   std::optional<Rigid3> previous_;  // the pose received before
+  int passed_at_estimate_ = 0;      // kept + thinned at the last estimate
+  bool early_gated_ = false;
   std::optional<PivotEstimate> estimate_;
   double gate_mm_ = 0.0;      // 0: no still gate yet
   double off_post_mm_ = 0.0;  // 0: no transit gate yet

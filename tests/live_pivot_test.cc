@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "ciscal/core/error.h"
@@ -138,12 +140,10 @@ TEST(LivePivotTest, DropsStillAndTransitFrames) {
   int frame = 0;
   // Pivoting frames gated as transit by the noise alone (its 99.9% radius):
   // rare, and counted below.
-  int early_transits = 0;
-  for (int k = 0; k < 100; ++k) {
-    early_transits += live.Add(PivotPose(30, 30, 0.3, &rng), frame++) ==
-                      GateDecision::kTransit;
-  }
+  for (int k = 0; k < 100; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  const int early_transits = live.status().transit;
   EXPECT_LE(early_transits, 2);
+  EXPECT_EQ(live.status().still, 0);
   ASSERT_TRUE(live.estimate()) << live.ProgressLine();
   // The tool rests: 50 copies of one pose are one kept frame.
   const Rigid3 rest = PivotPose(30, 30, 0.3, &rng);
@@ -163,6 +163,79 @@ TEST(LivePivotTest, DropsStillAndTransitFrames) {
   EXPECT_EQ(status.kept, 101 - early_transits);
   EXPECT_EQ(status.received, 170);
   EXPECT_EQ(live.kept_frames().back(), 100);  // the resting pose
+}
+
+// The frames before the first estimate are gated once it exists, by the
+// same rule: a tool resting at the start adds one frame, not twenty.
+TEST(LivePivotTest, GatesTheFramesBeforeTheFirstEstimate) {
+  Rng rng = TrialRng(8, 0);
+  LivePivot live(Options(0.0));
+  int frame = 0;
+  for (int k = 0; k < 5; ++k) live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  const Rigid3 rest = PivotPose(30, 30, 0.3, &rng);
+  for (int k = 0; k < 12; ++k) {
+    EXPECT_EQ(live.Add(rest, frame++), GateDecision::kKept);  // no gate yet
+  }
+  while (!live.estimate() && frame < 60) {
+    live.Add(PivotPose(30, 30, 0.3, &rng), frame++);
+  }
+  ASSERT_TRUE(live.estimate()) << live.ProgressLine();
+  const LiveStatus& status = live.status();
+  EXPECT_EQ(frame, 20);  // the first estimate
+  EXPECT_EQ(status.still, 11);
+  EXPECT_EQ(status.kept + status.still + status.transit, 20);
+  const std::vector<int>& kept = live.kept_frames();
+  EXPECT_EQ(std::count_if(kept.begin(), kept.end(),
+                          [](int f) { return f >= 5 && f < 17; }),
+            1);
+  // Re-run on the gated frames.
+  EXPECT_EQ(status.estimates, 2);
+  EXPECT_EQ(status.estimated_frames, status.kept);
+}
+
+// An hour-long stream keeps at most max_kept_frames poses, spread over the
+// whole stream, and the estimate on them agrees with the one on every pose
+// within its own 95% radius. (Here 40000 poses and a bound of 1000, the same
+// ratio as an hour at 60 Hz with the default bound, but faster.)
+TEST(LivePivotTest, MemoryStaysBoundedOnALongStream) {
+  Rng rng = TrialRng(9, 0);
+  LivePivotOptions options = Options(0.0);
+  options.max_kept_frames = 1000;
+  LivePivot live(options);
+  std::vector<Rigid3> all;
+  const int n = 40000;
+  for (int k = 0; k < n; ++k) {
+    all.push_back(PivotPose(30, 30, 0.3, &rng));
+    live.Add(all.back(), k, k / 60.0);
+    ASSERT_LE(live.status().kept, 1000);
+  }
+  const LiveStatus& status = live.status();
+  EXPECT_LE(live.kept_poses().capacity(), 1000u);
+  EXPECT_EQ(status.received,
+            status.kept + status.still + status.transit + status.thinned);
+  // Thinned at 1000, 2000, ..., 32000 poses passed: stride 64.
+  EXPECT_EQ(status.stride, 64);
+  EXPECT_GT(status.kept, 500);
+  // Spread over the stream, in order, with their timestamps.
+  EXPECT_EQ(live.kept_frames().front(), 0);
+  EXPECT_GT(live.kept_frames().back(), n - 2 * 64);
+  ASSERT_EQ(live.kept_timestamps_s().size(), live.kept_poses().size());
+  EXPECT_EQ(live.kept_timestamps_s()[1], live.kept_frames()[1] / 60.0);
+  // O(log n) estimates.
+  EXPECT_LT(status.estimates, 90);
+  ASSERT_TRUE(live.estimate());
+  const PivotEstimate every =
+      EstimatePivotFromPoses(*options.method, all, options.calibration);
+  const PivotEstimate& thinned = *live.estimate();
+  std::cout << "thinned to " << status.kept << " of " << n << " poses: tip "
+            << (thinned.pivot.tip - every.pivot.tip).norm() << " mm, post "
+            << (thinned.pivot.post - every.pivot.post).norm()
+            << " mm from the estimate on all; 95% radii " << status.tip_r95_mm
+            << ", " << status.post_r95_mm << " mm\n";
+  EXPECT_LT((thinned.pivot.tip - every.pivot.tip).norm(), status.tip_r95_mm);
+  EXPECT_LT((thinned.pivot.post - every.pivot.post).norm(), status.post_r95_mm);
+  EXPECT_LT((thinned.pivot.tip - kTip).norm(), status.tip_r95_mm);
+  EXPECT_LT((thinned.pivot.post - kPost).norm(), status.post_r95_mm);
 }
 
 TEST(LivePivotTest, HintsTheAxisWithTooLittleRotation) {
@@ -196,6 +269,9 @@ TEST(LivePivotTest, RefusesBadOptions) {
   EXPECT_THROW(LivePivot{options}, InputError);
   options = Options(0.5);
   options.method = &FindPivotMethod("markers");
+  EXPECT_THROW(LivePivot{options}, InputError);
+  options = Options(0.5);
+  options.max_kept_frames = 39;  // < 2 * first_estimate_frames
   EXPECT_THROW(LivePivot{options}, InputError);
 }
 

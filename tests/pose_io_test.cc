@@ -688,5 +688,76 @@ TEST(PoseFixtures, MutatedFilesFailOnlyWithInputError) {
   EXPECT_GT(reads, 10);
 }
 
+// ---- timestamps (issue 16: igtl_replay streams with the recording's timing)
+
+TEST(PoseTimestamps, PlusTimestampsOfTheUsedFramesAreRead) {
+  const std::string text =
+      std::string(kPlusHead) +
+      PlusFrame(0, "StylusToReference", kRotatedLine, "OK") +
+      PlusFrame(1, "StylusToReference", kIdentityLine, "MISSING") +
+      PlusFrame(2, "StylusToReference", kShiftedLine, "OK");
+  const PoseRecording rec = ParsePlusSequenceHeader("rec.mha", text, "");
+  EXPECT_EQ(rec.timestamps_s, (std::vector<double>{0.0, 0.2}));
+  // One used frame without a Timestamp: none is timed.
+  const std::string untimed =
+      text + "Seq_Frame0003_StylusToReferenceTransform = " + kShiftedLine +
+      "\n";
+  EXPECT_TRUE(
+      ParsePlusSequenceHeader("rec.mha", untimed, "").timestamps_s.empty());
+  std::string malformed = text;
+  const std::string time = "Seq_Frame0002_Timestamp = 0.200000";
+  malformed.replace(malformed.find(time), time.size(),
+                    "Seq_Frame0002_Timestamp = soon");
+  EXPECT_THAT([&] { ParsePlusSequenceHeader("rec.mha", malformed, ""); },
+              ThrowsMessage<InputError>(HasSubstr(
+                  "rec.mha:10: expected a number (Timestamp, seconds), "
+                  "found \"soon\"")));
+  EXPECT_THAT(
+      [&] {
+        ParsePlusSequenceHeader("rec.mha",
+                                text + "Seq_Frame0002_Timestamp = 0.3\n", "");
+      },
+      ThrowsMessage<InputError>(HasSubstr(
+          "rec.mha:13: frame 2 has a second Timestamp field; expected one")));
+}
+
+TEST(PoseTimestamps, PlusWriterWritesThemBackExactly) {
+  PoseRecording written = MakePoseRecording(SyntheticPivot(11).poses);
+  for (size_t k = 0; k < written.poses.size(); ++k) {
+    written.timestamps_s.push_back(1378476416.9227552 + k / 60.0);
+  }
+  TempDir dir;
+  const std::string path = dir.path() + "/timed.igs.mha";
+  WritePlusSequence(path, written, "StylusToReference");
+  EXPECT_EQ(ReadPoseRecording(path).timestamps_s, written.timestamps_s);
+  written.timestamps_s.clear();
+  WritePlusSequence(path, written, "StylusToReference");
+  EXPECT_TRUE(ReadPoseRecording(path).timestamps_s.empty());
+  EXPECT_EQ(ReadFileToString(path).find("Timestamp"), std::string::npos);
+}
+
+TEST(PoseTimestamps, NanosecondFileNamesTimeAFolder) {
+  TempDir dir;
+  dir.Write("1378476416922755200.txt", kIdentityRows);
+  dir.Write("1378476417016760800.txt", kIdentityRows);
+  const PoseRecording rec = ReadPoseRecording(dir.path());
+  ASSERT_EQ(rec.timestamps_s.size(), 2u);
+  EXPECT_EQ(rec.timestamps_s[0], 1378476416.0 + 0.9227552);
+  // A double near 1.4e9 s resolves 2.4e-7 s.
+  EXPECT_NEAR(rec.timestamps_s[1] - rec.timestamps_s[0], 0.0940056, 1e-6);
+  // A name that is no such time: the folder is untimed.
+  dir.Write("pose.txt", kIdentityRows);
+  EXPECT_TRUE(ReadPoseRecording(dir.path()).timestamps_s.empty());
+}
+
+TEST(PoseTimestamps, TheSharedRealRecordingIsTimed) {
+  const std::string real = RealPivotRecordingDir();
+  if (real.empty()) GTEST_SKIP() << "no shared real recording";
+  const PoseRecording rec = ReadPoseRecording(real);
+  ASSERT_EQ(rec.timestamps_s.size(), rec.poses.size());
+  // 1151 frames in 53.8 s, about 21 Hz.
+  EXPECT_NEAR(rec.timestamps_s.back() - rec.timestamps_s.front(), 53.82, 0.01);
+}
+
 }  // namespace
 }  // namespace ciscal

@@ -1,8 +1,11 @@
 // igtl_replay: serves a pose recording as an OpenIGTLink tracker server
 // does (PLUS Server), for pivot_live's tests and demos: TRANSFORM messages
-// named by transform, the transforms of one frame with one timestamp, at
-// --rate_hz. It can inject the faults pivot_live must survive, and prints
-// the TRANSFORM messages its client sends back (pivot_live --send_result).
+// named by transform, the transforms of one frame with one timestamp, with
+// the recording's own timing (PLUS's Timestamp fields, scikit-surgery's
+// nanosecond file names, a CSV's Frame column at --tracker_hz) or at
+// --rate_hz, and those timestamps in the messages' headers. It can inject
+// the faults pivot_live must survive, and prints the TRANSFORM messages its
+// client sends back (pivot_live --send_result).
 
 #include <gflags/gflags.h>
 #include <igtlServerSocket.h>
@@ -30,7 +33,16 @@
 DEFINE_int32(port, 18944,
              "TCP port to listen on (0: any free port; the port is printed "
              "first).");
-DEFINE_double(rate_hz, 30.0, "Frames per second streamed.");
+DEFINE_double(rate_hz, 0.0,
+              "Frames per second streamed, frame k timed k / rate_hz; 0: with "
+              "the recording's own timestamps.");
+DEFINE_double(speed, 1.0,
+              "Plays the timing this many times faster (the timestamps sent "
+              "stay the recording's).");
+DEFINE_double(tracker_hz, 60.0,
+              "CSV recordings: the tracker's frame rate, which times each row "
+              "by its Frame number (NDI ToolTracker counts tracker frames; "
+              "Polaris Spectra runs at 60 Hz).");
 DEFINE_string(pose_format, "auto",
               "Format of FILE: auto, matrices, plus, csv.");
 DEFINE_string(transforms, "",
@@ -58,7 +70,20 @@ namespace {
 struct Stream {
   std::string name;
   std::map<int, Eigen::Matrix4d> frames;  // frame index -> matrix
+  std::map<int, double> times_s;          // frame index -> its timestamp
 };
+
+// The recording's time of each pose, empty when it has none.
+std::vector<double> RecordingTimes(const PoseRecording& recording) {
+  if (recording.format != PoseFormat::kCsv) return recording.timestamps_s;
+  std::vector<double> times;
+  for (const std::string& id : recording.frame_ids) {
+    uint64_t frame = 0;
+    if (!ParseUnsignedInteger(id, &frame)) return {};
+    times.push_back(frame / FLAGS_tracker_hz);
+  }
+  return times;
+}
 
 std::vector<Stream> ReadStreams(const std::string& path) {
   PoseReadOptions options;
@@ -74,12 +99,43 @@ std::vector<Stream> ReadStreams(const std::string& path) {
     stream.name = recording.format == PoseFormat::kPlus
                       ? recording.transform_name
                       : FLAGS_name;
+    const std::vector<double> times = RecordingTimes(recording);
     for (size_t k = 0; k < recording.poses.size(); ++k) {
       stream.frames[recording.frame_indices[k]] = recording.poses[k].matrix();
+      if (!times.empty()) stream.times_s[recording.frame_indices[k]] = times[k];
     }
     streams.push_back(stream);
   }
   return streams;
+}
+
+// Each frame's timestamp: k / --rate_hz, or the recording's, which must
+// increase.
+std::map<int, double> FrameTimes(
+    const std::string& path,
+    const std::map<int, std::vector<const Stream*>>& frames) {
+  std::map<int, double> times;
+  for (const auto& [frame, streams] : frames) {
+    if (FLAGS_rate_hz > 0.0) {
+      const double k = static_cast<double>(times.size());
+      times[frame] = k / FLAGS_rate_hz;
+      continue;
+    }
+    const auto time = streams[0]->times_s.find(frame);
+    if (time == streams[0]->times_s.end()) {
+      throw InputError(path + ": frame " + std::to_string(frame) +
+                       " has no timestamp (a PLUS Timestamp, a nanosecond "
+                       "file name or a CSV Frame number); give --rate_hz");
+    }
+    if (!times.empty() && !(time->second > times.rbegin()->second)) {
+      throw InputError(path + ": the timestamps do not increase at frame " +
+                       std::to_string(frame) +
+                       StringPrintf(" (%.6f s after %.6f s); give --rate_hz",
+                                    time->second, times.rbegin()->second));
+    }
+    times[frame] = time->second;
+  }
+  return times;
 }
 
 bool SendStatus(igtl::Socket* socket, const std::string& name) {
@@ -101,8 +157,11 @@ int Run(const std::vector<std::string>& args) {
     throw InputError("unknown --fault \"" + FLAGS_fault +
                      "\"; valid: " + Join(faults));
   }
-  if (!(FLAGS_rate_hz > 0.0) || FLAGS_fault_every < 1) {
-    throw InputError("--rate_hz must be > 0 and --fault_every >= 1");
+  if (!(FLAGS_rate_hz >= 0.0) || !(FLAGS_speed > 0.0) ||
+      !(FLAGS_tracker_hz > 0.0) || FLAGS_fault_every < 1) {
+    throw InputError(
+        "--rate_hz must be >= 0, --speed and --tracker_hz > 0, "
+        "--fault_every >= 1");
   }
   const std::vector<Stream> streams = ReadStreams(args[0]);
   std::map<int, std::vector<const Stream*>> frames;
@@ -111,12 +170,21 @@ int Run(const std::vector<std::string>& args) {
       frames[entry.first].push_back(&stream);
     }
   }
+  if (frames.empty()) throw InputError(args[0] + ": no frame to stream");
+  const std::map<int, double> times = FrameTimes(args[0], frames);
+  const double first_s = times.begin()->second;
   igtl::ServerSocket::Pointer server = igtl::ServerSocket::New();
   if (server->CreateServer(FLAGS_port) < 0) {
     throw InputError("cannot listen on port " + std::to_string(FLAGS_port));
   }
   std::cout << "igtl_replay: serving " << frames.size() << " frames of "
-            << args[0] << " on port " << server->GetServerPort() << std::endl;
+            << args[0]
+            << StringPrintf(
+                   " over %.1f s (%s, speed %g)",
+                   times.rbegin()->second - first_s,
+                   FLAGS_rate_hz > 0.0 ? "--rate_hz" : "the recording's timing",
+                   FLAGS_speed)
+            << " on port " << server->GetServerPort() << std::endl;
   igtl::ClientSocket::Pointer client = server->WaitForConnection(
       static_cast<unsigned long>(FLAGS_accept_seconds * 1000));
   if (!client) throw InputError("no client connected");
@@ -144,14 +212,16 @@ int Run(const std::vector<std::string>& args) {
     }
   });
 
-  const auto period = std::chrono::duration<double>(1.0 / FLAGS_rate_hz);
   const auto start = std::chrono::steady_clock::now();
   int sent = 0;
   bool connected = FLAGS_fault != "silent";
   for (auto frame = frames.begin(); connected && frame != frames.end();
        ++frame) {
-    std::this_thread::sleep_until(start + sent * period);
-    const double timestamp_s = sent / FLAGS_rate_hz;
+    const double timestamp_s = times.at(frame->first);
+    std::this_thread::sleep_until(
+        start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>((timestamp_s - first_s) /
+                                                  FLAGS_speed)));
     for (const Stream* stream : frame->second) {
       connected =
           connected && SendIgtlTransform(client, stream->name, timestamp_s,
@@ -167,10 +237,14 @@ int Run(const std::vector<std::string>& args) {
       // of its own and move the answer.
       Eigen::Matrix4d matrix = frame->second[0]->frames.at(frame->first);
       matrix(0, 3) = FLAGS_fault == "nan" ? NAN : matrix(0, 3) + 100.0;
-      connected = connected &&
-                  SendIgtlTransform(client, frame->second[0]->name,
-                                    timestamp_s + 0.5 / FLAGS_rate_hz, matrix,
-                                    /*corrupt_crc=*/FLAGS_fault == "bad_crc");
+      const auto next = std::next(frame);
+      const double between_s =
+          next == frames.end() ? timestamp_s + 1e-3
+                               : 0.5 * (timestamp_s + times.at(next->first));
+      connected =
+          connected &&
+          SendIgtlTransform(client, frame->second[0]->name, between_s, matrix,
+                            /*corrupt_crc=*/FLAGS_fault == "bad_crc");
     } else if (FLAGS_fault == "truncate") {
       igtl::TransformMessage::Pointer half = igtl::TransformMessage::New();
       half->SetDeviceName(name.c_str());
@@ -201,7 +275,7 @@ int main(int argc, char** argv) {
   return ciscal::AppMain(
       argc, argv,
       "Serves a pose recording as OpenIGTLink TRANSFORM messages.\n"
-      "Usage: igtl_replay FILE [--port=P] [--rate_hz=R] "
+      "Usage: igtl_replay FILE [--port=P] [--rate_hz=R | --speed=S] "
       "[--transforms=A,B] [--name=NAME]\n"
       "       [--fault=none|wrong_type|bad_crc|nan|truncate|silent "
       "[--fault_every=N]]",

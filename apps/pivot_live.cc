@@ -43,10 +43,15 @@ DEFINE_double(timeout_seconds, 10.0,
 DEFINE_bool(gate, true,
             "Drop still and transit frames (live/live_pivot.h); false keeps "
             "every frame, as pivot_app reads a recording.");
+DEFINE_int32(max_kept_frames, 16384,
+             "Memory bound: at most this many frames are kept, thinned evenly "
+             "over the stream beyond it (live/live_pivot.h); an hour at 60 Hz "
+             "keeps one frame in 16.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(record, "",
-              "Write the frames used as a PLUS sequence (.igs.mha) that "
-              "pivot_app --poses re-runs to the same answer.");
+              "Write the frames used, with the timestamps they arrived with, "
+              "as a PLUS sequence (.igs.mha) that pivot_app --poses re-runs "
+              "to the same answer.");
 DEFINE_string(send_result, "",
               "Send the tip transform back to the server as a TRANSFORM "
               "message of this name (e.g. StylusTipToStylus).");
@@ -76,6 +81,7 @@ PoseRecording KeptRecording(const LivePivot& live, const std::string& source) {
   recording.format = PoseFormat::kPlus;
   recording.poses = live.kept_poses();
   recording.frame_indices = live.kept_frames();
+  recording.timestamps_s = live.kept_timestamps_s();
   for (int frame : live.kept_frames()) {
     recording.frame_ids.push_back(std::to_string(frame));
   }
@@ -104,6 +110,7 @@ int Run(const std::vector<std::string>& args) {
   options.calibration = CalibrationOptionsFromFlags();
   options.target_r95_mm = FLAGS_target_r95_mm;
   options.gate = FLAGS_gate;
+  options.max_kept_frames = FLAGS_max_kept_frames;
   LivePivot live(options);
   const std::optional<OutputRequest> output = OutputRequestFromFlags({});
 
@@ -116,6 +123,11 @@ int Run(const std::vector<std::string>& args) {
         .count();
   };
   std::map<std::string, int> skipped;  // reason -> messages
+  // A bounded map for any stream: reasons name the peer's message types.
+  const auto skip = [&skipped](const std::string& reason) {
+    ++skipped[skipped.size() < 32 || skipped.count(reason) ? reason
+                                                           : "other reasons"];
+  };
   int composed = 0;
   Stop stop;
   const auto check_limits = [&] {
@@ -148,7 +160,7 @@ int Run(const std::vector<std::string>& args) {
     }
     last_message = std::chrono::steady_clock::now();
     if (message.kind == IgtlMessage::kSkipped) {
-      ++skipped[message.problem];
+      skip(message.problem);
       check_limits();
       continue;
     }
@@ -156,7 +168,7 @@ int Run(const std::vector<std::string>& args) {
     const std::string problem =
         pose_io_internal::ToRigid(message.matrix, &pose);
     if (!problem.empty()) {
-      ++skipped["matrix " + problem];
+      skip("matrix " + problem);
       check_limits();
       continue;
     }
@@ -164,7 +176,7 @@ int Run(const std::vector<std::string>& args) {
         composer.Add(message.device_name, message.timestamp_s, pose,
                      !pose_io_internal::IsIdentityPlaceholder(message.matrix));
     if (frame) {
-      live.Add(*frame, composed++);
+      live.Add(*frame, composed++, message.timestamp_s);
       if (live.status().estimates != shown_estimates) {
         shown_estimates = live.status().estimates;
         std::cerr << "live     " << live.ProgressLine() << "\n";
@@ -197,6 +209,11 @@ int Run(const std::vector<std::string>& args) {
       "live: %d of %d frames kept (still %d, transit %d), %d estimates",
       status.kept, status.received, status.still, status.transit,
       status.estimates));
+  if (status.thinned > 0) {
+    input.notes.push_back(StringPrintf(
+        "live: %d frames thinned out to bound memory (one in %d kept)",
+        status.thinned, status.stride));
+  }
   for (const auto& [reason, count] : skipped) {
     input.notes.push_back(
         StringPrintf("skipped %d messages: %s", count, reason.c_str()));
@@ -218,6 +235,7 @@ int Run(const std::vector<std::string>& args) {
       {"frames_received", std::to_string(status.received)},
       {"frames_still", std::to_string(status.still)},
       {"frames_transit", std::to_string(status.transit)},
+      {"frames_thinned", std::to_string(status.thinned)},
       {"target_r95_mm", JsonNumber(FLAGS_target_r95_mm)},
       {"rotation_about_tool_axes_deg", JsonArray(status.axis_rotation_deg)},
       {"rotation_hint", JsonString(status.hint)}};

@@ -351,14 +351,84 @@ TEST(PivotLiveTest, SkipsAndCountsMalformedMessages) {
 TEST(PivotLiveTest, ASilentServerTimesOut) {
   TempDir dir;
   const std::string source = SynthRecording(dir, 50);
-  const LiveRun run =
-      RunLive(dir, "'" + source + "' --fault=silent --linger_seconds=3",
-              "--transform=StylusToReference --timeout_seconds=1");
+  const LiveRun run = RunLive(
+      dir, "'" + source + "' --rate_hz=100 --fault=silent --linger_seconds=3",
+      "--transform=StylusToReference --timeout_seconds=1");
   EXPECT_EQ(run.live.exit_code, 1) << run.live.output();
   EXPECT_NE(run.live.err.find("stopped (timeout (no message for 1 s)) with 0 "
                               "frames"),
             std::string::npos)
       << run.live.err;
+}
+
+// igtl_replay streams with the recording's own timing (here 50 times
+// faster, 1.1 s) and sends its timestamps; --record keeps them, and
+// pivot_app on the record gives the live answer.
+TEST(PivotLiveTest, TheRecordKeepsTheRealRecordingsTimestamps) {
+  const std::string real = RealPivotRecordingDir();
+  if (real.empty()) GTEST_SKIP() << "no shared real recording";
+  TempDir dir;
+  const std::string record = dir.path() + "/live.igs.mha";
+  const LiveRun run =
+      RunLive(dir, "'" + real + "' --speed=50 --linger_seconds=0",
+              "--transform=StylusToTracker --target_r95_mm=0 --gate=false "
+              "--format=json --record='" +
+                  record + "'");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  EXPECT_NE(run.replay.find("over 53.8 s (the recording's timing, speed 50)"),
+            std::string::npos)
+      << run.replay;
+  const PoseRecording original = ReadPoseRecording(real);
+  const PoseRecording recorded = ReadPoseRecording(record);
+  ASSERT_EQ(recorded.timestamps_s.size(), original.timestamps_s.size());
+  for (size_t k = 0; k < recorded.timestamps_s.size(); ++k) {
+    // The header's 2^-32 s, and a double's 2.4e-7 s near 1.4e9 s.
+    ASSERT_NEAR(recorded.timestamps_s[k], original.timestamps_s[k], 5e-7) << k;
+  }
+  const CommandResult offline = PivotApp("--poses='" + record + "'");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, 1e-6);
+}
+
+// NDI ToolTracker's Frame column counts tracker frames: timed at
+// --tracker_hz (here 20 s of frames 100 times faster).
+TEST(PivotLiveTest, ACsvIsTimedByItsFrameNumbers) {
+  const std::string ndi =
+      RealPivotRecordingDir().empty()
+          ? ""
+          : RealPivotRecordingDir() +
+                "/../../formats/ndi-tooltracker-two-tools.csv";
+  if (ndi.empty() || !PathExists(ndi)) GTEST_SKIP() << "no shared NDI sample";
+  TempDir dir;
+  const std::string record = dir.path() + "/live.igs.mha";
+  const LiveRun run = RunLive(
+      dir, "'" + ndi + "' --tool='Port 2' --speed=100 --linger_seconds=0",
+      "--transform=StylusToTracker --target_r95_mm=0 --gate=false "
+      "--format=json --record='" +
+          record + "'");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  PoseReadOptions options;
+  options.tool = "Port 2";
+  const PoseRecording original = ReadPoseRecording(ndi, options);
+  const PoseRecording recorded = ReadPoseRecording(record);
+  ASSERT_EQ(recorded.timestamps_s.size(), original.poses.size());
+  for (size_t k = 0; k < original.poses.size(); ++k) {
+    ASSERT_NEAR(recorded.timestamps_s[k],
+                std::stod(original.frame_ids[k]) / 60.0, 1e-9)
+        << k;
+  }
+}
+
+TEST(PivotLiveTest, AnUntimedRecordingNeedsARate) {
+  TempDir dir;
+  const CommandResult run =
+      RunCommand(std::string(CISCAL_IGTL_REPLAY) + " --port=0 '" +
+                 SynthRecording(dir, 50) + "'");
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("frame 0 has no timestamp"), std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("give --rate_hz"), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
 }
 
 TEST(PivotLiveTest, ARefusedConnectionIsAOneLineError) {

@@ -129,6 +129,13 @@ std::string ExpectLiveEqualsOffline(const TempDir& dir, const std::string& file,
   return run.live.out;
 }
 
+// A shared file at `path` from the real recording's folder; empty when it
+// does not exist.
+std::string SharedFile(const std::string& path) {
+  const std::string real = RealPivotRecordingDir();
+  return !real.empty() && PathExists(real + path) ? real + path : "";
+}
+
 TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
   const std::string real = RealPivotRecordingDir();
   if (real.empty()) GTEST_SKIP() << "no shared real recording";
@@ -143,11 +150,8 @@ TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
 // StylusToReference from them, as pivot_app does from the file.
 TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
   const std::string plus =
-      RealPivotRecordingDir().empty()
-          ? ""
-          : RealPivotRecordingDir() +
-                "/../plus/ReferenceToRASCalibration.igs.mha";
-  if (plus.empty() || !PathExists(plus)) GTEST_SKIP() << "no shared PLUS file";
+      SharedFile("/../plus/ReferenceToRASCalibration.igs.mha");
+  if (plus.empty()) GTEST_SKIP() << "no shared PLUS file";
   TempDir dir;
   // Not a pivot recording (the robust method refuses it): the closed form.
   const std::string live = ExpectLiveEqualsOffline(
@@ -394,11 +398,8 @@ TEST(PivotLiveTest, TheRecordKeepsTheRealRecordingsTimestamps) {
 // --tracker_hz (here 20 s of frames 100 times faster).
 TEST(PivotLiveTest, ACsvIsTimedByItsFrameNumbers) {
   const std::string ndi =
-      RealPivotRecordingDir().empty()
-          ? ""
-          : RealPivotRecordingDir() +
-                "/../../formats/ndi-tooltracker-two-tools.csv";
-  if (ndi.empty() || !PathExists(ndi)) GTEST_SKIP() << "no shared NDI sample";
+      SharedFile("/../../formats/ndi-tooltracker-two-tools.csv");
+  if (ndi.empty()) GTEST_SKIP() << "no shared NDI sample";
   TempDir dir;
   const std::string record = dir.path() + "/live.igs.mha";
   const LiveRun run = RunLive(

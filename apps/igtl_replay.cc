@@ -180,7 +180,7 @@ int Run(const std::vector<std::string>& args) {
   std::cout << "igtl_replay: serving " << frames.size() << " frames of "
             << args[0]
             << StringPrintf(
-                   " over %.1f s (%s, speed %g)",
+                   " over %.3g s (%s, speed %g)",
                    times.rbegin()->second - first_s,
                    FLAGS_rate_hz > 0.0 ? "--rate_hz" : "the recording's timing",
                    FLAGS_speed)

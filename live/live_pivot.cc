@@ -75,7 +75,11 @@ void LivePivot::UpdateAxisRotation(const Rigid3& pose) {
 GateDecision LivePivot::Keep(const Rigid3& pose, int frame,
                              double timestamp_s) {
   anchor_ = pose;
-  if (kept_.empty()) kept_.reserve(options_.max_kept_frames);
+  if (kept_.empty()) {  // never more than the bound, never reallocated
+    kept_.reserve(options_.max_kept_frames);
+    kept_frames_.reserve(options_.max_kept_frames);
+    kept_timestamps_s_.reserve(options_.max_kept_frames);
+  }
   const int passed = status_.kept + status_.thinned;  // this pose's ordinal
   if (passed % status_.stride != 0) {
     ++status_.thinned;

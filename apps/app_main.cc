@@ -19,10 +19,19 @@ DECLARE_bool(helpshort);
 namespace ciscal {
 namespace {
 
-// The program's own flags are defined in the project's source tree; glog's
-// and gflags' own in their libraries' sources.
+// The program's own flags are defined in the project's apps/ and bench/;
+// glog's and gflags' own in their libraries' sources (./src/logging.cc,
+// /build/gflags-.../src/gflags.cc). The file name is the compiler's: absolute
+// in a plain build, relative (../../apps/x.cc) when ccache's base_dir
+// rewrites the paths.
 bool IsOwnFlag(const gflags::CommandLineFlagInfo& flag) {
-  return flag.filename.rfind(CISCAL_SOURCE_DIR "/", 0) == 0;
+  std::string path = flag.filename;
+  if (path.rfind(CISCAL_SOURCE_DIR "/", 0) == 0) return true;
+  if (path.empty() || path[0] == '/') return false;
+  while (path.rfind("./", 0) == 0 || path.rfind("../", 0) == 0) {
+    path.erase(0, path.find('/') + 1);
+  }
+  return path.rfind("apps/", 0) == 0 || path.rfind("bench/", 0) == 0;
 }
 
 // --help: the usage and the program's own flags; --helpfull has the rest.

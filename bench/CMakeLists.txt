@@ -67,3 +67,9 @@ target_compile_definitions(scale_bench PRIVATE
   CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>")
 add_dependencies(scale_bench pivot_app pa1_app)
+
+# Spin calibration (issue 13 part 3): coverage and error against PLUS's.
+target_sources(ciscal_bench PRIVATE spin_sweep.cc)
+add_executable(spin_accuracy spin_accuracy.cc)
+target_link_libraries(spin_accuracy PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)

@@ -15,3 +15,6 @@ target_link_libraries(ciscal_sim
 
 # Point registration (issue 13): landmark problems with known truth.
 target_sources(ciscal_sim PRIVATE synthetic_landmarks.cc)
+
+# Spin calibration (issue 13 part 3): a tool twisted about its shaft.
+target_sources(ciscal_sim PRIVATE synthetic_spin.cc)

@@ -54,3 +54,10 @@ target_sources(ciscal_solvers PRIVATE
   registration_leave_one_out.cc
   registration_tre.cc
   landmark_registration.cc)
+
+# Spin calibration (issue 13 part 3): the shaft axis and the tool-tip frame.
+target_sources(ciscal_solvers PRIVATE
+  spin_types.cc
+  spin_axis_plus.cc
+  spin_axis.cc
+  tool_tip_frame.cc)

@@ -293,3 +293,17 @@ if(CISCAL_BUILD_BENCH)
   gtest_discover_tests(pa2_sweep_test DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS statistical)
 endif()
+# Spin calibration (issue 13 part 3, branch spin): the axis estimators and
+# the tool-tip frame; the coverage of their 95% regions (bench/spin_sweep).
+add_executable(spin_axis_test spin_axis_test.cc)
+target_link_libraries(spin_axis_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(spin_axis_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit)
+if(CISCAL_BUILD_BENCH)
+  add_executable(spin_sweep_test spin_sweep_test.cc)
+  target_link_libraries(spin_sweep_test PRIVATE ciscal_test_support
+                        ciscal_bench GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(spin_sweep_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS statistical)
+endif()

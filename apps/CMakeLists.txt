@@ -25,6 +25,9 @@ endforeach()
 target_link_libraries(synth_app PRIVATE ciscal_sim)
 target_link_libraries(synth_poses_app PRIVATE ciscal_sim)
 
+# Spin calibration (issue 13 part 3): pivot_app --spin.
+target_sources(ciscal_pivot_cli PRIVATE pivot_spin.cc)
+
 foreach(app pivot_app compare_app)
   add_executable(${app} ${app}.cc)
   target_link_libraries(${app} PRIVATE ciscal_pivot_cli ciscal_warnings)

@@ -12,6 +12,7 @@
 #include "apps/pivot_export.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
+#include "apps/pivot_spin.h"
 #include "ciscal/core/error.h"
 
 // apps/pivot_input.cc: the recordings read (never overwritten by --output).
@@ -73,21 +74,32 @@ int Run(const std::vector<std::string>& args) {
                                   &FLAGS_calbody, &FLAGS_calreadings}) {
     if (!flag->empty()) inputs.push_back(*flag);
   }
+  for (const std::string& spin : SpinInputs()) inputs.push_back(spin);
   const std::optional<OutputRequest> output = OutputRequestFromFlags(inputs);
   const PivotInput input = PivotInputFromFlags(run.options.registration);
   const PivotEstimate estimate =
       EstimatePivotFromInput(input, *run.method, run.options);
+  const std::optional<SpinCalibration> spin =
+      SpinCalibrationFromFlags(input, estimate.pivot.tip);
   // The JSON holds every frame's residual: built only when it is used.
   const bool want_json = FLAGS_format == "json" ||
                          (output && output->format == CalibrationFormat::kJson);
+  std::vector<JsonField> extra;
+  if (spin) extra.push_back(SpinReportJson(*spin));
   const std::string json =
-      want_json ? PivotReportJson(input, run, estimate) : std::string();
-  std::cout << (FLAGS_format == "json" ? json
-                                       : PivotReportText(input, run, estimate));
+      want_json ? PivotReportJson(input, run, estimate, extra) : std::string();
+  std::cout << (FLAGS_format == "json"
+                    ? json
+                    : PivotReportText(input, run, estimate) +
+                          (spin ? SpinReportText(*spin) : std::string()));
   if (output) {
     // On stderr, so that stdout stays the report (e.g. one JSON object).
-    std::cerr << WriteOutput(*output, estimate.pivot.tip, estimate.pivot.rms_mm,
-                             input.source, json, inputs);
+    std::cerr << WriteOutput(
+        *output, estimate.pivot.tip, estimate.pivot.rms_mm,
+        input.source + (spin ? "; shaft axis from " + spin->source : ""), json,
+        inputs,
+        spin ? std::optional<Eigen::Matrix3d>(spin->tip_rotation)
+             : std::nullopt);
   }
   return 0;
 }
@@ -108,6 +120,8 @@ int main(int argc, char** argv) {
       "[--loss=NAME]\n"
       "       [--loss_scale=auto|MM] [--format=text|json] [--tool=NAME]\n"
       "       [--output=FILE [--output_format=plus-xml|itk-tfm|matrix|json]\n"
-      "        [--from_frame=StylusTip --to_frame=Stylus]]",
+      "        [--from_frame=StylusTip --to_frame=Stylus]]\n"
+      "       [--spin=FILE_OR_DIR [--min_spin_deg=30]] (with --poses: the "
+      "shaft axis, and --output writes the full tool-tip frame)",
       ciscal::Run);
 }

@@ -68,11 +68,16 @@ std::optional<OutputRequest> OutputRequestFromFlags(
 std::string WriteOutput(const OutputRequest& request, const Vec3& tip_mm,
                         double rms_mm, const std::string& source,
                         const std::string& json_report,
-                        const std::vector<std::string>& inputs) {
+                        const std::vector<std::string>& inputs,
+                        const std::optional<Eigen::Matrix3d>& tip_rotation) {
   std::string content = json_report;
   if (request.format != CalibrationFormat::kJson) {
     TipCalibration calibration;
     calibration.tip_mm = tip_mm;
+    if (tip_rotation) {
+      calibration.rotation = *tip_rotation;
+      calibration.rotation_calibrated = true;
+    }
     calibration.error_mm = rms_mm;
     calibration.from_frame = request.from_frame;
     calibration.to_frame = request.to_frame;

@@ -25,12 +25,14 @@ std::optional<OutputRequest> OutputRequestFromFlags(
     const std::vector<std::string>& inputs);
 
 // Writes the file whole (or nothing): the tip in the tool frame with the
-// fit's RMS residual, or `json_report` for kJson. `source` goes into the
-// file's comment. Returns the line to print about it.
-std::string WriteOutput(const OutputRequest& request, const Vec3& tip_mm,
-                        double rms_mm, const std::string& source,
-                        const std::string& json_report,
-                        const std::vector<std::string>& inputs);
+// fit's RMS residual, and the tip frame's rotation when a shaft axis was
+// calibrated (pivot_app --spin), or `json_report` for kJson. `source` goes
+// into the file's comment. Returns the line to print about it.
+std::string WriteOutput(
+    const OutputRequest& request, const Vec3& tip_mm, double rms_mm,
+    const std::string& source, const std::string& json_report,
+    const std::vector<std::string>& inputs,
+    const std::optional<Eigen::Matrix3d>& tip_rotation = std::nullopt);
 
 }  // namespace ciscal
 

@@ -134,16 +134,18 @@ void CorrectEmDistortion(const CalBody& calbody,
   input->frames = std::move(correction.empivot.frames);
 }
 
-PivotInput PoseInputFromFlags() {
+}  // namespace
+
+PivotInput ReadPoseInput(const std::string& path) {
   PoseReadOptions options;
   options.format = ParsePoseFormat(FLAGS_pose_format);
   options.transform_name = FLAGS_transform;
   options.tool = FLAGS_tool;
-  PoseRecording recording = ReadPoseRecording(FLAGS_poses, options);
+  PoseRecording recording = ReadPoseRecording(path, options);
   PivotInput input;
   input.label = "tool";
   input.source =
-      FLAGS_poses + " (" + PoseFormatName(recording.format) +
+      path + " (" + PoseFormatName(recording.format) +
       (recording.transform_name.empty() ? ""
                                         : ", " + recording.transform_name) +
       (recording.tool_name.empty() ? "" : ", tool " + recording.tool_name) +
@@ -157,11 +159,8 @@ PivotInput PoseInputFromFlags() {
   input.frame_ids = std::move(recording.frame_ids);
   input.notes.insert(input.notes.end(), recording.notes.begin(),
                      recording.notes.end());
-  CheckPoseRecordingQuality(input.poses);
   return input;
 }
-
-}  // namespace
 
 void CheckPoseRecordingQuality(const std::vector<Rigid3>& poses) {
   PoseQualityOptions quality;
@@ -178,7 +177,11 @@ PivotInput PivotInputFromFlags(RegistrationMethod registration) {
         "give exactly one recording: --empivot=FILE, --optpivot=FILE with "
         "--calbody=FILE, or --poses=FILE_OR_DIR");
   }
-  if (!FLAGS_poses.empty()) return PoseInputFromFlags();
+  if (!FLAGS_poses.empty()) {
+    PivotInput input = ReadPoseInput(FLAGS_poses);
+    CheckPoseRecordingQuality(input.poses);
+    return input;
+  }
   PivotInput input;
   if (!FLAGS_empivot.empty()) {
     input.label = "EM probe";

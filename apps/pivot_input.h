@@ -39,6 +39,10 @@ struct PivotInput {
 // given, or when a pose recording fails the quality check.
 PivotInput PivotInputFromFlags(RegistrationMethod registration);
 
+// The pose recording at `path`, read with the shared flags --pose_format,
+// --transform and --tool (as --poses; no quality check).
+PivotInput ReadPoseInput(const std::string& path);
+
 // Refuses a static or barely rotated pose recording before solving
 // (--min_rotation_deg, --min_translation_mm): throws InputError.
 void CheckPoseRecordingQuality(const std::vector<Rigid3>& poses);

@@ -15,6 +15,7 @@
 #include "ciscal/core/output_files.h"
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/synthetic.h"
+#include "ciscal/sim/synthetic_spin.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/registration.h"
 
@@ -27,6 +28,11 @@ DEFINE_int32(missing, 2,
 DEFINE_double(noise, 0.25, "Marker noise, standard deviation in mm.");
 DEFINE_double(pivot_angle_deg, 30.0,
               "Pivot tilt and spin, uniform in +- this many degrees.");
+DEFINE_int32(spin_frames, 0,
+             "Also write a spin recording of the same tool with this many "
+             "frames (spin-matrices.txt, spin.igs.mha): twisted 180 degrees "
+             "about its shaft and back, the shaft wobbling 0.5 degrees, pose "
+             "noise 0.1 degrees and 0.1 mm (sim/synthetic_spin.h); 0: none.");
 
 namespace ciscal {
 namespace {
@@ -48,6 +54,7 @@ int Run(const std::vector<std::string>& args) {
   }
   CheckFlagRange("noise", FLAGS_noise, 0.0, 1000.0);
   CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
+  CheckFlagRange("spin_frames", FLAGS_spin_frames, 0, kMaxFrames);
   CreateFolders(FLAGS_out_dir);
   Rng rng(FLAGS_seed);
   PivotScenario scenario;
@@ -92,6 +99,19 @@ int Run(const std::vector<std::string>& args) {
   out.AddFolder(root + "-matrices", matrices);
   out.Add(root + ".igs.mha", PlusSequenceText(recording, "StylusToReference"));
   out.Add(root + ".csv", PoseCsvText(recording));
+  // Drawn after the pivot recording, which stays the same with or without.
+  SpinRecording spin;
+  if (FLAGS_spin_frames > 0) {
+    SpinScenario spin_scenario;
+    spin_scenario.num_frames = FLAGS_spin_frames;
+    spin_scenario.tip_mm = truth.tip;
+    spin = GenerateSpinRecording(spin_scenario, &rng);
+    const PoseRecording spin_recording = MakePoseRecording(spin.poses);
+    out.Add(FLAGS_out_dir + "/spin-matrices.txt",
+            PoseMatricesText(spin_recording));
+    out.Add(FLAGS_out_dir + "/spin.igs.mha",
+            PlusSequenceText(spin_recording, "StylusToReference"));
+  }
   out.Commit();
 
   const PivotResult result = SolvePivotAlgebraic(recording.poses);
@@ -106,6 +126,13 @@ int Run(const std::vector<std::string>& args) {
       truth.tip.z(), result.post.x(), result.post.y(), result.post.z(),
       result.tip.x(), result.tip.y(), result.tip.z(), result.rms_mm,
       recording.poses.size());
+  if (FLAGS_spin_frames > 0) {
+    std::printf(
+        "wrote %s/spin-matrices.txt, %s/spin.igs.mha: %d frames, true shaft "
+        "axis %.6f %.6f %.6f (tool frame, tip toward the markers)\n",
+        FLAGS_out_dir.c_str(), FLAGS_out_dir.c_str(), FLAGS_spin_frames,
+        spin.shaft_axis.x(), spin.shaft_axis.y(), spin.shaft_axis.z());
+  }
   return 0;
 }
 
@@ -118,6 +145,6 @@ int main(int argc, char** argv) {
       "Writes one synthetic pivot recording (known truth) as 4x4 matrices, a "
       "folder of matrices, a PLUS sequence header and an NDI-style CSV.\n"
       "Usage: synth_poses_app --out_dir=DIR [--seed=N] [--frames=N] "
-      "[--missing=N] [--noise=MM]",
+      "[--missing=N] [--noise=MM] [--spin_frames=N]",
       ciscal::Run);
 }

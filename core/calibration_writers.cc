@@ -34,8 +34,9 @@ std::string Numbers(const std::vector<double>& values) {
 
 std::string RotationNote(const TipCalibration& calibration) {
   return calibration.rotation_calibrated
-             ? "rotation: calibrated (the tip frame's axes from the shaft "
-               "direction)"
+             ? "rotation: calibrated from a spin recording (PLUS's "
+               "convention: -Z along the shaft from the tip toward the marker "
+               "origin, X the tool's X across the shaft)"
              : "rotation: identity (pivot calibration gives the tip position "
                "only; no shaft direction was calibrated)";
 }

@@ -27,9 +27,11 @@ Eigen::Matrix3d PlusToolTipRotation(const Vec3& shaft_axis,
   const Vec3 secondary =
       std::abs(s.x()) > cos_20_deg ? Vec3::UnitY() : Vec3::UnitX();
   Eigen::Matrix3d r;
+  // X is the secondary axis made orthogonal to Z; Y = Z x X is then
+  // Z x secondary normalised, which keeps Y's exact zeros.
   r.col(2) = -s;
-  r.col(0) = (secondary - secondary.dot(s) * s).normalized();
-  r.col(1) = r.col(2).cross(r.col(0));
+  r.col(1) = r.col(2).cross(secondary).normalized();
+  r.col(0) = r.col(1).cross(r.col(2));
   return r;
 }
 

@@ -307,3 +307,12 @@ if(CISCAL_BUILD_BENCH)
   gtest_discover_tests(spin_sweep_test DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS statistical)
 endif()
+add_executable(spin_app_test spin_app_test.cc)
+target_link_libraries(spin_app_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(spin_app_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+target_compile_definitions(spin_app_test PRIVATE
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>"
+  CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(spin_app_test pivot_app synth_poses_app)

@@ -1,5 +1,6 @@
 // spin_accuracy: seeded coverage of the spin calibration's 95% regions and
-// its axis error against PLUS's closed form, on synthetic spin recordings
+// its axis error against PLUS's closed form (on every frame, and with
+// SlicerIGT's 5 degree input threshold), on synthetic spin recordings
 // (issue 13 part 3). Prints one row per scenario.
 
 #include <gflags/gflags.h>
@@ -46,18 +47,20 @@ int Run(const std::vector<std::string>& args) {
   std::printf("spin_accuracy: %d trials per scenario, %d frames, seed %llu\n",
               FLAGS_trials, FLAGS_frames,
               static_cast<unsigned long long>(FLAGS_seed));
-  std::printf("%-28s %8s %8s %8s %9s %9s %8s %9s %7s\n", "scenario", "cov_iid",
-              "cov_corr", "cov_head", "rms_deg", "r95_deg", "eff_fr",
-              "plus_rms", "plus_no");
+  std::printf("%-28s %8s %8s %8s %8s %8s %7s %8s %7s %8s %7s\n", "scenario",
+              "cov_iid", "cov_corr", "cov_head", "rms_deg", "r95_deg", "eff_fr",
+              "plus_rms", "plus_no", "slicer", "sl_no");
   SpinAxisOptions options;
   options.correlated.bandwidth_factor = FLAGS_bandwidth_factor;
   for (const auto& [name, scenario] : scenarios) {
     const SpinSweepResult r = RunSpinSweep(scenario, options, FLAGS_trials,
                                            FLAGS_seed, FLAGS_threads);
-    std::printf("%-28s %8.3f %8.3f %8.3f %9.4f %9.4f %8.1f %9.4f %7d\n",
-                name.c_str(), r.coverage_independent, r.coverage_correlated,
-                r.coverage_headline, r.rms_error_deg, r.mean_radius_95_deg,
-                r.mean_effective_frames, r.plus_rms_error_deg, r.plus_refused);
+    std::printf(
+        "%-28s %8.3f %8.3f %8.3f %8.4f %8.4f %7.1f %8.4f %7d %8.4f %7d\n",
+        name.c_str(), r.coverage_independent, r.coverage_correlated,
+        r.coverage_headline, r.rms_error_deg, r.mean_radius_95_deg,
+        r.mean_effective_frames, r.plus_rms_error_deg, r.plus_refused,
+        r.slicer_rms_error_deg, r.slicer_refused);
   }
   return 0;
 }

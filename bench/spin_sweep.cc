@@ -11,12 +11,40 @@
 namespace ciscal {
 namespace {
 
+struct PeerError {
+  double error_deg = 0.0;
+  bool refused = false;
+};
+
+// PLUS's closed form fails where neighbouring frames differ by less than
+// the noise: its axis then fails the tilt check.
+void PlusError(const std::vector<Rigid3>& poses, const SpinOptions& options,
+               double threshold_deg, const Vec3& truth, PeerError* out) {
+  try {
+    out->error_deg = AxisAngleDeg(
+        EstimateSpinAxisPlus(poses, options, threshold_deg).axis, truth);
+  } catch (const InputError&) {
+    out->refused = true;
+  }
+}
+
+// The RMS of the errors the peer gave and how many trials it refused.
+void Summarise(const std::vector<PeerError>& errors, double* rms,
+               int* refused) {
+  double sum = 0.0;
+  for (const PeerError& e : errors) {
+    *refused += e.refused;
+    if (!e.refused) sum += e.error_deg * e.error_deg;
+  }
+  const int n = static_cast<int>(errors.size()) - *refused;
+  *rms = n > 0 ? std::sqrt(sum / n) : std::nan("");
+}
+
 struct Trial {
   bool inside_independent = false, inside_correlated = false,
        inside_headline = false;
-  double error_deg = 0.0, plus_error_deg = 0.0, radius_95_deg = 0.0,
-         effective_frames = 0.0;
-  bool plus_refused = false;
+  double error_deg = 0.0, radius_95_deg = 0.0, effective_frames = 0.0;
+  PeerError plus, slicer;
 };
 
 bool Inside(const AxisUncertainty& u, const Vec3& axis, const Vec3& truth) {
@@ -42,12 +70,8 @@ SpinSweepResult RunSpinSweep(const SpinScenario& scenario,
     t.error_deg = AxisAngleDeg(estimate.axis, truth);
     // PLUS's closed form fails where neighbouring frames differ by less
     // than the noise: its axis then fails the tilt check.
-    try {
-      t.plus_error_deg = AxisAngleDeg(
-          EstimateSpinAxisPlus(recording.poses, options.spin).axis, truth);
-    } catch (const InputError&) {
-      t.plus_refused = true;
-    }
+    PlusError(recording.poses, options.spin, 0.0, truth, &t.plus);
+    PlusError(recording.poses, options.spin, 5.0, truth, &t.slicer);
     t.radius_95_deg = estimate.headline.radius_95_deg;
     t.effective_frames = estimate.effective_frames;
   });
@@ -58,10 +82,6 @@ SpinSweepResult RunSpinSweep(const SpinScenario& scenario,
     out.coverage_correlated += t.inside_correlated;
     out.coverage_headline += t.inside_headline;
     out.rms_error_deg += t.error_deg * t.error_deg;
-    out.plus_refused += t.plus_refused;
-    if (!t.plus_refused) {
-      out.plus_rms_error_deg += t.plus_error_deg * t.plus_error_deg;
-    }
     out.mean_radius_95_deg += t.radius_95_deg;
     out.mean_effective_frames += t.effective_frames;
   }
@@ -70,10 +90,13 @@ SpinSweepResult RunSpinSweep(const SpinScenario& scenario,
   out.coverage_correlated /= n;
   out.coverage_headline /= n;
   out.rms_error_deg = std::sqrt(out.rms_error_deg / n);
-  out.plus_rms_error_deg =
-      out.plus_refused < trials
-          ? std::sqrt(out.plus_rms_error_deg / (trials - out.plus_refused))
-          : std::nan("");
+  std::vector<PeerError> plus, slicer;
+  for (const Trial& t : results) {
+    plus.push_back(t.plus);
+    slicer.push_back(t.slicer);
+  }
+  Summarise(plus, &out.plus_rms_error_deg, &out.plus_refused);
+  Summarise(slicer, &out.slicer_rms_error_deg, &out.slicer_refused);
   out.mean_radius_95_deg /= n;
   out.mean_effective_frames /= n;
   return out;

@@ -22,6 +22,9 @@ struct SpinSweepResult {
   // refused (its axis failing the spin checks).
   double plus_rms_error_deg = 0.0;
   int plus_refused = 0;
+  // The same with SlicerIGT's 5 degree input threshold.
+  double slicer_rms_error_deg = 0.0;
+  int slicer_refused = 0;
   double mean_radius_95_deg = 0.0;  // of the headline region
   double mean_effective_frames = 0.0;
 };

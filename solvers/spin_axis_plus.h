@@ -19,6 +19,11 @@ namespace ciscal {
 // sqrt(lambda_0 / K) for K poses. (The issue writes sum (R_i - I)^T (R_i -
 // I): PLUS's R_i are these consecutive relative rotations.)
 //
+// PLUS adds a pose to its buffer only when its orientation differs from the
+// last one added by at least an input threshold: 0 in the algorithm
+// (vtkIGSIOAbstractCalibrationAlgo), 5 degrees in SlicerIGT's Pivot
+// Calibration module (DEFAULT_SPIN_INPUT_ORIENTATION_THRESHOLD_DEGREES).
+//
 // Each Q_k takes the tracker's orientation error of two frames, and the
 // sum telescopes: at a steady spin rate the estimate's error depends on
 // the first and last frames' errors only, not on K (solvers/spin_axis.h is
@@ -28,12 +33,14 @@ struct PlusSpinAxis {
   double error = 0.0;        // sqrt(lambda_0 / K), PLUS's "error"
   Eigen::Matrix3d a_matrix = Eigen::Matrix3d::Zero();  // A
   SpinMotion motion;                                   // about `axis`
+  int frames_used = 0;  // after the input threshold
 };
 
-// Throws InputError for too few frames (options.min_frames) or too little
-// spin (CheckSpinMotion about the estimated axis).
+// Throws InputError for too few frames (options.min_frames, after the input
+// threshold) or too little spin (CheckSpinMotion about the estimated axis).
 PlusSpinAxis EstimateSpinAxisPlus(const std::vector<Rigid3>& poses,
-                                  const SpinOptions& options = {});
+                                  const SpinOptions& options = {},
+                                  double input_threshold_deg = 0.0);
 
 }  // namespace ciscal
 

@@ -111,22 +111,27 @@ TEST(SpinAxisTest, IndependentUncertaintyMatchesTheScatter) {
   EXPECT_NEAR(std::sqrt(error2 / claimed2), 1.0, 0.15);
 }
 
+// Both estimators refuse `poses` with a message holding `message`.
+void ExpectBothRefuse(const std::vector<Rigid3>& poses,
+                      const std::string& message) {
+  for (const auto& run :
+       {std::function<void()>([&] { EstimateSpinAxis(poses); }),
+        std::function<void()>([&] { EstimateSpinAxisPlus(poses); })}) {
+    try {
+      run();
+      ADD_FAILURE() << "accepted; expected \"" << message << "\"";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(message));
+    }
+  }
+}
+
 TEST(SpinAxisTest, TooFewFramesAreRefused) {
   SpinScenario s = NoiseFree();
   s.num_frames = 9;
   Rng rng(5);
-  const SpinRecording recording = GenerateSpinRecording(s, &rng);
-  for (const auto& run :
-       {std::function<void()>([&] { EstimateSpinAxis(recording.poses); }),
-        std::function<void()>(
-            [&] { EstimateSpinAxisPlus(recording.poses); })}) {
-    try {
-      run();
-      ADD_FAILURE() << "9 frames accepted";
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("9 frames; expected at least 10"));
-    }
-  }
+  ExpectBothRefuse(GenerateSpinRecording(s, &rng).poses,
+                   "9 frames; expected at least 10");
 }
 
 TEST(SpinAxisTest, TooLittleSpinIsRefused) {
@@ -134,19 +139,8 @@ TEST(SpinAxisTest, TooLittleSpinIsRefused) {
   s.spin_range_deg = 20.0;
   s.spin_sweeps = 1.0;
   Rng rng(6);
-  const SpinRecording recording = GenerateSpinRecording(s, &rng);
-  for (const auto& run :
-       {std::function<void()>([&] { EstimateSpinAxis(recording.poses); }),
-        std::function<void()>(
-            [&] { EstimateSpinAxisPlus(recording.poses); })}) {
-    try {
-      run();
-      ADD_FAILURE() << "a 20 degree twist accepted";
-    } catch (const InputError& e) {
-      EXPECT_THAT(e.what(), HasSubstr("turned only"));
-      EXPECT_THAT(e.what(), HasSubstr("expected at least 30"));
-    }
-  }
+  ExpectBothRefuse(GenerateSpinRecording(s, &rng).poses,
+                   "degrees about its shaft; expected at least 30");
 }
 
 TEST(SpinAxisTest, APivotRecordingIsRefused) {

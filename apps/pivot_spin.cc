@@ -27,10 +27,7 @@ std::string Vector(const Vec3& v, const char* format = "%.6f") {
 }
 
 const char* UncertaintyName(const SpinAxisEstimate& e) {
-  return e.headline.radius_95_deg == e.correlated.radius_95_deg &&
-                 e.correlated.valid
-             ? "correlation-aware"
-             : "independent frames";
+  return e.headline_correlated ? "correlation-aware" : "independent frames";
 }
 
 }  // namespace
@@ -48,9 +45,10 @@ std::optional<SpinCalibration> SpinCalibrationFromFlags(const PivotInput& pivot,
         "--spin needs the pivot from --poses: the spin recording's tool "
         "frame must be the tracker's, as the pivot's");
   }
-  const PivotInput recording = ReadPoseInput(FLAGS_spin);
   SpinAxisOptions options;
   options.spin.min_spin_deg = FLAGS_min_spin_deg;
+  options.spin.Validate();
+  const PivotInput recording = ReadPoseInput(FLAGS_spin);
   SpinCalibration spin;
   spin.source = recording.source;
   spin.notes = recording.notes;

@@ -83,13 +83,15 @@ SpinAxisEstimate EstimateSpinAxis(const std::vector<Rigid3>& poses,
       num_frames * long_run.covariance_iid.topLeftCorner<2, 2>().trace() /
           axis_covariance.trace(),
       1.0, static_cast<double>(num_frames));
+  // nu = min(K - 2, ...) can be 1 on 3 frames, where the region is
+  // unbounded; 1.5 keeps the quantile finite (and huge).
   out.correlated = MakeAxisUncertainty(
       b, axis_covariance,
       Hotelling2Quantile95(std::max(1.5, long_run.degrees_of_freedom)));
-  out.headline = out.correlated.valid && out.correlated.radius_95_deg >
-                                             out.independent.radius_95_deg
-                     ? out.correlated
-                     : out.independent;
+  out.headline_correlated =
+      out.correlated.valid &&
+      out.correlated.radius_95_deg > out.independent.radius_95_deg;
+  out.headline = out.headline_correlated ? out.correlated : out.independent;
   return out;
 }
 

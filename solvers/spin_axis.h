@@ -50,9 +50,10 @@ struct SpinAxisEstimate {
   SpinMotion motion;                    // about `axis`
   double residual_rms_deg = 0.0;        // RMS angle between R_k a and d
   int num_frames = 0;
-  AxisUncertainty independent;  // sigma^2 H^-1, chi^2_2(0.95)
-  AxisUncertainty correlated;   // long-run covariance, Hotelling
-  AxisUncertainty headline;     // the larger 95% radius of the two
+  AxisUncertainty independent;       // sigma^2 H^-1, chi^2_2(0.95)
+  AxisUncertainty correlated;        // long-run covariance, Hotelling
+  AxisUncertainty headline;          // the larger 95% radius of the two
+  bool headline_correlated = false;  // the headline is `correlated`
   int bandwidth_frames = 0;
   double lag1_autocorrelation = 0.0;
   // K tr(lag-0 covariance) / tr(correlated covariance): how many

@@ -20,9 +20,22 @@ namespace ciscal {
 namespace {
 
 // The program's own flags are defined in the project's source tree; glog's
-// and gflags' own in their libraries' sources.
+// and gflags' own in their libraries' sources. ccache with CCACHE_BASEDIR
+// compiles the project's files by relative paths ("../../apps/x.cc"), so
+// a relative name counts when it names a file of the source tree (glog's
+// "./src/logging.cc" does not).
 bool IsOwnFlag(const gflags::CommandLineFlagInfo& flag) {
-  return flag.filename.rfind(CISCAL_SOURCE_DIR "/", 0) == 0;
+  const std::string& name = flag.filename;
+  if (name.rfind(CISCAL_SOURCE_DIR "/", 0) == 0) return true;
+  if (name.empty() || name[0] == '/') return false;
+  size_t start = 0;
+  while (name.compare(start, 3, "../") == 0 ||
+         name.compare(start, 2, "./") == 0) {
+    start += name.compare(start, 2, "./") == 0 ? 2 : 3;
+  }
+  std::error_code error;
+  return std::filesystem::is_regular_file(
+      CISCAL_SOURCE_DIR "/" + name.substr(start), error);
 }
 
 // --help: the usage and the program's own flags; --helpfull has the rest.

@@ -75,6 +75,17 @@ TEST(SpinAxisTest, ClosedFormsRecoverTheAxisOnNoiseFreeData) {
   EXPECT_LT(fixed.motion.tilt_rms_deg, 1e-6);
 }
 
+TEST(SpinAxisTest, PlusClosedFormIsPlusFormulaOnNoisyData) {
+  Rng rng(9);
+  const SpinRecording recording = GenerateSpinRecording(SpinScenario(), &rng);
+  const PlusSpinAxis plus = EstimateSpinAxisPlus(recording.poses);
+  double written_error = 0.0;
+  const Vec3 written = PlusAxisAsWritten(recording.poses, &written_error);
+  EXPECT_LT((plus.axis - written).norm() * (plus.axis + written).norm(), 1e-9);
+  EXPECT_NEAR(plus.error, written_error, 1e-12);
+  EXPECT_GT(AxisAngleDeg(plus.axis, recording.shaft_axis), 1e-3);  // noisy
+}
+
 TEST(SpinAxisTest, SpinRangeIsUnwrappedPastAHalfTurn) {
   SpinScenario s = NoiseFree();
   s.spin_range_deg = 400.0;

@@ -11,17 +11,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadPerDeg = kPi / 180.0;
 
-// One draw per statement: the order of draws must not depend on the
-// compiler's order of evaluating arguments.
-// Draws nothing for sigma 0.
+// Draws nothing for sigma 0; one draw a statement (DrawZyx).
 Vec3 Gaussian3(double sigma, Rng* rng) {
   if (sigma == 0.0) return Vec3::Zero();
   std::normal_distribution<double> normal(0.0, sigma);
-  Vec3 v;
-  v.x() = normal(*rng);
-  v.y() = normal(*rng);
-  v.z() = normal(*rng);
-  return v;
+  return DrawZyx([&] { return normal(*rng); });
 }
 
 Eigen::Matrix3d Exp(const Vec3& v) {

@@ -37,9 +37,10 @@ namespace ciscal {
 // more precision than the independent-frame one).
 struct SpinAxisOptions {
   SpinOptions spin;
-  // More lags than the pivot's factor 2: at 2 the 95% regions held 82-91%
-  // on wobbly recordings, at 3.5 92-97%, at 4 94-98% (bench/spin_accuracy,
-  // 4000 trials, 100-600 frames; README "Spin calibration").
+  // More lags than the pivot's factor 2: at 2 the 95% regions held 79-92%
+  // on the correlated scenarios, at 3.5 92-97%, at 4 94-98%
+  // (bench/spin_accuracy, 4000 trials, 100-600 frames; README "Spin
+  // calibration").
   CorrelatedCovarianceOptions correlated{/*bandwidth=*/-1,
                                          /*bandwidth_factor=*/3.5};
 };

@@ -3,8 +3,9 @@
 // for the pose and the marker model, against least squares on the true
 // inliers (the oracle) and scikit-surgery's RANSAC, on seeded synthetic
 // scenarios; with --real, the share of the real recording's frames each
-// choice rejects. Trial i of a scenario uses seed (seed + i) for the
-// recording and the consensus.
+// choice rejects. Trial i of a scenario draws its recording from
+// TrialRng(seed, i) (sim/random.h) and seeds the consensus and scikit-surgery's
+// RANSAC with seed + i.
 
 #include <gflags/gflags.h>
 
@@ -19,6 +20,7 @@
 #include "ciscal/core/pose_io.h"
 #include "ciscal/core/string_util.h"
 #include "ciscal/core/text_reader.h"
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/solvers/pivot_joint.h"
 #include "ciscal/solvers/pivot_robust.h"
@@ -85,7 +87,7 @@ void RunScenario(const Scenario& scenario,
   int ransac_failures = 0;
   for (int trial = 0; trial < FLAGS_trials; ++trial) {
     const uint64_t seed = FLAGS_seed + trial;
-    Rng rng(seed);
+    Rng rng = TrialRng(FLAGS_seed, trial);
     PivotScenario generator;
     generator.num_frames = scenario.frames;
     generator.outlier_fraction = scenario.outliers;

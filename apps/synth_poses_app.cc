@@ -1,6 +1,7 @@
 // synth_poses_app: writes one synthetic pivot recording as tracker software
 // would: 4x4 matrices (a file and a scikit-surgery style folder), a PLUS
-// sequence header and an NDI-style CSV.
+// sequence header and an NDI-style CSV. With --posts=N, a landmark-digitizing
+// session on N posts instead (sim/synthetic_multi_pivot.h), with its truth.
 
 #include <gflags/gflags.h>
 
@@ -12,9 +13,12 @@
 
 #include "apps/app_main.h"
 #include "ciscal/core/error.h"
+#include "ciscal/core/json_util.h"
 #include "ciscal/core/output_files.h"
 #include "ciscal/core/pose_io.h"
+#include "ciscal/core/string_util.h"
 #include "ciscal/sim/synthetic.h"
+#include "ciscal/sim/synthetic_multi_pivot.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/registration.h"
 
@@ -27,6 +31,18 @@ DEFINE_int32(missing, 2,
 DEFINE_double(noise, 0.25, "Marker noise, standard deviation in mm.");
 DEFINE_double(pivot_angle_deg, 30.0,
               "Pivot tilt and spin, uniform in +- this many degrees.");
+DEFINE_int32(posts, 0,
+             "0: one pivot recording (--frames, --pivot_angle_deg); N: a "
+             "landmark-digitizing session pivoting on N posts in turn, with "
+             "transits, still moments and short slips "
+             "(sim/synthetic_multi_pivot.h), its truth in pivot-truth.json.");
+DEFINE_bool(revisit, false, "--posts: the last episode revisits post 0.");
+DEFINE_double(slipped_fraction, 0.0,
+              "--posts: share of the pivoting frames slipped, in runs.");
+DEFINE_double(rate_hz, 0.0,
+              "--posts: frame rate (0: uniform in 20-60 Hz, drawn).");
+DEFINE_double(orientation_error_deg, 0.05,
+              "--posts: AR(1) orientation error of the markers, degrees.");
 
 namespace ciscal {
 namespace {
@@ -48,32 +64,82 @@ int Run(const std::vector<std::string>& args) {
   }
   CheckFlagRange("noise", FLAGS_noise, 0.0, 1000.0);
   CheckFlagRange("pivot_angle_deg", FLAGS_pivot_angle_deg, 0.0, 180.0);
+  CheckFlagRange("slipped_fraction", FLAGS_slipped_fraction, 0.0, 0.4);
+  CheckFlagRange("rate_hz", FLAGS_rate_hz, 0.0, 1000.0);
+  CheckFlagRange("orientation_error_deg", FLAGS_orientation_error_deg, 0.0,
+                 10.0);
+  if (FLAGS_posts < 0 || FLAGS_posts > 100) {
+    throw InputError("--posts must be between 0 and 100, got " +
+                     std::to_string(FLAGS_posts));
+  }
   CreateFolders(FLAGS_out_dir);
   Rng rng(FLAGS_seed);
-  PivotScenario scenario;
-  scenario.num_frames = FLAGS_frames;
-  scenario.noise_sigma_mm = FLAGS_noise;
-  scenario.pivot_angle_deg = FLAGS_pivot_angle_deg;
-  const PivotRecording truth = GeneratePivotRecording(scenario, &rng);
+  PointCloud geometry;
+  std::vector<PointCloud> frames;
+  std::string summary, truth_json;
+  if (FLAGS_posts == 0) {
+    PivotScenario scenario;
+    scenario.num_frames = FLAGS_frames;
+    scenario.noise_sigma_mm = FLAGS_noise;
+    scenario.pivot_angle_deg = FLAGS_pivot_angle_deg;
+    const PivotRecording truth = GeneratePivotRecording(scenario, &rng);
+    geometry = truth.geometry;
+    frames = truth.frames;
+    summary = StringPrintf("true post %.4f %.4f %.4f, tip %.4f %.4f %.4f; ",
+                           truth.post.x(), truth.post.y(), truth.post.z(),
+                           truth.tip.x(), truth.tip.y(), truth.tip.z());
+  } else {
+    MultiPivotScenario scenario;
+    scenario.num_posts = FLAGS_posts;
+    scenario.revisit_first = FLAGS_revisit;
+    scenario.slipped_fraction = FLAGS_slipped_fraction;
+    scenario.noise_sigma_mm = FLAGS_noise;
+    scenario.orientation_error_deg = FLAGS_orientation_error_deg;
+    if (FLAGS_rate_hz > 0.0) {
+      scenario.rate_min_hz = scenario.rate_max_hz = FLAGS_rate_hz;
+    }
+    const MultiPivotRecording truth =
+        GenerateMultiPivotRecording(scenario, &rng);
+    geometry = truth.geometry;
+    frames = truth.frames;
+    std::vector<std::string> posts, episodes;
+    for (const Vec3& post : truth.posts) posts.push_back(JsonArray(post));
+    for (const MultiPivotEpisodeTruth& e : truth.episodes) {
+      episodes.push_back(StringPrintf("{\"post\": %d, \"frames\": [%d, %d]}",
+                                      e.post, e.first_frame, e.last_frame));
+    }
+    truth_json = "{\n  \"seed\": " + std::to_string(FLAGS_seed) +
+                 ",\n  \"rate_hz\": " + JsonNumber(truth.rate_hz) +
+                 ",\n  \"tip\": " + JsonArray(truth.tip) + ",\n  \"posts\": [" +
+                 Join(posts) + "],\n  \"episodes\": [" + Join(episodes) +
+                 "]\n}\n";
+    summary = StringPrintf("%d posts, %zu episodes, %zu frames at %.1f Hz; ",
+                           FLAGS_posts, truth.episodes.size(), frames.size(),
+                           truth.rate_hz);
+  }
+  const int num_frames = static_cast<int>(frames.size());
+  if (FLAGS_missing > num_frames - 3) {
+    throw InputError("--missing must be at most frames - 3");
+  }
   // Poses as a tracker measures them: its tool definition (the true marker
   // geometry) registered to the noisy markers, with the fit's RMS residual
   // as the tracking error, as NDI reports it.
-  std::vector<int> order(FLAGS_frames);
+  std::vector<int> order(num_frames);
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
   std::vector<int> lost(order.begin(), order.begin() + FLAGS_missing);
   std::sort(lost.begin(), lost.end());
 
   PoseRecording recording;
-  for (int k = 0; k < FLAGS_frames; ++k) {
+  for (int k = 0; k < num_frames; ++k) {
     if (std::binary_search(lost.begin(), lost.end(), k)) {
       recording.skipped.push_back({k, "State Missing"});
       continue;
     }
     const Rigid3 pose =
-        Register(RegistrationMethod::kHorn, truth.geometry, truth.frames[k]);
-    const PointErrors fit = ComparePoints(
-        truth.geometry.Transformed(pose).points(), truth.frames[k].points());
+        Register(RegistrationMethod::kHorn, geometry, frames[k]);
+    const PointErrors fit =
+        ComparePoints(geometry.Transformed(pose).points(), frames[k].points());
     recording.poses.push_back(pose);
     recording.frame_indices.push_back(k);
     recording.tracking_error_mm.push_back(fit.rms);
@@ -92,20 +158,23 @@ int Run(const std::vector<std::string>& args) {
   out.AddFolder(root + "-matrices", matrices);
   out.Add(root + ".igs.mha", PlusSequenceText(recording, "StylusToReference"));
   out.Add(root + ".csv", PoseCsvText(recording));
+  if (!truth_json.empty()) out.Add(root + "-truth.json", truth_json);
   out.Commit();
 
-  const PivotResult result = SolvePivotAlgebraic(recording.poses);
   std::printf(
-      "wrote %s-matrices.txt, %s-matrices/, %s.igs.mha, %s.csv (seed %llu)\n"
-      "true post %.4f %.4f %.4f, tip %.4f %.4f %.4f; algebraic post %.4f %.4f "
-      "%.4f, tip %.4f "
-      "%.4f %.4f, rms %.4f mm, %zu frames kept\n",
+      "wrote %s-matrices.txt, %s-matrices/, %s.igs.mha, %s.csv%s (seed "
+      "%llu)\n%s",
       root.c_str(), root.c_str(), root.c_str(), root.c_str(),
-      static_cast<unsigned long long>(FLAGS_seed), truth.post.x(),
-      truth.post.y(), truth.post.z(), truth.tip.x(), truth.tip.y(),
-      truth.tip.z(), result.post.x(), result.post.y(), result.post.z(),
-      result.tip.x(), result.tip.y(), result.tip.z(), result.rms_mm,
-      recording.poses.size());
+      truth_json.empty() ? "" : (", " + root + "-truth.json").c_str(),
+      static_cast<unsigned long long>(FLAGS_seed), summary.c_str());
+  if (FLAGS_posts == 0) {
+    const PivotResult result = SolvePivotAlgebraic(recording.poses);
+    std::printf(
+        "algebraic post %.4f %.4f %.4f, tip %.4f %.4f %.4f, rms %.4f mm, ",
+        result.post.x(), result.post.y(), result.post.z(), result.tip.x(),
+        result.tip.y(), result.tip.z(), result.rms_mm);
+  }
+  std::printf("%zu frames kept\n", recording.poses.size());
   return 0;
 }
 
@@ -118,6 +187,7 @@ int main(int argc, char** argv) {
       "Writes one synthetic pivot recording (known truth) as 4x4 matrices, a "
       "folder of matrices, a PLUS sequence header and an NDI-style CSV.\n"
       "Usage: synth_poses_app --out_dir=DIR [--seed=N] [--frames=N] "
-      "[--missing=N] [--noise=MM]",
+      "[--missing=N] [--noise=MM]\n"
+      "       [--posts=N [--revisit] [--slipped_fraction=F] [--rate_hz=HZ]]",
       ciscal::Run);
 }

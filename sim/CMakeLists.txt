@@ -15,3 +15,6 @@ target_link_libraries(ciscal_sim
 
 # Point registration (issue 13): landmark problems with known truth.
 target_sources(ciscal_sim PRIVATE synthetic_landmarks.cc)
+
+# Multi-pivot recordings (issue 13 part 1): landmark-digitizing sessions.
+target_sources(ciscal_sim PRIVATE synthetic_multi_pivot.cc)

@@ -41,7 +41,7 @@ DEFINE_double(slipped_fraction, 0.0,
               "--posts: share of the pivoting frames slipped, in runs.");
 DEFINE_double(rate_hz, 0.0,
               "--posts: frame rate (0: uniform in 20-60 Hz, drawn).");
-DEFINE_double(orientation_error_deg, 0.05,
+DEFINE_double(orientation_error_deg, 0.1,
               "--posts: AR(1) orientation error of the markers, degrees.");
 
 namespace ciscal {

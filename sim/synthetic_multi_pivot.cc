@@ -195,8 +195,9 @@ MultiPivotRecording GenerateMultiPivotRecording(const MultiPivotScenario& s,
   }
 
   Timeline t;
-  // At rest above the first post, then onto it.
-  const Vec3 rest = out.posts[0] + Vec3(0.0, 0.0, 2.0 * s.transit_lift_mm);
+  // At rest beside the first post, then onto it.
+  const Vec3 rest = out.posts[0] +
+                    Vec3(3.0 * s.transit_lift_mm, 0.0, 2.0 * s.transit_lift_mm);
   const int rest_frames = Frames(s.rest_s, out.rate_hz);
   for (int i = 0; i < rest_frames; ++i) {
     t.Add(Eigen::Quaterniond::Identity(), rest, MultiPivotFrameKind::kRest, -1);
@@ -209,8 +210,9 @@ MultiPivotRecording GenerateMultiPivotRecording(const MultiPivotScenario& s,
                &t);
   }
   AddTransit(s, out.rate_hz, Eigen::Quaterniond::Identity(),
-             t.contacts.back() + Vec3(0.0, 0.0, 2.0 * s.transit_lift_mm), rng,
-             &t);
+             t.contacts.back() +
+                 Vec3(3.0 * s.transit_lift_mm, 0.0, 2.0 * s.transit_lift_mm),
+             rng, &t);
   for (int i = 0; i < rest_frames; ++i) {
     t.Add(t.orientations.back(), t.contacts.back(), MultiPivotFrameKind::kRest,
           -1);

@@ -64,8 +64,8 @@ struct MultiPivotScenario {
   double noise_sigma_mm = 0.1;  // independent marker noise per axis
   // AR(1) orientation error about the markers' centroid, per axis: standard
   // deviation (degrees) and correlation time (seconds).
-  double orientation_error_deg = 0.05;
-  double orientation_correlation_s = 0.15;
+  double orientation_error_deg = 0.1;
+  double orientation_correlation_s = 0.25;
 };
 
 // What a frame of the recording is.

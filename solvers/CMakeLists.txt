@@ -54,3 +54,10 @@ target_sources(ciscal_solvers PRIVATE
   registration_leave_one_out.cc
   registration_tre.cc
   landmark_registration.cc)
+
+# Multi-pivot recordings (issue 13 part 1): pivot episodes, the joint solve
+# of one tip and all posts, and the digitization pipeline.
+target_sources(ciscal_solvers PRIVATE
+  pivot_episodes.cc
+  multi_pivot.cc
+  landmark_digitization.cc)

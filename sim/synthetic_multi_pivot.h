@@ -61,7 +61,7 @@ struct MultiPivotScenario {
   double slipped_fraction = 0.0;
   // Held still at the start and at the end (the tool resting on the table).
   double rest_s = 0.5;
-  double noise_sigma_mm = 0.1;  // independent marker noise per axis
+  double noise_sigma_mm = 0.15;  // independent marker noise per axis
   // AR(1) orientation error about the markers' centroid, per axis: standard
   // deviation (degrees) and correlation time (seconds).
   double orientation_error_deg = 0.1;

@@ -293,3 +293,10 @@ if(CISCAL_BUILD_BENCH)
   gtest_discover_tests(pa2_sweep_test DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS statistical)
 endif()
+# Multi-pivot recordings (issue 13 part 1, branch multipivot): episodes, the
+# joint tip and posts, their coverage.
+add_executable(multi_pivot_test multi_pivot_test.cc)
+target_link_libraries(multi_pivot_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(multi_pivot_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS statistical)

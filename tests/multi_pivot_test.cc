@@ -1,0 +1,228 @@
+// Multi-pivot recordings (issue 13 part 1): episodes, the joint solve of
+// one tip and all posts, and its correlation-aware uncertainty, on seeded
+// synthetic landmark-digitizing sessions (sim/synthetic_multi_pivot.h).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "ciscal/core/error.h"
+#include "ciscal/sim/random.h"
+#include "ciscal/sim/synthetic_multi_pivot.h"
+#include "ciscal/solvers/landmark_digitization.h"
+#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/pivot_types.h"
+#include "ciscal/solvers/registration.h"
+
+namespace ciscal {
+namespace {
+
+// The issue's scenario: transits, pauses, short slips, 10% slipped frames,
+// a revisit of the first post.
+MultiPivotScenario DoneWhenScenario() {
+  MultiPivotScenario s;
+  s.num_posts = 4;
+  s.revisit_first = true;
+  s.slipped_fraction = 0.1;
+  return s;
+}
+
+// Poses as a tracker reports them: the tool definition registered to the
+// measured markers.
+std::vector<Rigid3> TrackerPoses(const MultiPivotRecording& recording) {
+  std::vector<Rigid3> poses;
+  for (const PointCloud& frame : recording.frames) {
+    poses.push_back(
+        Register(RegistrationMethod::kHorn, recording.geometry, frame));
+  }
+  return poses;
+}
+
+DigitizationOptions OptionsFor(const MultiPivotRecording& recording) {
+  DigitizationOptions options;
+  options.episodes.frame_rate_hz = recording.rate_hz;
+  return options;
+}
+
+// Inside the 95% ellipsoid: (x - truth)^T C^-1 (x - truth) at most the
+// quantile its semi-axes were drawn at.
+bool Covers(const PointUncertainty& u, const Vec3& error) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(u.covariance);
+  const double axis = u.semi_axes_95_mm.maxCoeff();
+  const double quantile = axis * axis / eigen.eigenvalues().maxCoeff();
+  return error.dot(u.covariance.inverse() * error) <= quantile;
+}
+
+TEST(MultiPivot, EveryEpisodeAndPostIsFound) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    Rng rng(seed);
+    const MultiPivotRecording truth =
+        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
+    const LandmarkDigitization result =
+        DigitizeLandmarks(TrackerPoses(truth), OptionsFor(truth));
+    ASSERT_EQ(result.segmentation.episodes.size(), truth.episodes.size());
+    ASSERT_EQ(result.estimate.posts.size(), truth.posts.size());
+    for (size_t j = 0; j < truth.episodes.size(); ++j) {
+      const PivotEpisode& found = result.segmentation.episodes[j];
+      const MultiPivotEpisodeTruth& episode = truth.episodes[j];
+      // The true episode, give or take the transit frames that come within
+      // the gate (up to 0.15 s of them).
+      const double slack = std::max(5.0, 0.15 * truth.rate_hz);
+      EXPECT_NEAR(found.first_frame, episode.first_frame, slack);
+      EXPECT_NEAR(found.last_frame, episode.last_frame, slack);
+      EXPECT_EQ(result.post_of_episode[j], episode.post);
+    }
+  }
+}
+
+// The issue's Done-when: the joint tip error at or below the best
+// single-episode calibration's (the robust default on one episode's frames,
+// best = the smallest claimed 95% radius, as a user would choose) and
+// within 1.2 times its own bound (RMS error against the RMS of its claimed
+// sigma).
+TEST(MultiPivot, JointTipBeatsTheBestSingleEpisode) {
+  constexpr int kTrials = 60;
+  const PivotMethodInfo& robust = FindPivotMethod("robust_pose");
+  PivotCalibrationOptions single;
+  single.refine.loss.type = LossType::kArctan;
+  single.robust.auto_scale = true;
+  double joint_se = 0.0, claimed = 0.0, best_se = 0.0, oracle_se = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng = TrialRng(1300, trial);
+    const MultiPivotRecording truth =
+        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
+    const std::vector<Rigid3> poses = TrackerPoses(truth);
+    const LandmarkDigitization result =
+        DigitizeLandmarks(poses, OptionsFor(truth));
+    joint_se += (result.estimate.tip - truth.tip).squaredNorm();
+    claimed += result.estimate.tip_uncertainty.covariance.trace();
+    double best_radius = 1e300, best_error = 0.0, oracle = 1e300;
+    for (const PivotEpisode& episode : result.segmentation.episodes) {
+      const std::vector<Rigid3> frames(poses.begin() + episode.first_frame,
+                                       poses.begin() + episode.last_frame + 1);
+      const PivotEstimate one = EstimatePivotFromPoses(robust, frames, single);
+      const double error = (one.pivot.tip - truth.tip).norm();
+      oracle = std::min(oracle, error);
+      if (Radius95(HeadlineTip(one)) < best_radius) {
+        best_radius = Radius95(HeadlineTip(one));
+        best_error = error;
+      }
+    }
+    best_se += best_error * best_error;
+    oracle_se += oracle * oracle;
+  }
+  const double joint = std::sqrt(joint_se / kTrials);
+  const double bound = std::sqrt(claimed / kTrials);
+  const double best = std::sqrt(best_se / kTrials);
+  std::printf(
+      "tip RMSE over %d trials (seeds TrialRng(1300, i)): joint %.4f mm "
+      "(claimed RMS %.4f mm), best single episode %.4f mm, the single "
+      "episode closest to the truth (an oracle) %.4f mm\n",
+      kTrials, joint, bound, best, std::sqrt(oracle_se / kTrials));
+  EXPECT_LE(joint, best);
+  EXPECT_LE(joint, 1.2 * bound);
+}
+
+// 95% coverage of the tip and of every post in 90-98%.
+TEST(MultiPivot, NinetyFivePercentRegionsCover) {
+  constexpr int kTrials = 200;
+  int tip_covered = 0, post_covered = 0, posts = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng = TrialRng(1301, trial);
+    const MultiPivotRecording truth =
+        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
+    const LandmarkDigitization result =
+        DigitizeLandmarks(TrackerPoses(truth), OptionsFor(truth));
+    ASSERT_EQ(result.estimate.posts.size(), truth.posts.size());
+    tip_covered += Covers(result.estimate.tip_uncertainty,
+                          result.estimate.tip - truth.tip);
+    for (size_t p = 0; p < truth.posts.size(); ++p) {
+      post_covered += Covers(result.estimate.post_uncertainty[p],
+                             result.estimate.posts[p] - truth.posts[p]);
+      ++posts;
+    }
+  }
+  const double tip = static_cast<double>(tip_covered) / kTrials;
+  const double post = static_cast<double>(post_covered) / posts;
+  std::printf(
+      "95%% coverage over %d trials (seeds TrialRng(1301, i)): tip "
+      "%.1f%%, posts %.1f%% of %d\n",
+      kTrials, 100.0 * tip, 100.0 * post, posts);
+  EXPECT_GE(tip, 0.90);
+  EXPECT_LE(tip, 0.98);
+  EXPECT_GE(post, 0.90);
+  EXPECT_LE(post, 0.98);
+}
+
+// With the tip known only the posts are estimated; they lie close to the
+// truth and no tip uncertainty is claimed.
+TEST(MultiPivot, KnownTipDigitizesThePosts) {
+  Rng rng(21);
+  const MultiPivotRecording truth =
+      GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
+  DigitizationOptions options = OptionsFor(truth);
+  options.solve.known_tip = truth.tip;
+  const LandmarkDigitization result =
+      DigitizeLandmarks(TrackerPoses(truth), options);
+  EXPECT_EQ(result.estimate.tip, truth.tip);
+  EXPECT_FALSE(result.estimate.tip_uncertainty.valid);
+  ASSERT_EQ(result.estimate.posts.size(), truth.posts.size());
+  for (size_t p = 0; p < truth.posts.size(); ++p) {
+    EXPECT_LT((result.estimate.posts[p] - truth.posts[p]).norm(),
+              Radius95(result.estimate.post_uncertainty[p]) + 0.1);
+  }
+}
+
+// A recording without a pivot (the tool carried about without turning, or
+// turned while its tip travels) is refused with a message.
+TEST(MultiPivot, NoEpisodeIsAnInputError) {
+  std::vector<Rigid3> carried, turned;
+  for (int k = 0; k < 200; ++k) {
+    const double t = k / 20.0;
+    carried.push_back(MakeRigid(Eigen::Matrix3d::Identity(),
+                                Vec3(40.0 * std::sin(t), 30.0 * t, -1500.0)));
+    const Eigen::Matrix3d rotation =
+        Eigen::AngleAxisd(0.5 * std::sin(t), Vec3::UnitX()).toRotationMatrix();
+    turned.push_back(MakeRigid(
+        rotation, Vec3(20.0 * t, 0.0, -1500.0) - rotation * Vec3(0, 0, -150)));
+  }
+  DigitizationOptions options;
+  for (const auto& poses : {carried, turned}) {
+    try {
+      DigitizeLandmarks(poses, options);
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("no pivot"), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
+TEST(MultiPivot, RequiredPostsMustBeFound) {
+  Rng rng(22);
+  const MultiPivotRecording truth =
+      GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
+  DigitizationOptions options = OptionsFor(truth);
+  options.required_posts = 3;
+  try {
+    DigitizeLandmarks(TrackerPoses(truth), options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("found 4 posts in 5 pivot episodes, but 3 were"),
+              std::string::npos)
+        << error.what();
+  }
+  options.required_posts = 4;
+  EXPECT_EQ(
+      DigitizeLandmarks(TrackerPoses(truth), options).estimate.posts.size(),
+      4u);
+}
+
+}  // namespace
+}  // namespace ciscal

@@ -83,3 +83,5 @@ install(TARGETS register_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(synth_landmarks_app synth_landmarks_app.cc)
 target_link_libraries(synth_landmarks_app PRIVATE ciscal_app_main ciscal_sim
                       ciscal_warnings)
+# Multi-pivot recordings (issue 13 part 1): pivot_app --pivots' report.
+target_sources(ciscal_pivot_cli PRIVATE digitization_report.cc)

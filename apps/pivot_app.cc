@@ -9,10 +9,13 @@
 #include <vector>
 
 #include "apps/app_main.h"
+#include "apps/digitization_report.h"
 #include "apps/pivot_export.h"
 #include "apps/pivot_input.h"
 #include "apps/pivot_report.h"
 #include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/landmark_digitization.h"
 
 // apps/pivot_input.cc: the recordings read (never overwritten by --output).
 DECLARE_string(poses);
@@ -34,6 +37,22 @@ DEFINE_string(model, "",
               "maximum likelihood over the raw markers). Default: markers "
               "for marker recordings, pose for --poses.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
+DEFINE_string(pivots, "",
+              "A landmark-digitizing recording (--poses) that pivots on "
+              "several points in turn: auto finds the pivot episodes and "
+              "posts and solves one tip and all posts jointly; N requires N "
+              "posts (solvers/landmark_digitization.h).");
+DEFINE_string(tip, "",
+              "x,y,z: the tip (tool frame, mm) already known; with it the "
+              "posts of a --pivots recording are just digitized.");
+DEFINE_double(frame_rate_hz, 20.0,
+              "--pivots: the recording's frame rate (poses carry no time).");
+DEFINE_double(pivot_gate_mm, 1.5,
+              "--pivots: the tip stays within max(this, the 99.9% radius of "
+              "its noise) of a point during an episode (PLUS: 1.5 mm).");
+DEFINE_double(min_shaft_motion_mm, 30.0,
+              "--pivots: the tool origin moves at least this far during an "
+              "episode of at least 1 s (PLUS: 30 mm).");
 
 namespace ciscal {
 namespace {
@@ -64,6 +83,67 @@ const PivotMethodInfo& MethodFromFlags() {
   return FindPivotMethod(FLAGS_method == "robust" ? "robust_" + model : model);
 }
 
+// --pivots=auto|N and --tip=x,y,z into the digitization's options, the
+// loss from the shared flags.
+DigitizationOptions DigitizationOptionsFromFlags(
+    const PivotCalibrationOptions& calibration) {
+  if (FLAGS_method != "robust" || !FLAGS_model.empty()) {
+    throw InputError(
+        "--pivots runs the robust pose model; it takes no --method or "
+        "--model");
+  }
+  DigitizationOptions options;
+  if (FLAGS_pivots != "auto" && !FLAGS_pivots.empty()) {
+    uint64_t n = 0;
+    if (!ParseUnsignedInteger(FLAGS_pivots, &n) || n < 1 || n > 10000) {
+      throw InputError(
+          "--pivots must be auto or a number of posts >= 1, got \"" +
+          FLAGS_pivots + "\"");
+    }
+    options.required_posts = static_cast<int>(n);
+  }
+  if (!FLAGS_tip.empty()) {
+    Vec3 tip;
+    const std::vector<std::string> parts = SplitAndTrim(FLAGS_tip, ',');
+    for (int a = 0; a < 3; ++a) {
+      if (parts.size() != 3 || !ParseFiniteDouble(parts[a], &tip(a))) {
+        throw InputError("--tip must be x,y,z in mm, got \"" + FLAGS_tip +
+                         "\"");
+      }
+    }
+    options.solve.known_tip = tip;
+  }
+  options.episodes.frame_rate_hz = FLAGS_frame_rate_hz;
+  options.episodes.gate_mm = FLAGS_pivot_gate_mm;
+  options.episodes.min_shaft_motion_mm = FLAGS_min_shaft_motion_mm;
+  options.solve.loss = calibration.refine.loss;
+  options.solve.auto_scale = calibration.robust.auto_scale;
+  options.Validate();
+  return options;
+}
+
+// pivot_app --pivots: one tip and every post of a digitizing recording.
+int RunDigitization(const PivotCalibrationOptions& calibration,
+                    const std::optional<OutputRequest>& output,
+                    const std::vector<std::string>& inputs) {
+  const DigitizationOptions options = DigitizationOptionsFromFlags(calibration);
+  const PivotInput input = PivotInputFromFlags(calibration.registration);
+  if (input.poses.empty()) {
+    throw InputError("--pivots needs a pose recording (--poses=FILE_OR_DIR)");
+  }
+  const LandmarkDigitization result = DigitizeLandmarks(input.poses, options);
+  const std::string json = DigitizationReportJson(input, options, result);
+  std::cout << (FLAGS_format == "json"
+                    ? json
+                    : DigitizationReportText(input, options, result));
+  if (output) {
+    std::cerr << WriteOutput(*output, result.estimate.tip,
+                             DigitizationRmsMm(input, result), input.source,
+                             json, inputs);
+  }
+  return 0;
+}
+
 int Run(const std::vector<std::string>& args) {
   CheckReportCommandLine(args, FLAGS_format);
   const PivotRun run{&MethodFromFlags(), CalibrationOptionsFromFlags()};
@@ -74,6 +154,9 @@ int Run(const std::vector<std::string>& args) {
     if (!flag->empty()) inputs.push_back(*flag);
   }
   const std::optional<OutputRequest> output = OutputRequestFromFlags(inputs);
+  if (!FLAGS_pivots.empty() || !FLAGS_tip.empty()) {
+    return RunDigitization(run.options, output, inputs);
+  }
   const PivotInput input = PivotInputFromFlags(run.options.registration);
   const PivotEstimate estimate =
       EstimatePivotFromInput(input, *run.method, run.options);
@@ -108,6 +191,7 @@ int main(int argc, char** argv) {
       "[--loss=NAME]\n"
       "       [--loss_scale=auto|MM] [--format=text|json] [--tool=NAME]\n"
       "       [--output=FILE [--output_format=plus-xml|itk-tfm|matrix|json]\n"
-      "        [--from_frame=StylusTip --to_frame=Stylus]]",
+      "        [--from_frame=StylusTip --to_frame=Stylus]]\n"
+      "       --poses=... --pivots=auto|N [--tip=x,y,z] [--frame_rate_hz=20]",
       ciscal::Run);
 }

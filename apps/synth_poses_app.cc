@@ -35,7 +35,10 @@ DEFINE_int32(posts, 0,
              "0: one pivot recording (--frames, --pivot_angle_deg); N: a "
              "landmark-digitizing session pivoting on N posts in turn, with "
              "transits, still moments and short slips "
-             "(sim/synthetic_multi_pivot.h), its truth in pivot-truth.json.");
+             "(sim/synthetic_multi_pivot.h), its truth in pivot-truth.json, "
+             "the posts in a model frame (turned 30 degrees about z, moved "
+             "by 10, -20, 1500 mm) in pivot-model.csv and their centroid in "
+             "pivot-targets.csv.");
 DEFINE_bool(revisit, false, "--posts: the last episode revisits post 0.");
 DEFINE_double(slipped_fraction, 0.0,
               "--posts: share of the pivoting frames slipped, in runs.");
@@ -76,7 +79,7 @@ int Run(const std::vector<std::string>& args) {
   Rng rng(FLAGS_seed);
   PointCloud geometry;
   std::vector<PointCloud> frames;
-  std::string summary, truth_json;
+  std::string summary, truth_json, model_csv, targets_csv;
   if (FLAGS_posts == 0) {
     PivotScenario scenario;
     scenario.num_frames = FLAGS_frames;
@@ -104,6 +107,21 @@ int Run(const std::vector<std::string>& args) {
     frames = truth.frames;
     std::vector<std::string> posts, episodes;
     for (const Vec3& post : truth.posts) posts.push_back(JsonArray(post));
+    // The landmarks as a model (an image, a plan) has them: the posts in a
+    // frame turned 30 degrees about z and moved, labelled L-1, L-2, ...;
+    // and one target, their centroid, for register_app's predicted TRE.
+    const Rigid3 tracker_to_model = MakeRigid(
+        Eigen::AngleAxisd(0.5235987755982988, Vec3::UnitZ()).toRotationMatrix(),
+        Vec3(10.0, -20.0, 1500.0));
+    Vec3 centroid = Vec3::Zero();
+    for (size_t p = 0; p < truth.posts.size(); ++p) {
+      const Vec3 m = tracker_to_model * truth.posts[p];
+      model_csv +=
+          StringPrintf("L-%zu,%.6f,%.6f,%.6f\n", p + 1, m.x(), m.y(), m.z());
+      centroid += m / truth.posts.size();
+    }
+    targets_csv = StringPrintf("T-1,%.6f,%.6f,%.6f\n", centroid.x(),
+                               centroid.y(), centroid.z());
     for (const MultiPivotEpisodeTruth& e : truth.episodes) {
       episodes.push_back(StringPrintf("{\"post\": %d, \"frames\": [%d, %d]}",
                                       e.post, e.first_frame, e.last_frame));
@@ -158,14 +176,20 @@ int Run(const std::vector<std::string>& args) {
   out.AddFolder(root + "-matrices", matrices);
   out.Add(root + ".igs.mha", PlusSequenceText(recording, "StylusToReference"));
   out.Add(root + ".csv", PoseCsvText(recording));
-  if (!truth_json.empty()) out.Add(root + "-truth.json", truth_json);
+  if (!truth_json.empty()) {
+    out.Add(root + "-truth.json", truth_json);
+    out.Add(root + "-model.csv", "label,x,y,z\n" + model_csv);
+    out.Add(root + "-targets.csv", "label,x,y,z\n" + targets_csv);
+  }
   out.Commit();
 
   std::printf(
       "wrote %s-matrices.txt, %s-matrices/, %s.igs.mha, %s.csv%s (seed "
       "%llu)\n%s",
       root.c_str(), root.c_str(), root.c_str(), root.c_str(),
-      truth_json.empty() ? "" : (", " + root + "-truth.json").c_str(),
+      truth_json.empty()
+          ? ""
+          : (", " + root + "-truth.json, -model.csv, -targets.csv").c_str(),
       static_cast<unsigned long long>(FLAGS_seed), summary.c_str());
   if (FLAGS_posts == 0) {
     const PivotResult result = SolvePivotAlgebraic(recording.poses);

@@ -245,12 +245,13 @@ MultiPivotRecording GenerateMultiPivotRecording(const MultiPivotScenario& s,
       orientation_error = rho * orientation_error +
                           std::sqrt(1.0 - rho * rho) * error_sigma * innovation;
     }
-    Eigen::Matrix3Xd markers = out.geometry.Transformed(pose).points();
-    const Vec3 centroid = markers.rowwise().mean();
-    markers =
-        (RotationVector(orientation_error) * (markers.colwise() - centroid))
-            .colwise() +
-        centroid;
+    // The tracker sees the tool turned by the error about its markers'
+    // centroid.
+    const Vec3 centroid = pose * out.geometry.points().rowwise().mean();
+    const Rigid3 seen = Eigen::Translation3d(centroid) *
+                        Rigid3(RotationVector(orientation_error)) *
+                        Eigen::Translation3d(-centroid) * pose;
+    Eigen::Matrix3Xd markers = out.geometry.Transformed(seen).points();
     for (int j = 0; j < markers.cols(); ++j) {
       const Vec3 noise = Gaussian3(rng);
       markers.col(j) += s.noise_sigma_mm * noise;

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
 #include "ciscal/solvers/loss_scale.h"
 
 namespace ciscal {

@@ -208,11 +208,19 @@ void Covariance(const Problem& problem, const Solution& x,
                             h_inverse.block<3, 3>(3 * b, 3 * b).trace();
     scale.segment<3>(3 * b).setConstant(
         std::sqrt(FixedBCorrection(m * leverage) / joint_correction));
-    const LongRunCovariance own = EstimateLongRunCovariance(
-        influence.middleRows<3>(3 * b), leverage, {}, options);
-    if (own.bandwidth > lrc.bandwidth) {
-      bandwidth[b] = own.bandwidth;
-      own_blocks[b] = own.covariance;
+    const Eigen::MatrixXd rows = influence.middleRows<3>(3 * b);
+    int longest = lrc.bandwidth;
+    for (int a = 0; a < 3; ++a) {
+      longest = std::max(
+          longest,
+          EstimateLongRunCovariance(rows, leverage, {a}, options).bandwidth);
+    }
+    if (longest > lrc.bandwidth) {
+      CorrelatedCovarianceOptions fixed = options;
+      fixed.bandwidth = longest;
+      bandwidth[b] = longest;
+      own_blocks[b] =
+          EstimateLongRunCovariance(rows, leverage, {}, fixed).covariance;
     }
     const bool tip_block = problem.free_tip && b == 0;
     int frames = 0;
@@ -241,7 +249,7 @@ void Covariance(const Problem& problem, const Solution& x,
   }
   const Eigen::MatrixXd covariance =
       transform * lrc.covariance * transform.transpose();
-  out->bandwidth_frames = lrc.bandwidth;
+  out->bandwidth_frames = *std::max_element(bandwidth.begin(), bandwidth.end());
   out->lag1_autocorrelation = lrc.lag1_autocorrelation;
   const int offset = problem.free_tip ? 3 : 0;
   out->covariance = Eigen::MatrixXd::Zero(3 + 3 * problem.num_posts,

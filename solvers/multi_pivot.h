@@ -62,8 +62,8 @@ struct MultiPivotEstimate {
   std::vector<PointUncertainty> post_uncertainty;
   double tip_degrees_of_freedom = 0.0;
   std::vector<double> post_degrees_of_freedom;
-  int bandwidth_frames = 0;
-  double lag1_autocorrelation = 0.0;
+  int bandwidth_frames = 0;  // the longest of the blocks' Bartlett lags
+  double lag1_autocorrelation = 0.0;  // pooled over the influence
   // Per frame of the recording (0 for the unused ones): |S R_k^T e_k| and
   // the loss's weight rho'(s) / rho'(0); rejected_frames are the used frames
   // of weight below kRejectedWeight, ascending.

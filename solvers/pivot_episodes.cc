@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
 #include "ciscal/solvers/loss_scale.h"
 #include "ciscal/solvers/pivot_normal_equations.h"
 

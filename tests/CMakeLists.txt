@@ -300,3 +300,14 @@ target_link_libraries(multi_pivot_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 gtest_discover_tests(multi_pivot_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS statistical)
+add_executable(multi_pivot_app_test multi_pivot_app_test.cc)
+target_link_libraries(multi_pivot_app_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+target_compile_definitions(multi_pivot_app_test PRIVATE
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>"
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_REGISTER_APP="$<TARGET_FILE:register_app>"
+  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+add_dependencies(multi_pivot_app_test synth_poses_app pivot_app register_app)
+gtest_discover_tests(multi_pivot_app_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app)

@@ -67,3 +67,9 @@ target_compile_definitions(scale_bench PRIVATE
   CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>")
 add_dependencies(scale_bench pivot_app pa1_app)
+
+# Multi-pivot recordings (issue 13 part 1): the joint tip against one
+# episode's; prints figures.
+add_executable(multi_pivot multi_pivot.cc)
+target_link_libraries(multi_pivot PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)

@@ -130,9 +130,11 @@ std::string DigitizationReportText(const PivotInput& input,
         << Axes(estimate.post_uncertainty[p]) << " mm\n";
   }
   out << StringPrintf(
-      "uncertainty correlation-aware (Newey-West, bandwidth %d frames, lag-1 "
-      "autocorrelation %.2f); the tracker's error field is not included\n",
-      estimate.bandwidth_frames, estimate.lag1_autocorrelation);
+      "uncertainty total: correlation-aware within the recording (Newey-West, "
+      "bandwidth up to %d frames, lag-1 autocorrelation %.2f) + the "
+      "tracker's error field %.2f mm RMS\n",
+      estimate.bandwidth_frames, estimate.lag1_autocorrelation,
+      estimate.tracker_accuracy_mm);
   const UnusedFrames unused = Unused(result);
   out << "unused   transit " << FormatFrameRanges(Source(input, unused.transit))
       << "; still " << FormatFrameRanges(Source(input, unused.still))
@@ -191,6 +193,18 @@ std::string DigitizationReportJson(const PivotInput& input,
   field("post_sigma_mm", list(sigmas));
   field("post_semi_axes_95_mm", list(axes));
   field("post_radius_95_mm", list(radii));
+  // The within-recording part alone, per block's diagonal.
+  const auto within_sigma = [&estimate](int offset) {
+    return JsonArray(Vec3(
+        estimate.covariance_within.diagonal().segment<3>(offset).cwiseSqrt()));
+  };
+  std::vector<std::string> within;
+  for (size_t p = 0; p < estimate.posts.size(); ++p) {
+    within.push_back(within_sigma(3 + 3 * static_cast<int>(p)));
+  }
+  field("tip_sigma_mm_within", tip.valid ? within_sigma(0) : "null");
+  field("post_sigma_mm_within", list(within));
+  field("tracker_accuracy_mm", JsonNumber(estimate.tracker_accuracy_mm));
   field("bandwidth_frames", std::to_string(estimate.bandwidth_frames));
   field("lag1_autocorrelation", JsonNumber(estimate.lag1_autocorrelation));
   std::vector<std::string> episodes;

@@ -118,6 +118,7 @@ DigitizationOptions DigitizationOptionsFromFlags(
   options.episodes.min_shaft_motion_mm = FLAGS_min_shaft_motion_mm;
   options.solve.loss = calibration.refine.loss;
   options.solve.auto_scale = calibration.robust.auto_scale;
+  options.solve.tracker = calibration.tracker;
   options.Validate();
   return options;
 }

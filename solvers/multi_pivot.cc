@@ -10,6 +10,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/solvers/pivot_consensus.h"
 #include "ciscal/solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
@@ -110,13 +111,13 @@ bool SolveWeighted(const Problem& problem, const std::vector<double>& weights,
 // The M-estimate for `loss` (nullptr: least squares) from *x by IRLS, the
 // metric re-estimated from the weighted residuals before every solve.
 void Reweight(const Problem& problem, const ceres::LossFunction* loss,
-              bool tool_frame_metric, int max_iterations, Solution* x,
-              Eigen::Matrix3d* metric) {
+              bool tool_frame_metric, const TrackerErrorModel& tracker,
+              int max_iterations, Solution* x, Eigen::Matrix3d* metric) {
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     const std::vector<double> weights = Weights(problem, *x, *metric, loss);
     if (tool_frame_metric) {
       *metric = EstimatePoseMetric(problem.Shifted(*x), x->tip, Vec3::Zero(),
-                                   weights);
+                                   weights, tracker);
     }
     Solution next = *x;
     if (!SolveWeighted(problem, weights, *metric, &next)) {
@@ -140,11 +141,42 @@ double FixedBCorrection(double b) {
   return 1.0 / (1.0 - b + b * b / 3.0);
 }
 
+// What the tracker's error field adds (tracker_error_model.h): frame i's
+// residual R_i tip + p_i - q_e(i) with Jacobian A_i = [R_i | -I at e(i)],
+// weighted by w_i R_i S^T S R_i^T.
+Eigen::MatrixXd TrackerCovariance(const Problem& problem, const Solution& x,
+                                  const Eigen::Matrix3d& s,
+                                  const ceres::LossFunction* loss,
+                                  const TrackerErrorModel& tracker) {
+  const int p = problem.Size();
+  if (tracker.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, p);
+  const int num_used = static_cast<int>(problem.frames.size());
+  const std::vector<double> weights = Weights(problem, x, s, loss);
+  const Eigen::Matrix3d m = s.transpose() * s;
+  std::vector<Rigid3> poses;
+  std::vector<Eigen::MatrixXd> response;
+  std::vector<Vec3> arms;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
+  for (int i = 0; i < num_used; ++i) {
+    const Rigid3& pose = problem.Pose(i);
+    const Eigen::Matrix3d r = pose.linear();
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, p);
+    if (problem.free_tip) a.leftCols<3>() = r;
+    a.middleCols<3>(problem.PostOffset(problem.post[i])) =
+        -Eigen::Matrix3d::Identity();
+    response.push_back(weights[i] * a.transpose() * (r * m * r.transpose()));
+    h += response.back() * a;
+    arms.push_back(r * x.tip);
+    poses.push_back(pose);
+  }
+  return TrackerFieldCovariance(poses, response, arms, h, tracker);
+}
+
 // The sandwich with a long-run middle, per block as the header says.
 void Covariance(const Problem& problem, const Solution& x,
                 const Eigen::Matrix3d& s, const LossOptions& loss_options,
                 const CorrelatedCovarianceOptions& options,
-                MultiPivotEstimate* out) {
+                const TrackerErrorModel& tracker, MultiPivotEstimate* out) {
   const int p = problem.Size();
   const int num_used = static_cast<int>(problem.frames.size());
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
@@ -247,13 +279,26 @@ void Covariance(const Problem& problem, const Solution& x,
     transform.block<3, 3>(3 * b, 3 * b) =
         own.operatorSqrt() * joint.operatorInverseSqrt();
   }
-  const Eigen::MatrixXd covariance =
+  Eigen::MatrixXd covariance =
       transform * lrc.covariance * transform.transpose();
   out->bandwidth_frames = *std::max_element(bandwidth.begin(), bandwidth.end());
   out->lag1_autocorrelation = lrc.lag1_autocorrelation;
   const int offset = problem.free_tip ? 3 : 0;
+  out->tracker_accuracy_mm = tracker.accuracy_mm;
+  const Eigen::MatrixXd field =
+      TrackerCovariance(problem, x, s, loss.get(), tracker);
+  // Satterthwaite per block, as AddTrackerError: the field is a model, not
+  // an estimate, so the degrees of freedom grow with its share.
+  for (int b = 0; b < num_blocks; ++b) {
+    const double within = covariance.block<3, 3>(3 * b, 3 * b).trace();
+    const double total = within + field.block<3, 3>(3 * b, 3 * b).trace();
+    if (within > 0.0) dof[b] *= (total / within) * (total / within);
+  }
   out->covariance = Eigen::MatrixXd::Zero(3 + 3 * problem.num_posts,
                                           3 + 3 * problem.num_posts);
+  out->covariance_within = out->covariance;
+  out->covariance_within.bottomRightCorner(p, p) = covariance;
+  covariance += field;
   out->covariance.bottomRightCorner(p, p) = covariance;
   if (problem.free_tip) {
     out->tip_degrees_of_freedom = dof[0];
@@ -289,6 +334,7 @@ void MultiPivotOptions::Validate() const {
   if (known_tip && !known_tip->allFinite()) {
     throw InputError("multi-pivot: the known tip must be finite");
   }
+  ValidateTrackerErrorModel(tracker);
 }
 
 MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
@@ -325,11 +371,11 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
   MultiPivotEstimate out;
   out.loss = options.loss;
   // The least-squares start, isotropic.
-  Reweight(problem, nullptr, false, 1, &x, &metric);
+  Reweight(problem, nullptr, false, options.tracker, 1, &x, &metric);
   const bool rejects = RejectionPoint(options.loss.type) > 0.0;
   LossScaleReport& report = out.scale;
   if (rejects && options.auto_scale) {
-    Reweight(problem, nullptr, options.tool_frame_metric,
+    Reweight(problem, nullptr, options.tool_frame_metric, options.tracker,
              options.max_iterations, &x, &metric);
     NoiseScale noise = EstimatePoseNoise(problem.Shifted(x), x.tip,
                                          Vec3::Zero(), nullptr, metric);
@@ -343,7 +389,7 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
            !report.settled) {
       out.loss.scale_mm = to_scale(noise);
       Reweight(problem, MakeLoss(out.loss).get(), options.tool_frame_metric,
-               options.max_iterations, &x, &metric);
+               options.tracker, options.max_iterations, &x, &metric);
       noise = EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(), &noise,
                                 metric);
       ++report.refinements;
@@ -358,7 +404,7 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
                         : LossScaleSource::kGiven;
     report.refinements = 1;
     Reweight(problem, MakeLoss(out.loss).get(), options.tool_frame_metric,
-             options.max_iterations, &x, &metric);
+             options.tracker, options.max_iterations, &x, &metric);
     report.noise = EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(),
                                      nullptr, metric);
   }
@@ -386,7 +432,8 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
     }
   }
   report.inlier_fraction = static_cast<double>(kept) / out.used_frames;
-  Covariance(problem, x, metric, out.loss, options.covariance, &out);
+  Covariance(problem, x, metric, out.loss, options.covariance, options.tracker,
+             &out);
   return out;
 }
 

@@ -34,14 +34,18 @@ namespace ciscal {
 // own frames: a post is determined by its episodes' frames only, about
 // 1 / K_post each) and its own degrees of freedom nu = min(K_b - 2,
 // 1.5 K_b / M), K_b the frames of weight >= kRejectedWeight the block rests
-// on, for its Hotelling 95% quantile. The tracker's error field
-// (tracker_error_model.h) is not added here.
+// on, for its Hotelling 95% quantile. Total = that + the tracker's error
+// field (tracker_error_model.h, TrackerFieldCovariance with a post per
+// episode: posts in different parts of the volume err differently), its
+// degrees of freedom grown by Satterthwaite's rule as for one post; the
+// metric allows for the field as EstimatePoseMetric does.
 struct MultiPivotOptions {
   LossOptions loss{LossType::kArctan, 1.0, 1.0};
   bool auto_scale = true;  // false: loss.scale_mm as given
   double rejection_quantile = 0.999;
   bool tool_frame_metric = true;
   std::optional<Vec3> known_tip;
+  TrackerErrorModel tracker;  // accuracy 0: none
   int max_scale_refinements = 10;
   double scale_tolerance = 0.01;
   int max_iterations = 200;
@@ -54,10 +58,13 @@ struct MultiPivotOptions {
 struct MultiPivotEstimate {
   Vec3 tip = Vec3::Zero();
   std::vector<Vec3> posts;
-  // Of [tip; q_1; ...; q_P] (the tip's block zero when it was given).
+  // Of [tip; q_1; ...; q_P] (the tip's block zero when it was given):
+  // total (with the tracker's field) and within the recording.
   Eigen::MatrixXd covariance;
-  // Semi-axes at each block's Hotelling 95% quantile; tip.valid is false
-  // when the tip was given.
+  Eigen::MatrixXd covariance_within;
+  double tracker_accuracy_mm = 0.0;
+  // The total's, semi-axes at each block's Hotelling 95% quantile; tip.valid is
+  // false when the tip was given.
   PointUncertainty tip_uncertainty;
   std::vector<PointUncertainty> post_uncertainty;
   double tip_degrees_of_freedom = 0.0;

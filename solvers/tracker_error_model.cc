@@ -71,15 +71,14 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   if (model.accuracy_mm == 0.0) return Mat6::Zero();
   const int num_frames = static_cast<int>(poses.size());
-  const int modes = model.num_modes;
   const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const Vec3& tip = estimate.pivot.tip;
 
   // Per frame, how the estimating equations' sum moves with the pose's
-  // translation (g = w A^T) and rotation (q = w A^T [R t]x) increments,
-  // stored as columns of 18 numbers (6 x 3, column-major).
-  Eigen::MatrixXd g(18, num_frames), q(18, num_frames);
-  Mat6 h = Mat6::Zero();
+  // translation: g = w A^T (W the weighting).
+  std::vector<Eigen::MatrixXd> response(num_frames);
+  std::vector<Vec3> arms(num_frames);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(6, 6);
   // The weighted pose model's metric in the tracker frame, R_k M R_k^T with
   // M = S^T S (solvers/pivot_pose_metric.h).
   const Eigen::Matrix3d information =
@@ -87,8 +86,8 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   const bool isotropic = estimate.pose_metric.isIdentity(0.0);
   for (int k = 0; k < num_frames; ++k) {
     const Eigen::Matrix3d rotation = poses[k].linear();
-    const Vec3 arm = rotation * tip;
-    const Vec3 e = arm + poses[k].translation() - estimate.pivot.post;
+    arms[k] = rotation * tip;
+    const Vec3 e = arms[k] + poses[k].translation() - estimate.pivot.post;
     const Eigen::Matrix3d weighting =
         isotropic
             ? Eigen::Matrix3d::Identity()
@@ -96,11 +95,29 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
     const double w = RobustWeight(rho.get(), e.dot(weighting * e));
     Eigen::Matrix<double, 3, 6> a;
     a << rotation, -Eigen::Matrix3d::Identity();
-    const Eigen::Matrix<double, 6, 3> gk = w * a.transpose() * weighting;
-    h += gk * a;
-    const Eigen::Matrix<double, 6, 3> qk = gk * Skew(arm);
-    g.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(gk.data());
-    q.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(qk.data());
+    response[k] = w * a.transpose() * weighting;
+    h += response[k] * a;
+  }
+  return TrackerFieldCovariance(poses, response, arms, h, model);
+}
+
+Eigen::MatrixXd TrackerFieldCovariance(
+    const std::vector<Rigid3>& poses,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
+  ValidateTrackerErrorModel(model);
+  const int p = static_cast<int>(information.rows());
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, p);
+  const int num_frames = static_cast<int>(poses.size());
+  const int modes = model.num_modes;
+  // Per frame, the response to the translation (g) and to the rotation
+  // increment (q = g [R t]x), stored as columns of 3p numbers (p x 3,
+  // column-major).
+  Eigen::MatrixXd g(3 * p, num_frames), q(3 * p, num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    const Eigen::MatrixXd qk = response[k] * Skew(arms[k]);
+    g.col(k) = Eigen::Map<const Eigen::VectorXd>(response[k].data(), 3 * p);
+    q.col(k) = Eigen::Map<const Eigen::VectorXd>(qk.data(), 3 * p);
   }
 
   // Mode m: e(x) = s (a_m cos(f_m . x) + b_m sin(f_m . x)), s =
@@ -130,8 +147,8 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
         cells.emplace(key, static_cast<int>(cells.size())).first->second;
   }
   const int num_cells = static_cast<int>(cells.size());
-  Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(18, num_cells);
-  Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(18, num_cells);
+  Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
+  Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
   Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
   for (int k = 0; k < num_frames; ++k) {
@@ -144,26 +161,28 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
   const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // C x M
   const Eigen::MatrixXd cosines = phase.array().cos().matrix();
   const Eigen::MatrixXd sines = phase.array().sin().matrix();
-  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 18 x M
+  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 3p x M
   const Eigen::MatrixXd g_sin = g_cells * sines;
   const Eigen::MatrixXd q_cos = q_cells * cosines;
   const Eigen::MatrixXd q_sin = q_cells * sines;
 
   // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient.
-  Mat6 spread = Mat6::Zero();
+  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(p, p);
   for (int m = 0; m < modes; ++m) {
-    using Map63 = Eigen::Map<const Eigen::Matrix<double, 6, 3>>;
+    using MapP3 = Eigen::Map<const Eigen::MatrixXd>;
     const Eigen::Matrix3d f = Skew(frequencies.col(m));
-    const Eigen::Matrix<double, 6, 3> cos_coefficient =
-        Map63(g_cos.col(m).data()) + 0.5 * Map63(q_sin.col(m).data()) * f;
-    const Eigen::Matrix<double, 6, 3> sin_coefficient =
-        Map63(g_sin.col(m).data()) - 0.5 * Map63(q_cos.col(m).data()) * f;
+    const Eigen::MatrixXd cos_coefficient =
+        MapP3(g_cos.col(m).data(), p, 3) +
+        0.5 * MapP3(q_sin.col(m).data(), p, 3) * f;
+    const Eigen::MatrixXd sin_coefficient =
+        MapP3(g_sin.col(m).data(), p, 3) -
+        0.5 * MapP3(q_cos.col(m).data(), p, 3) * f;
     spread += cos_coefficient * cos_coefficient.transpose() +
               sin_coefficient * sin_coefficient.transpose();
   }
   const double s2 =
       model.accuracy_mm * model.accuracy_mm / 3.0 / static_cast<double>(modes);
-  const Mat6 h_inverse = h.inverse();
+  const Eigen::MatrixXd h_inverse = information.inverse();
   return s2 * h_inverse * spread * h_inverse;
 }
 

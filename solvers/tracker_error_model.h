@@ -62,6 +62,17 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const TrackerErrorModel& model);
 
+// The same propagation for any pose-model estimator with p parameters:
+// frame k moves its estimating equations by response[k] (p x 3: w_k A_k^T
+// W_k, A_k the residual's Jacobian, W_k its weighting in the tracker frame)
+// times the displacement of its tip, dp_k + dw_k x arms[k] (arms[k] =
+// R_k tip); `information` is H (p x p). Returns H^-1 Cov(d sum) H^-1
+// (the multi-pivot solve's, solvers/multi_pivot.h, with a post per episode).
+Eigen::MatrixXd TrackerFieldCovariance(
+    const std::vector<Rigid3>& poses,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model);
+
 // The total uncertainty: the within-recording (correlation-aware) one plus
 // the tracker's, C = C_within + C_tracker. The tracker part is a model, not
 // an estimate, so the 95% quantile's degrees of freedom grow by

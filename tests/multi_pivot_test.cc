@@ -17,6 +17,7 @@
 #include "ciscal/solvers/pivot_methods.h"
 #include "ciscal/solvers/pivot_types.h"
 #include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
@@ -176,6 +177,40 @@ TEST(MultiPivot, KnownTipDigitizesThePosts) {
     EXPECT_LT((result.estimate.posts[p] - truth.posts[p]).norm(),
               Radius95(result.estimate.post_uncertainty[p]) + 0.1);
   }
+}
+
+// With one post the tracker field's covariance is the one-post model's
+// (TrackerErrorCovariance) at the same solution; the total is within +
+// field.
+TEST(MultiPivot, TrackerFieldMatchesTheOnePostModel) {
+  MultiPivotScenario scenario;
+  scenario.num_posts = 1;
+  Rng rng(23);
+  const MultiPivotRecording truth = GenerateMultiPivotRecording(scenario, &rng);
+  const std::vector<Rigid3> all = TrackerPoses(truth);
+  std::vector<int> post_of_frame;
+  std::vector<Rigid3> used;
+  for (size_t k = 0; k < all.size(); ++k) {
+    const bool on = truth.kinds[k] == MultiPivotFrameKind::kPivot ||
+                    truth.kinds[k] == MultiPivotFrameKind::kStill;
+    post_of_frame.push_back(on ? 0 : -1);
+    if (on) used.push_back(all[k]);
+  }
+  MultiPivotOptions options;
+  options.loss.type = LossType::kTrivial;
+  options.tool_frame_metric = false;
+  options.tracker.accuracy_mm = 0.25;
+  const MultiPivotEstimate joint =
+      SolveMultiPivot(all, post_of_frame, 1, options);
+  PivotEstimate one;
+  one.pivot.tip = joint.tip;
+  one.pivot.post = joint.posts[0];
+  const Eigen::Matrix<double, 6, 6> expected =
+      TrackerErrorCovariance(used, one, LossOptions{}, options.tracker);
+  const Eigen::MatrixXd field = joint.covariance - joint.covariance_within;
+  EXPECT_GT(expected.trace(), 0.0);
+  EXPECT_LT((field - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_DOUBLE_EQ(joint.tracker_accuracy_mm, 0.25);
 }
 
 // A recording without a pivot (the tool carried about without turning, or

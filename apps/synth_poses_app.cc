@@ -19,6 +19,7 @@
 #include "ciscal/core/string_util.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
+#include "ciscal/sim/synthetic_spin.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/registration.h"
 
@@ -46,6 +47,11 @@ DEFINE_double(rate_hz, 0.0,
               "--posts: frame rate (0: uniform in 20-60 Hz, drawn).");
 DEFINE_double(orientation_error_deg, 0.1,
               "--posts: AR(1) orientation error of the markers, degrees.");
+DEFINE_int32(spin_frames, 0,
+             "Also write a spin recording of the same tool with this many "
+             "frames (spin-matrices.txt, spin.igs.mha): twisted 180 degrees "
+             "about its shaft and back, the shaft wobbling 0.5 degrees, pose "
+             "noise 0.1 degrees and 0.1 mm (sim/synthetic_spin.h); 0: none.");
 
 namespace ciscal {
 namespace {
@@ -75,9 +81,11 @@ int Run(const std::vector<std::string>& args) {
     throw InputError("--posts must be between 0 and 100, got " +
                      std::to_string(FLAGS_posts));
   }
+  CheckFlagRange("spin_frames", FLAGS_spin_frames, 0, kMaxFrames);
   CreateFolders(FLAGS_out_dir);
   Rng rng(FLAGS_seed);
   PointCloud geometry;
+  Vec3 tip = Vec3::Zero();
   std::vector<PointCloud> frames;
   std::string summary, truth_json, model_csv, targets_csv;
   if (FLAGS_posts == 0) {
@@ -88,6 +96,7 @@ int Run(const std::vector<std::string>& args) {
     const PivotRecording truth = GeneratePivotRecording(scenario, &rng);
     geometry = truth.geometry;
     frames = truth.frames;
+    tip = truth.tip;
     summary = StringPrintf("true post %.4f %.4f %.4f, tip %.4f %.4f %.4f; ",
                            truth.post.x(), truth.post.y(), truth.post.z(),
                            truth.tip.x(), truth.tip.y(), truth.tip.z());
@@ -105,6 +114,7 @@ int Run(const std::vector<std::string>& args) {
         GenerateMultiPivotRecording(scenario, &rng);
     geometry = truth.geometry;
     frames = truth.frames;
+    tip = truth.tip;
     std::vector<std::string> posts, episodes;
     for (const Vec3& post : truth.posts) posts.push_back(JsonArray(post));
     // The landmarks as a model (an image, a plan) has them: the posts in a
@@ -181,6 +191,19 @@ int Run(const std::vector<std::string>& args) {
     out.Add(root + "-model.csv", "label,x,y,z\n" + model_csv);
     out.Add(root + "-targets.csv", "label,x,y,z\n" + targets_csv);
   }
+  // Drawn after the pivot recording, which stays the same with or without.
+  SpinRecording spin;
+  if (FLAGS_spin_frames > 0) {
+    SpinScenario spin_scenario;
+    spin_scenario.num_frames = FLAGS_spin_frames;
+    spin_scenario.tip_mm = tip;
+    spin = GenerateSpinRecording(spin_scenario, &rng);
+    const PoseRecording spin_recording = MakePoseRecording(spin.poses);
+    out.Add(FLAGS_out_dir + "/spin-matrices.txt",
+            PoseMatricesText(spin_recording));
+    out.Add(FLAGS_out_dir + "/spin.igs.mha",
+            PlusSequenceText(spin_recording, "StylusToReference"));
+  }
   out.Commit();
 
   std::printf(
@@ -199,6 +222,13 @@ int Run(const std::vector<std::string>& args) {
         result.tip.y(), result.tip.z(), result.rms_mm);
   }
   std::printf("%zu frames kept\n", recording.poses.size());
+  if (FLAGS_spin_frames > 0) {
+    std::printf(
+        "wrote %s/spin-matrices.txt, %s/spin.igs.mha: %d frames, true shaft "
+        "axis %.6f %.6f %.6f (tool frame, tip toward the markers)\n",
+        FLAGS_out_dir.c_str(), FLAGS_out_dir.c_str(), FLAGS_spin_frames,
+        spin.shaft_axis.x(), spin.shaft_axis.y(), spin.shaft_axis.z());
+  }
   return 0;
 }
 
@@ -211,7 +241,7 @@ int main(int argc, char** argv) {
       "Writes one synthetic pivot recording (known truth) as 4x4 matrices, a "
       "folder of matrices, a PLUS sequence header and an NDI-style CSV.\n"
       "Usage: synth_poses_app --out_dir=DIR [--seed=N] [--frames=N] "
-      "[--missing=N] [--noise=MM]\n"
+      "[--missing=N] [--noise=MM] [--spin_frames=N]\n"
       "       [--posts=N [--revisit] [--slipped_fraction=F] [--rate_hz=HZ]]",
       ciscal::Run);
 }

@@ -18,3 +18,6 @@ target_sources(ciscal_sim PRIVATE synthetic_landmarks.cc)
 
 # Multi-pivot recordings (issue 13 part 1): landmark-digitizing sessions.
 target_sources(ciscal_sim PRIVATE synthetic_multi_pivot.cc)
+
+# Spin calibration (issue 13 part 3): a tool twisted about its shaft.
+target_sources(ciscal_sim PRIVATE synthetic_spin.cc)

@@ -17,6 +17,7 @@ add_library(ciscal_solvers
   pivot_normal_equations.cc
   pivot_plus_rule.cc
   pivot_pose_metric.cc
+  pose_metric_check.cc
   pivot_pose_refine.cc
   pivot_robust.cc
   pivot_sksurgery_ransac.cc
@@ -61,3 +62,10 @@ target_sources(ciscal_solvers PRIVATE
   pivot_episodes.cc
   multi_pivot.cc
   landmark_digitization.cc)
+
+# Spin calibration (issue 13 part 3): the shaft axis and the tool-tip frame.
+target_sources(ciscal_solvers PRIVATE
+  spin_types.cc
+  spin_axis_plus.cc
+  spin_axis.cc
+  tool_tip_frame.cc)

@@ -169,7 +169,9 @@ Eigen::MatrixXd TrackerCovariance(const Problem& problem, const Solution& x,
     arms.push_back(r * x.tip);
     poses.push_back(pose);
   }
-  return TrackerFieldCovariance(poses, response, arms, h, tracker);
+  const Eigen::MatrixXd field =
+      TrackerFieldResponse(poses, response, arms, h, tracker);
+  return field * field.transpose();
 }
 
 // The sandwich with a long-run middle, per block as the header says.

@@ -35,7 +35,7 @@ namespace ciscal {
 // 1 / K_post each) and its own degrees of freedom nu = min(K_b - 2,
 // 1.5 K_b / M), K_b the frames of weight >= kRejectedWeight the block rests
 // on, for its Hotelling 95% quantile. Total = that + the tracker's error
-// field (tracker_error_model.h, TrackerFieldCovariance with a post per
+// field (tracker_error_model.h, TrackerFieldResponse with a post per
 // episode: posts in different parts of the volume err differently), its
 // degrees of freedom grown by Satterthwaite's rule as for one post; the
 // metric allows for the field as EstimatePoseMetric does.

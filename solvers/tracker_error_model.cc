@@ -64,18 +64,18 @@ void ValidateTrackerErrorModel(const TrackerErrorModel& model) {
   }
 }
 
-Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
-    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
-    const LossOptions& loss, const TrackerErrorModel& model) {
+Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
+                                     const PivotEstimate& estimate,
+                                     const LossOptions& loss,
+                                     const TrackerErrorModel& model) {
   ValidateTrackerErrorModel(model);
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  if (model.accuracy_mm == 0.0) return Mat6::Zero();
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(6, 0);
   const int num_frames = static_cast<int>(poses.size());
   const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const Vec3& tip = estimate.pivot.tip;
 
   // Per frame, how the estimating equations' sum moves with the pose's
-  // translation: g = w A^T (W the weighting).
+  // translation: w A^T W.
   std::vector<Eigen::MatrixXd> response(num_frames);
   std::vector<Vec3> arms(num_frames);
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(6, 6);
@@ -98,16 +98,16 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
     response[k] = w * a.transpose() * weighting;
     h += response[k] * a;
   }
-  return TrackerFieldCovariance(poses, response, arms, h, model);
+  return TrackerFieldResponse(poses, response, arms, h, model);
 }
 
-Eigen::MatrixXd TrackerFieldCovariance(
+Eigen::MatrixXd TrackerFieldResponse(
     const std::vector<Rigid3>& poses,
     const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
     const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
   ValidateTrackerErrorModel(model);
   const int p = static_cast<int>(information.rows());
-  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, p);
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, 0);
   const int num_frames = static_cast<int>(poses.size());
   const int modes = model.num_modes;
   // Per frame, the response to the translation (g) and to the rotation
@@ -166,24 +166,33 @@ Eigen::MatrixXd TrackerFieldCovariance(
   const Eigen::MatrixXd q_cos = q_cells * cosines;
   const Eigen::MatrixXd q_sin = q_cells * sines;
 
-  // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient.
-  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(p, p);
+  // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient; the
+  // estimate moves by -s H^-1 d(sum).
+  const double s =
+      model.accuracy_mm / std::sqrt(3.0 * static_cast<double>(modes));
+  const Eigen::MatrixXd h_inverse = information.inverse();
+  Eigen::MatrixXd field(p, 6 * modes);
   for (int m = 0; m < modes; ++m) {
-    using MapP3 = Eigen::Map<const Eigen::MatrixXd>;
+    const auto block = [p](const Eigen::MatrixXd& x, int m) {
+      return Eigen::Map<const Eigen::MatrixXd>(x.col(m).data(), p, 3);
+    };
     const Eigen::Matrix3d f = Skew(frequencies.col(m));
     const Eigen::MatrixXd cos_coefficient =
-        MapP3(g_cos.col(m).data(), p, 3) +
-        0.5 * MapP3(q_sin.col(m).data(), p, 3) * f;
+        block(g_cos, m) + 0.5 * block(q_sin, m) * f;
     const Eigen::MatrixXd sin_coefficient =
-        MapP3(g_sin.col(m).data(), p, 3) -
-        0.5 * MapP3(q_cos.col(m).data(), p, 3) * f;
-    spread += cos_coefficient * cos_coefficient.transpose() +
-              sin_coefficient * sin_coefficient.transpose();
+        block(g_sin, m) - 0.5 * block(q_cos, m) * f;
+    field.middleCols<3>(6 * m) = -s * h_inverse * cos_coefficient;
+    field.middleCols<3>(6 * m + 3) = -s * h_inverse * sin_coefficient;
   }
-  const double s2 =
-      model.accuracy_mm * model.accuracy_mm / 3.0 / static_cast<double>(modes);
-  const Eigen::MatrixXd h_inverse = information.inverse();
-  return s2 * h_inverse * spread * h_inverse;
+  return field;
+}
+
+Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
+    const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
+    const LossOptions& loss, const TrackerErrorModel& model) {
+  const Eigen::MatrixXd response =
+      TrackerErrorResponse(poses, estimate, loss, model);
+  return response * response.transpose();
 }
 
 CorrelatedPivotUncertainty AddTrackerError(

@@ -54,6 +54,15 @@ const std::vector<std::string>& TrackerNames();
 // correlation length or fewer than 1 mode.
 void ValidateTrackerErrorModel(const TrackerErrorModel& model);
 
+// How [tip; post] responds to the field's coefficients: a 6 x 6M matrix
+// (6 x 0 when accuracy_mm is 0) whose product with its transpose is
+// TrackerErrorCovariance. Two estimates from the same poses share the field,
+// so their difference responds with the difference of their responses.
+Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
+                                     const PivotEstimate& estimate,
+                                     const LossOptions& loss,
+                                     const TrackerErrorModel& model);
+
 // The covariance of [tip; post] (6 x 6, mm^2) that the model's field adds to
 // a pose-model estimate (algebraic, pose or marker model: the marker model
 // responds to a smooth field as its poses do) fitted with `loss`. Zero when
@@ -62,13 +71,13 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const TrackerErrorModel& model);
 
-// The same propagation for any pose-model estimator with p parameters:
-// frame k moves its estimating equations by response[k] (p x 3: w_k A_k^T
-// W_k, A_k the residual's Jacobian, W_k its weighting in the tracker frame)
-// times the displacement of its tip, dp_k + dw_k x arms[k] (arms[k] =
-// R_k tip); `information` is H (p x p). Returns H^-1 Cov(d sum) H^-1
-// (the multi-pivot solve's, solvers/multi_pivot.h, with a post per episode).
-Eigen::MatrixXd TrackerFieldCovariance(
+// The same response for any pose-model estimator with p parameters (p x
+// 6M): frame k moves its estimating equations by response[k] (p x 3: w_k
+// A_k^T W_k, A_k the residual's Jacobian, W_k its weighting in the tracker
+// frame) times the displacement of its tip, dp_k + dw_k x arms[k] (arms[k] =
+// R_k tip); `information` is H (p x p). The multi-pivot solve's
+// (solvers/multi_pivot.h), with a post per episode.
+Eigen::MatrixXd TrackerFieldResponse(
     const std::vector<Rigid3>& poses,
     const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
     const Eigen::MatrixXd& information, const TrackerErrorModel& model);

@@ -98,6 +98,12 @@ target_link_libraries(pivot_pose_metric_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 gtest_discover_tests(pivot_pose_metric_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit)
+# Its check against the isotropic model (Hausman's test, session 4).
+add_executable(pose_metric_check_test pose_metric_check_test.cc)
+target_link_libraries(pose_metric_check_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(pose_metric_check_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS statistical)
 
 # Tests that run the apps as a user does.
 foreach(test
@@ -311,3 +317,27 @@ target_compile_definitions(multi_pivot_app_test PRIVATE
 add_dependencies(multi_pivot_app_test synth_poses_app pivot_app register_app)
 gtest_discover_tests(multi_pivot_app_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS app)
+
+# Spin calibration (issue 13 part 3, branch spin): the axis estimators and
+# the tool-tip frame; the coverage of their 95% regions (bench/spin_sweep).
+add_executable(spin_axis_test spin_axis_test.cc)
+target_link_libraries(spin_axis_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(spin_axis_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit)
+if(CISCAL_BUILD_BENCH)
+  add_executable(spin_sweep_test spin_sweep_test.cc)
+  target_link_libraries(spin_sweep_test PRIVATE ciscal_test_support
+                        ciscal_bench GTest::gtest_main ciscal_warnings)
+  gtest_discover_tests(spin_sweep_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS statistical)
+endif()
+add_executable(spin_app_test spin_app_test.cc)
+target_link_libraries(spin_app_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(spin_app_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+target_compile_definitions(spin_app_test PRIVATE
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>"
+  CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(spin_app_test pivot_app synth_poses_app)

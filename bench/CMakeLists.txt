@@ -68,6 +68,12 @@ target_compile_definitions(scale_bench PRIVATE
   CISCAL_PA1_APP="$<TARGET_FILE:pa1_app>")
 add_dependencies(scale_bench pivot_app pa1_app)
 
+# Multi-pivot recordings (issue 13 part 1): the joint tip against one
+# episode's; prints figures.
+add_executable(multi_pivot multi_pivot.cc)
+target_link_libraries(multi_pivot PRIVATE ciscal_bench ciscal_app_main
+                      ciscal_warnings)
+
 # Spin calibration (issue 13 part 3): coverage and error against PLUS's.
 target_sources(ciscal_bench PRIVATE spin_sweep.cc)
 add_executable(spin_accuracy spin_accuracy.cc)

@@ -69,18 +69,16 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
                                      const LossOptions& loss,
                                      const TrackerErrorModel& model) {
   ValidateTrackerErrorModel(model);
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
   if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(6, 0);
   const int num_frames = static_cast<int>(poses.size());
-  const int modes = model.num_modes;
   const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const Vec3& tip = estimate.pivot.tip;
 
   // Per frame, how the estimating equations' sum moves with the pose's
-  // translation (g = w A^T) and rotation (q = w A^T [R t]x) increments,
-  // stored as columns of 18 numbers (6 x 3, column-major).
-  Eigen::MatrixXd g(18, num_frames), q(18, num_frames);
-  Mat6 h = Mat6::Zero();
+  // translation: w A^T W.
+  std::vector<Eigen::MatrixXd> response(num_frames);
+  std::vector<Vec3> arms(num_frames);
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(6, 6);
   // The weighted pose model's metric in the tracker frame, R_k M R_k^T with
   // M = S^T S (solvers/pivot_pose_metric.h).
   const Eigen::Matrix3d information =
@@ -88,8 +86,8 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
   const bool isotropic = estimate.pose_metric.isIdentity(0.0);
   for (int k = 0; k < num_frames; ++k) {
     const Eigen::Matrix3d rotation = poses[k].linear();
-    const Vec3 arm = rotation * tip;
-    const Vec3 e = arm + poses[k].translation() - estimate.pivot.post;
+    arms[k] = rotation * tip;
+    const Vec3 e = arms[k] + poses[k].translation() - estimate.pivot.post;
     const Eigen::Matrix3d weighting =
         isotropic
             ? Eigen::Matrix3d::Identity()
@@ -97,11 +95,29 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
     const double w = RobustWeight(rho.get(), e.dot(weighting * e));
     Eigen::Matrix<double, 3, 6> a;
     a << rotation, -Eigen::Matrix3d::Identity();
-    const Eigen::Matrix<double, 6, 3> gk = w * a.transpose() * weighting;
-    h += gk * a;
-    const Eigen::Matrix<double, 6, 3> qk = gk * Skew(arm);
-    g.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(gk.data());
-    q.col(k) = Eigen::Map<const Eigen::Matrix<double, 18, 1>>(qk.data());
+    response[k] = w * a.transpose() * weighting;
+    h += response[k] * a;
+  }
+  return TrackerFieldResponse(poses, response, arms, h, model);
+}
+
+Eigen::MatrixXd TrackerFieldResponse(
+    const std::vector<Rigid3>& poses,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
+  ValidateTrackerErrorModel(model);
+  const int p = static_cast<int>(information.rows());
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, 0);
+  const int num_frames = static_cast<int>(poses.size());
+  const int modes = model.num_modes;
+  // Per frame, the response to the translation (g) and to the rotation
+  // increment (q = g [R t]x), stored as columns of 3p numbers (p x 3,
+  // column-major).
+  Eigen::MatrixXd g(3 * p, num_frames), q(3 * p, num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    const Eigen::MatrixXd qk = response[k] * Skew(arms[k]);
+    g.col(k) = Eigen::Map<const Eigen::VectorXd>(response[k].data(), 3 * p);
+    q.col(k) = Eigen::Map<const Eigen::VectorXd>(qk.data(), 3 * p);
   }
 
   // Mode m: e(x) = s (a_m cos(f_m . x) + b_m sin(f_m . x)), s =
@@ -131,8 +147,8 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
         cells.emplace(key, static_cast<int>(cells.size())).first->second;
   }
   const int num_cells = static_cast<int>(cells.size());
-  Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(18, num_cells);
-  Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(18, num_cells);
+  Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
+  Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
   Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
   for (int k = 0; k < num_frames; ++k) {
@@ -145,7 +161,7 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
   const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // C x M
   const Eigen::MatrixXd cosines = phase.array().cos().matrix();
   const Eigen::MatrixXd sines = phase.array().sin().matrix();
-  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 18 x M
+  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 3p x M
   const Eigen::MatrixXd g_sin = g_cells * sines;
   const Eigen::MatrixXd q_cos = q_cells * cosines;
   const Eigen::MatrixXd q_sin = q_cells * sines;
@@ -154,19 +170,21 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
   // estimate moves by -s H^-1 d(sum).
   const double s =
       model.accuracy_mm / std::sqrt(3.0 * static_cast<double>(modes));
-  const Mat6 h_inverse = h.inverse();
-  Eigen::MatrixXd response(6, 6 * modes);
+  const Eigen::MatrixXd h_inverse = information.inverse();
+  Eigen::MatrixXd field(p, 6 * modes);
   for (int m = 0; m < modes; ++m) {
-    using Map63 = Eigen::Map<const Eigen::Matrix<double, 6, 3>>;
+    const auto block = [p](const Eigen::MatrixXd& x, int m) {
+      return Eigen::Map<const Eigen::MatrixXd>(x.col(m).data(), p, 3);
+    };
     const Eigen::Matrix3d f = Skew(frequencies.col(m));
-    const Eigen::Matrix<double, 6, 3> cos_coefficient =
-        Map63(g_cos.col(m).data()) + 0.5 * Map63(q_sin.col(m).data()) * f;
-    const Eigen::Matrix<double, 6, 3> sin_coefficient =
-        Map63(g_sin.col(m).data()) - 0.5 * Map63(q_cos.col(m).data()) * f;
-    response.middleCols<3>(6 * m) = -s * h_inverse * cos_coefficient;
-    response.middleCols<3>(6 * m + 3) = -s * h_inverse * sin_coefficient;
+    const Eigen::MatrixXd cos_coefficient =
+        block(g_cos, m) + 0.5 * block(q_sin, m) * f;
+    const Eigen::MatrixXd sin_coefficient =
+        block(g_sin, m) - 0.5 * block(q_cos, m) * f;
+    field.middleCols<3>(6 * m) = -s * h_inverse * cos_coefficient;
+    field.middleCols<3>(6 * m + 3) = -s * h_inverse * sin_coefficient;
   }
-  return response;
+  return field;
 }
 
 Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(

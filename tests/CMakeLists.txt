@@ -299,6 +299,25 @@ if(CISCAL_BUILD_BENCH)
   gtest_discover_tests(pa2_sweep_test DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS statistical)
 endif()
+# Multi-pivot recordings (issue 13 part 1, branch multipivot): episodes, the
+# joint tip and posts, their coverage.
+add_executable(multi_pivot_test multi_pivot_test.cc)
+target_link_libraries(multi_pivot_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(multi_pivot_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS statistical)
+add_executable(multi_pivot_app_test multi_pivot_app_test.cc)
+target_link_libraries(multi_pivot_app_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+target_compile_definitions(multi_pivot_app_test PRIVATE
+  CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>"
+  CISCAL_PIVOT_APP="$<TARGET_FILE:pivot_app>"
+  CISCAL_REGISTER_APP="$<TARGET_FILE:register_app>"
+  CISCAL_POSE_DATA_DIR="${PROJECT_SOURCE_DIR}/data/poses")
+add_dependencies(multi_pivot_app_test synth_poses_app pivot_app register_app)
+gtest_discover_tests(multi_pivot_app_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app)
+
 # Spin calibration (issue 13 part 3, branch spin): the axis estimators and
 # the tool-tip frame; the coverage of their 95% regions (bench/spin_sweep).
 add_executable(spin_axis_test spin_axis_test.cc)

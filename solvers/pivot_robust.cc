@@ -313,8 +313,12 @@ RobustPivotEstimate EstimatePivotRobustFromPoses(
   RobustPivotOptions without_metric = options;
   without_metric.tool_frame_metric = false;
   without_metric.refine.compute_covariance = false;
-  const RobustPivotEstimate isotropic =
-      FitPoseModel(poses, without_metric, pivot, &weighted);
+  RobustPivotEstimate isotropic;
+  try {
+    isotropic = FitPoseModel(poses, without_metric, pivot, &weighted);
+  } catch (const InputError&) {
+    return weighted;  // e.g. tukey leaves it too few frames: no check
+  }
   weighted.estimate.metric_check = CheckPoseMetric(
       poses, weighted.estimate, weighted.loss, isotropic.estimate,
       isotropic.loss, options.tracker, options.metric_check_level);

@@ -34,7 +34,8 @@ namespace ciscal {
 //      isotropic residual, and CheckPoseMetric (Hausman's test) of the two;
 //      where it rejects the weighting, the estimate stays the weighted one
 //      and its honest covariance takes in the two models' disagreement
-//      (ModelDisagreementCovariance). On the real scikit-surgery recording
+//      (AddModelDisagreement; no check when the isotropic fit fails, e.g.
+//      tukey leaves it too few frames). On the real scikit-surgery recording
 //      it rejects (the posts lie 5.7 mm apart, p 2e-8).
 // Why re-estimate sigma rather than an M-estimator with concomitant scale
 // (Huber's proposal 2): the median inside the 95% radius is not moved by the

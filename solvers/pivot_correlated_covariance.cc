@@ -177,6 +177,15 @@ double Hotelling3PValue(double t2, double nu) {
   return 1.0 - FisherCdf(t2 * d2 / (3.0 * (d2 + 2.0)), 3.0, d2);
 }
 
+void RedrawRegions(CorrelatedPivotUncertainty* uncertainty) {
+  uncertainty->tip =
+      MakePointUncertaintyAt(uncertainty->covariance.topLeftCorner<3, 3>(),
+                             uncertainty->tip_quantile_95);
+  uncertainty->post =
+      MakePointUncertaintyAt(uncertainty->covariance.bottomRightCorner<3, 3>(),
+                             uncertainty->quantile_95);
+}
+
 PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
                                         double quantile) {
   PointUncertainty result = MakePointUncertainty(covariance);
@@ -289,10 +298,7 @@ CorrelatedPivotUncertainty Summarise(
     result.tip_quantile_95 = kChiSquare3Dof95;
     result.tip_model_floor = true;
   }
-  result.tip = MakePointUncertaintyAt(result.covariance.topLeftCorner<3, 3>(),
-                                      result.tip_quantile_95);
-  result.post = MakePointUncertaintyAt(
-      result.covariance.bottomRightCorner<3, 3>(), result.quantile_95);
+  RedrawRegions(&result);
   return result;
 }
 

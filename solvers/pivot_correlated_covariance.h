@@ -110,6 +110,9 @@ double Hotelling3PValue(double t2, double nu);
 PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
                                         double quantile);
 
+// Sets tip and post from the covariance's blocks at their quantiles.
+void RedrawRegions(CorrelatedPivotUncertainty* uncertainty);
+
 // The algebraic and pose models: theta = (tip, post), e_k = R_k tip + p_k -
 // post, J_k = [R_k  -I]; `loss` is the one the estimate was fitted with
 // (trivial for the closed form). Uses estimate.pivot.tip and post; with the

@@ -50,10 +50,7 @@ CorrelatedPivotUncertainty AddModelDisagreement(
   // then lies two of them away, inside the 95% region.
   d << check.tip_difference_mm / 2.0, check.post_difference_mm / 2.0;
   result.covariance += d * d.transpose();
-  result.tip = MakePointUncertaintyAt(result.covariance.topLeftCorner<3, 3>(),
-                                      result.tip_quantile_95);
-  result.post = MakePointUncertaintyAt(
-      result.covariance.bottomRightCorner<3, 3>(), result.quantile_95);
+  RedrawRegions(&result);
   return result;
 }
 

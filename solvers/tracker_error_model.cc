@@ -216,10 +216,7 @@ CorrelatedPivotUncertainty AddTrackerError(
        &total.degrees_of_freedom, &total.quantile_95);
   grow(0, within.tip_model_floor, within.tip_degrees_of_freedom,
        &total.tip_degrees_of_freedom, &total.tip_quantile_95);
-  total.tip = MakePointUncertaintyAt(total.covariance.topLeftCorner<3, 3>(),
-                                     total.tip_quantile_95);
-  total.post = MakePointUncertaintyAt(
-      total.covariance.bottomRightCorner<3, 3>(), total.quantile_95);
+  RedrawRegions(&total);
   return total;
 }
 

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
 #include <iostream>
 #include <map>
@@ -62,7 +63,8 @@ DEFINE_int32(fault_every, 10, "Frames between injected faults.");
 DEFINE_double(accept_seconds, 60.0, "How long to wait for the client.");
 DEFINE_double(linger_seconds, 5.0,
               "After the last frame, how long to keep the connection open "
-              "for messages from the client (it may close first).");
+              "for messages from the client (it ends early when the client "
+              "closes).");
 
 namespace ciscal {
 namespace {
@@ -189,14 +191,20 @@ int Run(const std::vector<std::string>& args) {
       static_cast<unsigned long>(FLAGS_accept_seconds * 1000));
   if (!client) throw InputError("no client connected");
 
-  // What the client sends back, printed as it arrives.
+  // What the client sends back, printed as it arrives; `client_gone` ends
+  // the linger early.
   std::mutex print;
+  std::condition_variable client_gone;
+  bool reader_done = false;
   std::thread reader([&] {
     for (;;) {
       const IgtlMessage message =
           ReceiveIgtlMessage(client, 100, [] { return true; });
       if (message.kind != IgtlMessage::kTransform &&
           message.kind != IgtlMessage::kSkipped) {
+        const std::lock_guard<std::mutex> lock(print);
+        reader_done = true;
+        client_gone.notify_all();
         return;
       }
       if (message.kind == IgtlMessage::kTransform) {
@@ -259,8 +267,10 @@ int Run(const std::vector<std::string>& args) {
               << (connected ? "" : " (client gone)") << std::endl;
   }
   if (FLAGS_fault != "truncate") {
-    std::this_thread::sleep_for(
-        std::chrono::duration<double>(FLAGS_linger_seconds));
+    std::unique_lock<std::mutex> lock(print);
+    client_gone.wait_for(lock,
+                         std::chrono::duration<double>(FLAGS_linger_seconds),
+                         [&] { return reader_done; });
   }
   client->CloseSocket();
   reader.join();

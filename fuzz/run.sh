@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan + UBSan) into build-fuzz, makes
 # their seed corpora from the good files, and runs each target for SECONDS
-# (default 30), one after another, in one process each.
+# (default 30) in one process each, CISCAL_FUZZ_JOBS (default: the cores) at
+# a time; each target's output is printed whole when it ends.
 #   usage: fuzz/run.sh [SECONDS [TARGET...]]   e.g. fuzz/run.sh 600 empivot
-# A finding stops the script with libFuzzer's report and a reproducer in
-# <build>/artifacts/.
+# A finding fails the script (after the running targets end) with
+# libFuzzer's report and a reproducer in <build>/artifacts/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
@@ -38,7 +39,21 @@ declare -A suffix=([calbody]=calbody [calreadings]=calreadings
                    [auxiliary]=auxilliary1 [ctfiducials]=ct-fiducials
                    [emfiducials]=em-fiducialss [emnav]=EM-nav
                    [output2]=output2 [auxiliary2]=auxilliary2)
-mkdir -p "$build"/artifacts
+mkdir -p "$build"/artifacts "$build"/fuzz-logs
+rm -f "$build"/fuzz-logs/*.rc
+jobs_max=${CISCAL_FUZZ_JOBS:-$(nproc)}
+failed=()
+# Prints the log of every target that has ended, once.
+print_ended() {
+  local rc_file t
+  for rc_file in "$build"/fuzz-logs/*.rc; do
+    [ -e "$rc_file" ] || continue
+    t=$(basename "$rc_file" .rc)
+    cat "$build/fuzz-logs/$t.log"
+    [ "$(cat "$rc_file")" = 0 ] || failed+=("$t")
+    rm -f "$rc_file"
+  done
+}
 for t in "${targets[@]}"; do
   corpus="$build"/corpus/$t
   mkdir -p "$corpus"
@@ -101,8 +116,21 @@ for t in "${targets[@]}"; do
       if [ -f "$f" ]; then cp -f "$f" "$corpus/seed-$(basename "$f")"; fi
     done
   fi
-  echo "fuzz: $t for ${seconds}s ($(ls "$corpus" | wc -l) inputs in $corpus)"
-  "$build"/fuzz/fuzz_"$t" "$corpus" -dict="$dict" \
-    -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -artifact_prefix="$build"/artifacts/"$t"- -print_final_stats=1
+  while (($(jobs -rp | wc -l) >= jobs_max)); do wait -n || true; print_ended; done
+  log=$build/fuzz-logs/$t.log
+  {
+    echo "fuzz: $t for ${seconds}s ($(ls "$corpus" | wc -l) inputs in $corpus)" >"$log"
+    rc=0
+    "$build"/fuzz/fuzz_"$t" "$corpus" -dict="$dict" \
+      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -artifact_prefix="$build"/artifacts/"$t"- -print_final_stats=1 \
+      >>"$log" 2>&1 || rc=$?
+    echo "$rc" >"$log.rc.tmp" && mv "$log.rc.tmp" "$build/fuzz-logs/$t.rc"
+  } &
 done
+wait
+print_ended
+if ((${#failed[@]})); then
+  echo "fuzz: a finding in ${failed[*]} (reproducers in $build/artifacts/)" >&2
+  exit 1
+fi

@@ -317,7 +317,7 @@ TEST(PivotLiveTest, SendsTheResultBack) {
   TempDir dir;
   const std::string source = SynthRecording(dir, 300);
   const LiveRun run = RunLive(
-      dir, "'" + source + "' --rate_hz=100000 --linger_seconds=5",
+      dir, "'" + source + "' --rate_hz=100000 --linger_seconds=120",
       "--transform=StylusToReference --target_r95_mm=0 --max_frames=200 "
       "--send_result=StylusTipToStylus --format=json");
   ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;

@@ -61,6 +61,7 @@ target_sources(ciscal_solvers PRIVATE
 target_sources(ciscal_solvers PRIVATE
   pivot_episodes.cc
   multi_pivot.cc
+  multi_pivot_markers.cc
   landmark_digitization.cc)
 
 # Spin calibration (issue 13 part 3): the shaft axis and the tool-tip frame.

@@ -1,14 +1,25 @@
 #include "ciscal/solvers/landmark_digitization.h"
 
+#include <glog/logging.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 
 #include "ciscal/core/error.h"
 #include "ciscal/core/string_util.h"
 #include "ciscal/solvers/loss_scale.h"
+#include "ciscal/solvers/multi_pivot_markers.h"
 
 namespace ciscal {
 namespace {
+
+constexpr DigitizationModelInfo kDigitizationModels[] = {
+    {DigitizationModel::kPose, "pose", "multi_pivot",
+     "robust pose model weighted in the tool frame"},
+    {DigitizationModel::kMarkers, "markers", "multi_pivot_markers",
+     "robust joint marker model (the tool's marker geometry, every frame's "
+     "rotation, the tip and the posts)"},
+};
 
 // The post of each episode by the same-post rule (header, step 4).
 std::vector<int> SamePosts(const MultiPivotEstimate& per_episode,
@@ -76,6 +87,23 @@ std::vector<int> PostOfFrame(const PivotSegmentation& segmentation,
 
 }  // namespace
 
+const DigitizationModelInfo& DigitizationModelOf(DigitizationModel model) {
+  for (const DigitizationModelInfo& info : kDigitizationModels) {
+    if (info.model == model) return info;
+  }
+  return kDigitizationModels[0];
+}
+
+DigitizationModel ParseDigitizationModel(const std::string& name) {
+  std::string valid;
+  for (const DigitizationModelInfo& info : kDigitizationModels) {
+    if (name == info.name) return info.model;
+    valid += std::string(valid.empty() ? "" : ", ") + info.name;
+  }
+  throw InputError("unknown digitization model \"" + name +
+                   "\"; valid: " + valid);
+}
+
 void DigitizationOptions::Validate() const {
   episodes.Validate();
   solve.Validate();
@@ -85,11 +113,20 @@ void DigitizationOptions::Validate() const {
   if (required_posts < 0) {
     throw InputError("digitization: required_posts must be >= 0");
   }
+  if (model == DigitizationModel::kMarkers && solve.known_tip) {
+    throw InputError(
+        "digitization: a known tip goes with the pose model, not the marker "
+        "model");
+  }
 }
 
 LandmarkDigitization DigitizeLandmarks(const std::vector<Rigid3>& poses,
-                                       const DigitizationOptions& options) {
+                                       const DigitizationOptions& options,
+                                       const std::vector<PointCloud>& frames) {
   options.Validate();
+  const bool markers = options.model == DigitizationModel::kMarkers;
+  CHECK(!markers || frames.size() == poses.size())
+      << "the marker model needs the markers of every pose";
   const int num_frames = static_cast<int>(poses.size());
   LandmarkDigitization result;
   result.seed = SeedPivotTip(poses, options.episodes);
@@ -126,6 +163,12 @@ LandmarkDigitization DigitizeLandmarks(const std::vector<Rigid3>& poses,
     tip = result.estimate.tip;
     noise = TipNoise(poses, result.segmentation, result.post_of_episode,
                      result.estimate);
+  }
+  if (markers) {
+    result.estimate = SolveMultiPivotMarkers(
+        frames, poses,
+        PostOfFrame(result.segmentation, result.post_of_episode, num_frames),
+        static_cast<int>(result.estimate.posts.size()), options.solve);
   }
   const int found = static_cast<int>(result.estimate.posts.size());
   if (options.required_posts > 0 && found != options.required_posts) {

@@ -1,6 +1,7 @@
 #ifndef CISCAL_SOLVERS_LANDMARK_DIGITIZATION_H_
 #define CISCAL_SOLVERS_LANDMARK_DIGITIZATION_H_
 
+#include <string>
 #include <vector>
 
 #include "ciscal/core/point_cloud.h"
@@ -28,12 +29,30 @@ namespace ciscal {
 //      closer than the gate cannot be told apart;
 //   5. one tip and all posts jointly, episodes of one post sharing it.
 // Steps 2-5 run again with the tip and noise of step 5 (the seed's tip
-// error moves the tip positions the gate judges by).
+// error moves the tip positions the gate judges by). With the marker model
+// the episodes and posts are those of the pose model on the frames' poses
+// (registered from the markers), and step 5 runs once more on the markers
+// (SolveMultiPivotMarkers, solvers/multi_pivot_markers.h).
+//
+// The models, one table (landmark_digitization.cc): "pose" and "markers".
+enum class DigitizationModel { kPose, kMarkers };
+struct DigitizationModelInfo {
+  DigitizationModel model;
+  const char* name;         // pivot_app --model
+  const char* method;       // the JSON's "method"
+  const char* description;  // what the text report says it solved
+};
+const DigitizationModelInfo& DigitizationModelOf(DigitizationModel model);
+// Throws InputError naming the valid names.
+DigitizationModel ParseDigitizationModel(const std::string& name);
+
 struct DigitizationOptions {
   PivotEpisodeOptions episodes;
   MultiPivotOptions solve;  // solve.known_tip: just digitize the posts
   double same_post_quantile = 0.999;
   int required_posts = 0;  // 0: as found; N: exactly N or InputError
+  // kMarkers needs the frames' markers and takes no known tip.
+  DigitizationModel model = DigitizationModel::kPose;
 
   void Validate() const;  // throws InputError
 };
@@ -45,11 +64,13 @@ struct LandmarkDigitization {
   PivotTipSeed seed;  // windows' tip (not used when the tip was given)
 };
 
+// `frames`: the markers of each pose, for the marker model (else unused).
 // Throws InputError when no episode is found, when required_posts is set
 // and a different number of posts is found, and on what SolveMultiPivot
-// refuses.
-LandmarkDigitization DigitizeLandmarks(const std::vector<Rigid3>& poses,
-                                       const DigitizationOptions& options);
+// (or SolveMultiPivotMarkers) refuses.
+LandmarkDigitization DigitizeLandmarks(
+    const std::vector<Rigid3>& poses, const DigitizationOptions& options,
+    const std::vector<PointCloud>& frames = {});
 
 }  // namespace ciscal
 

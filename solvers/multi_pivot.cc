@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/multi_pivot_internal.h"
 #include "ciscal/solvers/pivot_consensus.h"
 #include "ciscal/solvers/pivot_pose_metric.h"
 #include "ciscal/solvers/tracker_error_model.h"
@@ -15,45 +16,8 @@
 namespace ciscal {
 namespace {
 
-struct Solution {
-  Vec3 tip = Vec3::Zero();
-  std::vector<Vec3> posts;
-};
-
-// The used frames and their posts; the parameters are [tip; q_1..q_P]
-// (no tip block when it is known).
-struct Problem {
-  const std::vector<Rigid3>* poses;
-  std::vector<int> frames;  // used, ascending
-  std::vector<int> post;    // post of frames[i]
-  int num_posts = 0;
-  bool free_tip = true;
-
-  int Size() const { return (free_tip ? 3 : 0) + 3 * num_posts; }
-  int PostOffset(int e) const { return (free_tip ? 3 : 0) + 3 * e; }
-  const Rigid3& Pose(int i) const { return (*poses)[frames[i]]; }
-
-  // S R^T (F tip - q) of used frame i.
-  Vec3 Residual(int i, const Solution& x, const Eigen::Matrix3d& s) const {
-    const Rigid3& pose = Pose(i);
-    return WhitenedPoseResidual(pose, x.tip, x.posts[post[i]], s);
-  }
-
-  // The poses moved by -q_e(k), so that every post is the origin: the
-  // single-post functions of the pose model then apply unchanged.
-  std::vector<Rigid3> Shifted(const Solution& x) const {
-    std::vector<Rigid3> shifted;
-    shifted.reserve(frames.size());
-    for (size_t i = 0; i < frames.size(); ++i) {
-      Rigid3 pose = Pose(static_cast<int>(i));
-      pose.translation() -= x.posts[post[i]];
-      shifted.push_back(pose);
-    }
-    return shifted;
-  }
-};
-
-std::vector<double> Weights(const Problem& problem, const Solution& x,
+std::vector<double> Weights(const MultiPivotProblem& problem,
+                            const MultiPivotSolution& x,
                             const Eigen::Matrix3d& s,
                             const ceres::LossFunction* loss) {
   std::vector<double> weights(problem.frames.size(), 1.0);
@@ -69,8 +33,9 @@ std::vector<double> Weights(const Problem& problem, const Solution& x,
 // equations of r_i = S (tip + R_i^T (p_i - q_e)), linear in (tip, q).
 // false when they are singular (a post without weight, or rotations that
 // do not determine the tip).
-bool SolveWeighted(const Problem& problem, const std::vector<double>& weights,
-                   const Eigen::Matrix3d& s, Solution* x) {
+bool SolveWeighted(const MultiPivotProblem& problem,
+                   const std::vector<double>& weights, const Eigen::Matrix3d& s,
+                   MultiPivotSolution* x) {
   const int p = problem.Size();
   const Eigen::Matrix3d m = s.transpose() * s;
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
@@ -110,16 +75,17 @@ bool SolveWeighted(const Problem& problem, const std::vector<double>& weights,
 
 // The M-estimate for `loss` (nullptr: least squares) from *x by IRLS, the
 // metric re-estimated from the weighted residuals before every solve.
-void Reweight(const Problem& problem, const ceres::LossFunction* loss,
+void Reweight(const MultiPivotProblem& problem, const ceres::LossFunction* loss,
               bool tool_frame_metric, const TrackerErrorModel& tracker,
-              int max_iterations, Solution* x, Eigen::Matrix3d* metric) {
+              int max_iterations, MultiPivotSolution* x,
+              Eigen::Matrix3d* metric) {
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     const std::vector<double> weights = Weights(problem, *x, *metric, loss);
     if (tool_frame_metric) {
       *metric = EstimatePoseMetric(problem.Shifted(*x), x->tip, Vec3::Zero(),
                                    weights, tracker);
     }
-    Solution next = *x;
+    MultiPivotSolution next = *x;
     if (!SolveWeighted(problem, weights, *metric, &next)) {
       throw InputError(
           "multi-pivot: the rotations do not determine the tip and posts "
@@ -144,7 +110,8 @@ double FixedBCorrection(double b) {
 // What the tracker's error field adds (tracker_error_model.h): frame i's
 // residual R_i tip + p_i - q_e(i) with Jacobian A_i = [R_i | -I at e(i)],
 // weighted by w_i R_i S^T S R_i^T.
-Eigen::MatrixXd TrackerCovariance(const Problem& problem, const Solution& x,
+Eigen::MatrixXd TrackerCovariance(const MultiPivotProblem& problem,
+                                  const MultiPivotSolution& x,
                                   const Eigen::Matrix3d& s,
                                   const ceres::LossFunction* loss,
                                   const TrackerErrorModel& tracker) {
@@ -174,55 +141,67 @@ Eigen::MatrixXd TrackerCovariance(const Problem& problem, const Solution& x,
   return field * field.transpose();
 }
 
-// The sandwich with a long-run middle, per block as the header says.
-void Covariance(const Problem& problem, const Solution& x,
-                const Eigen::Matrix3d& s, const LossOptions& loss_options,
-                const CorrelatedCovarianceOptions& options,
-                const TrackerErrorModel& tracker, MultiPivotEstimate* out) {
-  const int p = problem.Size();
-  const int num_used = static_cast<int>(problem.frames.size());
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
-  // Frame i's Jacobian J_i (3 x p, nonzero in the tip's block and its
-  // post's), and its terms.
-  const auto jacobian = [&](int i) {
+// Used frame i's terms of the pose model: e_i = S R_i^T (F_i tip - q_e(i)),
+// J_i nonzero in the tip's block and its post's.
+FrameTermsFn PoseModelTerms(const MultiPivotProblem& problem,
+                            const MultiPivotSolution& x,
+                            const Eigen::Matrix3d& s,
+                            const ceres::LossFunction* loss) {
+  return [&problem, &x, &s, loss](int i, FrameTerms* terms) {
+    const int p = problem.Size();
     Eigen::MatrixXd j = Eigen::MatrixXd::Zero(3, p);
     if (problem.free_tip) j.leftCols<3>() = s;
     j.middleCols<3>(problem.PostOffset(problem.post[i])) =
         -s * problem.Pose(i).linear().transpose();
-    return j;
-  };
-  std::vector<double> d1(num_used), d2(num_used);
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd h_irls = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd scores(p, num_used);
-  for (int i = 0; i < num_used; ++i) {
     const Vec3 e = problem.Residual(i, x, s);
     double rho[3] = {0.0, 1.0, 0.0};
     if (loss != nullptr) loss->Evaluate(e.squaredNorm(), rho);
-    d1[i] = rho[1];
-    d2[i] = rho[2];
-    const Eigen::MatrixXd j = jacobian(i);
     const Eigen::VectorXd g = j.transpose() * e;
-    h_irls += d1[i] * j.transpose() * j;
-    h += d1[i] * j.transpose() * j + 2.0 * d2[i] * g * g.transpose();
-    scores.col(i) = d1[i] * g;
+    terms->irls = rho[1] * j.transpose() * j;
+    terms->exact = terms->irls + 2.0 * rho[2] * g * g.transpose();
+    terms->score = rho[1] * g;
+  };
+}
+
+}  // namespace
+
+// The sandwich with a long-run middle, per block as the header says.
+void MultiPivotCovariance(
+    const MultiPivotProblem& problem, const MultiPivotSolution& x, int p,
+    const FrameTermsFn& frame_terms, const Eigen::MatrixXd& to_blocks,
+    const Eigen::Matrix3d& field_metric, const ceres::LossFunction* field_loss,
+    const CorrelatedCovarianceOptions& options,
+    const TrackerErrorModel& tracker, MultiPivotEstimate* out) {
+  const int num_used = static_cast<int>(problem.frames.size());
+  const bool transform_blocks = to_blocks.size() > 0;
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(p, p);
+  Eigen::MatrixXd h_irls = Eigen::MatrixXd::Zero(p, p);
+  Eigen::MatrixXd scores(p, num_used);
+  FrameTerms terms;
+  for (int i = 0; i < num_used; ++i) {
+    frame_terms(i, &terms);
+    h_irls += terms.irls;
+    h += terms.exact;
+    scores.col(i) = terms.score;
   }
   // Many frames on a redescending loss's falling side make the exact
   // Hessian indefinite; the IRLS one is then used.
   if (Eigen::LLT<Eigen::MatrixXd>(h).info() != Eigen::Success) h = h_irls;
-  const Eigen::MatrixXd h_inverse = h.inverse();
+  Eigen::MatrixXd h_inverse = h.inverse();
   Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(p, p);
   for (int i = 0; i < num_used; ++i) {
-    const Vec3 e = problem.Residual(i, x, s);
-    const Eigen::MatrixXd j = jacobian(i);
-    const Eigen::VectorXd g = j.transpose() * e;
-    const Eigen::MatrixXd hk =
-        d1[i] * j.transpose() * j + 2.0 * d2[i] * g * g.transpose();
-    spread += hk * h_inverse * hk;
+    frame_terms(i, &terms);
+    spread += terms.exact * h_inverse * terms.exact;
   }
-  const Eigen::MatrixXd shortfall = h_inverse * spread * h_inverse;
+  Eigen::MatrixXd shortfall = h_inverse * spread * h_inverse;
+  Eigen::MatrixXd influence = h_inverse * scores;
+  if (transform_blocks) {  // to the blocks [tip; q_1..q_P]
+    shortfall = to_blocks * shortfall * to_blocks.transpose();
+    h_inverse = to_blocks * h_inverse * to_blocks.transpose();
+    influence = to_blocks * influence;
+  }
   const LongRunCovariance lrc = EstimateLongRunCovariance(
-      h_inverse * scores, shortfall.trace() / h_inverse.trace(), {}, options);
+      influence, shortfall.trace() / h_inverse.trace(), {}, options);
   const double m = lrc.bandwidth + 1.0;
   const double joint_correction =
       FixedBCorrection(m * shortfall.trace() / h_inverse.trace());
@@ -231,9 +210,8 @@ void Covariance(const Problem& problem, const Solution& x,
   // post (pivot_correlated_covariance.cc): orientation error, through the
   // tip's lever, correlates the influence far longer than the pooled lag-1
   // autocorrelation shows.
-  const Eigen::MatrixXd influence = h_inverse * scores;
-  const int num_blocks = p / 3;
-  Eigen::VectorXd scale(p);
+  const int num_blocks = static_cast<int>(influence.rows()) / 3;
+  Eigen::VectorXd scale(3 * num_blocks);
   std::vector<double> dof(num_blocks);
   std::vector<int> bandwidth(num_blocks, lrc.bandwidth);
   std::vector<Eigen::Matrix3d> own_blocks(num_blocks);
@@ -288,7 +266,7 @@ void Covariance(const Problem& problem, const Solution& x,
   const int offset = problem.free_tip ? 3 : 0;
   out->tracker_accuracy_mm = tracker.accuracy_mm;
   const Eigen::MatrixXd field =
-      TrackerCovariance(problem, x, s, loss.get(), tracker);
+      TrackerCovariance(problem, x, field_metric, field_loss, tracker);
   // Satterthwaite per block, as AddTrackerError: the field is a model, not
   // an estimate, so the degrees of freedom grow with its share.
   for (int b = 0; b < num_blocks; ++b) {
@@ -299,9 +277,10 @@ void Covariance(const Problem& problem, const Solution& x,
   out->covariance = Eigen::MatrixXd::Zero(3 + 3 * problem.num_posts,
                                           3 + 3 * problem.num_posts);
   out->covariance_within = out->covariance;
-  out->covariance_within.bottomRightCorner(p, p) = covariance;
+  const int size = 3 * num_blocks;
+  out->covariance_within.bottomRightCorner(size, size) = covariance;
   covariance += field;
-  out->covariance.bottomRightCorner(p, p) = covariance;
+  out->covariance.bottomRightCorner(size, size) = covariance;
   if (problem.free_tip) {
     out->tip_degrees_of_freedom = dof[0];
     out->tip_uncertainty = MakePointUncertaintyAt(
@@ -315,8 +294,6 @@ void Covariance(const Problem& problem, const Solution& x,
         Hotelling3Quantile95(nu)));
   }
 }
-
-}  // namespace
 
 void MultiPivotOptions::Validate() const {
   if (auto_scale && loss.type == LossType::kTolerant) {
@@ -339,6 +316,45 @@ void MultiPivotOptions::Validate() const {
   ValidateTrackerErrorModel(tracker);
 }
 
+bool ChoosesScale(const MultiPivotOptions& options) {
+  return RejectionPoint(options.loss.type) > 0.0 && options.auto_scale;
+}
+
+void SettleMultiPivotScale(const MultiPivotOptions& options,
+                           double norm_per_scale, NoiseScale noise,
+                           const MultiPivotRefit& refit,
+                           MultiPivotEstimate* out) {
+  out->loss = options.loss;
+  LossScaleReport& report = out->scale;
+  if (ChoosesScale(options)) {
+    report.source = LossScaleSource::kAuto;
+    report.settled = false;
+    const auto to_scale = [&](const NoiseScale& n) {
+      return AutoLossScale(
+          options.loss.type,
+          n.Radius(options.rejection_quantile) / norm_per_scale);
+    };
+    while (report.refinements < options.max_scale_refinements &&
+           !report.settled) {
+      out->loss.scale_mm = to_scale(noise);
+      noise = refit(out->loss, &noise);
+      ++report.refinements;
+      report.settled = std::abs(to_scale(noise) - out->loss.scale_mm) <=
+                       options.scale_tolerance * out->loss.scale_mm;
+    }
+    report.noise = noise;
+    report.quantile = options.rejection_quantile;
+  } else {
+    report.source = options.loss.type == LossType::kTrivial
+                        ? LossScaleSource::kNone
+                        : LossScaleSource::kGiven;
+    report.refinements = 1;
+    report.noise = refit(out->loss, nullptr);
+  }
+  report.scale_mm =
+      options.loss.type == LossType::kTrivial ? 0.0 : out->loss.scale_mm;
+}
+
 MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
                                    const std::vector<int>& post_of_frame,
                                    int num_posts,
@@ -346,7 +362,7 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
   options.Validate();
   CHECK_EQ(poses.size(), post_of_frame.size());
   CHECK_GE(num_posts, 1);
-  Problem problem;
+  MultiPivotProblem problem;
   problem.poses = &poses;
   problem.num_posts = num_posts;
   problem.free_tip = !options.known_tip.has_value();
@@ -366,7 +382,7 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
                        " frames; it needs 3 or more");
     }
   }
-  Solution x;
+  MultiPivotSolution x;
   x.tip = options.known_tip.value_or(Vec3::Zero());
   x.posts.assign(num_posts, Vec3::Zero());
   Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();
@@ -374,44 +390,22 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
   out.loss = options.loss;
   // The least-squares start, isotropic.
   Reweight(problem, nullptr, false, options.tracker, 1, &x, &metric);
-  const bool rejects = RejectionPoint(options.loss.type) > 0.0;
-  LossScaleReport& report = out.scale;
-  if (rejects && options.auto_scale) {
+  NoiseScale noise;
+  if (ChoosesScale(options)) {
     Reweight(problem, nullptr, options.tool_frame_metric, options.tracker,
              options.max_iterations, &x, &metric);
-    NoiseScale noise = EstimatePoseNoise(problem.Shifted(x), x.tip,
-                                         Vec3::Zero(), nullptr, metric);
-    report.source = LossScaleSource::kAuto;
-    report.settled = false;
-    const auto to_scale = [&](const NoiseScale& n) {
-      return AutoLossScale(options.loss.type,
-                           n.Radius(options.rejection_quantile));
-    };
-    while (report.refinements < options.max_scale_refinements &&
-           !report.settled) {
-      out.loss.scale_mm = to_scale(noise);
-      Reweight(problem, MakeLoss(out.loss).get(), options.tool_frame_metric,
-               options.tracker, options.max_iterations, &x, &metric);
-      noise = EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(), &noise,
-                                metric);
-      ++report.refinements;
-      report.settled = std::abs(to_scale(noise) - out.loss.scale_mm) <=
-                       options.scale_tolerance * out.loss.scale_mm;
-    }
-    report.noise = noise;
-    report.quantile = options.rejection_quantile;
-  } else {
-    report.source = options.loss.type == LossType::kTrivial
-                        ? LossScaleSource::kNone
-                        : LossScaleSource::kGiven;
-    report.refinements = 1;
-    Reweight(problem, MakeLoss(out.loss).get(), options.tool_frame_metric,
-             options.tracker, options.max_iterations, &x, &metric);
-    report.noise = EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(),
-                                     nullptr, metric);
+    noise = EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(), nullptr,
+                              metric);
   }
-  report.scale_mm =
-      options.loss.type == LossType::kTrivial ? 0.0 : out.loss.scale_mm;
+  SettleMultiPivotScale(
+      options, 1.0, noise,
+      [&](const LossOptions& loss, const NoiseScale* previous) {
+        Reweight(problem, MakeLoss(loss).get(), options.tool_frame_metric,
+                 options.tracker, options.max_iterations, &x, &metric);
+        return EstimatePoseNoise(problem.Shifted(x), x.tip, Vec3::Zero(),
+                                 previous, metric);
+      },
+      &out);
 
   out.tip = x.tip;
   out.posts = x.posts;
@@ -433,9 +427,11 @@ MultiPivotEstimate SolveMultiPivot(const std::vector<Rigid3>& poses,
       ++kept;
     }
   }
-  report.inlier_fraction = static_cast<double>(kept) / out.used_frames;
-  Covariance(problem, x, metric, out.loss, options.covariance, options.tracker,
-             &out);
+  out.scale.inlier_fraction = static_cast<double>(kept) / out.used_frames;
+  MultiPivotCovariance(problem, x, problem.Size(),
+                       PoseModelTerms(problem, x, metric, loss.get()),
+                       Eigen::MatrixXd(), metric, loss.get(),
+                       options.covariance, options.tracker, &out);
   return out;
 }
 

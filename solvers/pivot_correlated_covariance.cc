@@ -9,6 +9,8 @@
 #include <functional>
 #include <memory>
 
+#include "ciscal/solvers/pivot_sandwich_internal.h"
+
 namespace ciscal {
 namespace {
 
@@ -302,14 +304,6 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
-// Frame k's part of the sandwich: its information in the IRLS form (rho''
-// left out) and exact, and its score.
-struct FrameTerms {
-  Eigen::MatrixXd irls, exact;
-  Eigen::VectorXd score;
-};
-using FrameTermsFn = std::function<void(int k, FrameTerms* terms)>;
-
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
 // many frames on its descending side, the IRLS one), and the leverage: the
@@ -356,12 +350,6 @@ std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
   return {rho[1], rho[2]};
 }
 
-Eigen::Matrix3d Skew(const Vec3& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Frame k's terms of the pose model at `estimate`'s solution with the loss it
 // was fitted with: e_k = R_k tip + p_k - post, J_k = [R_k  -I], whitened by
 // S R_k^T for the weighted model. Refers to poses and estimate.
@@ -398,6 +386,38 @@ FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
 }
 
 }  // namespace
+
+void MarkerModelFrameTerms(const PointCloud& markers,
+                           const Eigen::Matrix3d& rotation,
+                           const PointCloud& geometry, const Vec3& tip,
+                           const Vec3& post, const ceres::LossFunction* loss,
+                           bool profile_rotation, FrameTerms* terms) {
+  const int n = geometry.size();
+  const int p = 3 * n + 3;
+  // Residuals and Jacobians in theta (jt) and in a left rotation increment
+  // of R (jr), stacked over the markers.
+  Eigen::VectorXd e(3 * n);
+  Eigen::MatrixXd jt = Eigen::MatrixXd::Zero(3 * n, p);
+  Eigen::MatrixXd jr(3 * n, 3);
+  for (int j = 0; j < n; ++j) {
+    const Vec3 rh = rotation * (geometry.point(j) - tip);
+    e.segment<3>(3 * j) = markers.point(j) - rh - post;
+    jt.block<3, 3>(3 * j, 3 * j) = -rotation;
+    jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
+    jr.block<3, 3>(3 * j, 0) = Skew(rh);
+  }
+  const auto [d1, d2] = LossDerivatives(loss, e.squaredNorm());
+  Eigen::MatrixXd hk = jt.transpose() * jt;
+  if (profile_rotation) {
+    const Eigen::MatrixXd cross = jr.transpose() * jt;
+    hk -= cross.transpose() * (jr.transpose() * jr).ldlt().solve(cross);
+  }
+  // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
+  const Eigen::VectorXd g = jt.transpose() * e;
+  terms->irls = d1 * hk;
+  terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
+  terms->score = d1 * g;
+}
 
 CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
@@ -450,30 +470,10 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
   const auto frame_terms = [&](int k, FrameTerms* terms) {
-    const Eigen::Matrix3d rotation = estimate.poses[k].linear();
-    // Residuals and Jacobians in theta (jt) and in a left rotation
-    // increment of R_k (jr), stacked over the markers.
-    Eigen::VectorXd e(3 * n);
-    Eigen::MatrixXd jt = Eigen::MatrixXd::Zero(3 * n, p);
-    Eigen::MatrixXd jr(3 * n, 3);
-    for (int j = 0; j < n; ++j) {
-      const Vec3 rh = rotation * (estimate.geometry.point(j) - tip);
-      e.segment<3>(3 * j) = frames[k].point(j) - rh - post;
-      jt.block<3, 3>(3 * j, 3 * j) = -rotation;
-      jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
-      jr.block<3, 3>(3 * j, 0) = Skew(rh);
-    }
-    const auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
-    Eigen::MatrixXd hk = jt.transpose() * jt;
-    if (k > 0) {  // frame 0's rotation is the gauge, not a parameter
-      const Eigen::MatrixXd cross = jr.transpose() * jt;
-      hk -= cross.transpose() * (jr.transpose() * jr).ldlt().solve(cross);
-    }
-    // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
-    const Eigen::VectorXd g = jt.transpose() * e;
-    terms->irls = d1 * hk;
-    terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
-    terms->score = d1 * g;
+    // Frame 0's rotation is the gauge, not a parameter.
+    MarkerModelFrameTerms(frames[k], estimate.poses[k].linear(),
+                          estimate.geometry, tip, post, rho.get(), k > 0,
+                          terms);
   };
   Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Zero(6, p);
   for (int j = 0; j < n; ++j) {

@@ -2,6 +2,7 @@
 
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
+#include <glog/logging.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -42,21 +43,27 @@ void CheckFrames(const std::vector<PointCloud>& frames,
   }
 }
 
-// The unknowns of the joint problem in the gauge R_0 = I. The problem keeps
-// pointers into them, so they stay in place once it is built.
+// The unknowns of the joint problem in the gauge R_0 = I, frame k on post
+// post_of_frame[k] (all on post 0 when empty). The problem keeps pointers
+// into them, so they stay in place once it is built.
 struct JointParameters {
   std::vector<CeresQuaternion> rotations;
   std::vector<Vec3> relative;  // h_j = g_j - tip
-  Vec3 post = Vec3::Zero();
+  std::vector<Vec3> posts;
+  std::vector<int> post_of_frame;
+
+  int PostOf(size_t k) const {
+    return post_of_frame.empty() ? 0 : post_of_frame[k];
+  }
 };
 
 // Stage 1: the start in the gauge (rotate the initial probe frame by
 // Q = R_0) and the problem, one residual block per frame on the shared
-// `loss` (owned by the problem).
+// `loss` (owned by the problem); p->posts and p->post_of_frame are set.
 void BuildJointProblem(const std::vector<PointCloud>& frames,
-                       const ProbePoses& initial_poses,
-                       const PivotResult& initial, ceres::LossFunction* loss,
-                       JointParameters* p, ceres::Problem* problem) {
+                       const ProbePoses& initial_poses, const Vec3& tip,
+                       ceres::LossFunction* loss, JointParameters* p,
+                       ceres::Problem* problem) {
   const int n = initial_poses.geometry.size();
   const Eigen::Matrix3d q0 = initial_poses.poses[0].linear();
   for (const Rigid3& pose : initial_poses.poses) {
@@ -65,13 +72,12 @@ void BuildJointProblem(const std::vector<PointCloud>& frames,
   p->rotations[0] = {1.0, 0.0, 0.0, 0.0};
   p->relative.resize(n);
   for (int j = 0; j < n; ++j) {
-    p->relative[j] = q0 * (initial_poses.geometry.point(j) - initial.tip);
+    p->relative[j] = q0 * (initial_poses.geometry.point(j) - tip);
   }
-  p->post = initial.post;
   for (size_t k = 0; k < frames.size(); ++k) {
     std::vector<double*> blocks = {p->rotations[k].data()};
     for (Vec3& h : p->relative) blocks.push_back(h.data());
-    blocks.push_back(p->post.data());
+    blocks.push_back(p->posts[p->PostOf(k)].data());
     problem->AddResidualBlock(PivotMarkerFrameErrorTerm::Create(frames[k]),
                               loss, blocks);
     problem->SetManifold(p->rotations[k].data(), new ceres::QuaternionManifold);
@@ -79,38 +85,53 @@ void BuildJointProblem(const std::vector<PointCloud>& frames,
   problem->SetParameterBlockConstant(p->rotations[0].data());
 }
 
-// Stage 3: back to the PA1 probe frame (origin at the markers' centroid),
-// the per-frame residuals, the rejection and the noise level; the rejected
-// frames' rotations are held for the covariance.
+// Back to the PA1 probe frame (origin at the markers' centroid): the
+// geometry, tip and per-frame poses, and each frame's summed squared marker
+// residual.
+JointPostsFit ToProbeFrame(const std::vector<PointCloud>& frames,
+                           const JointParameters& p) {
+  const int n = static_cast<int>(p.relative.size());
+  JointPostsFit fit;
+  for (const Vec3& h : p.relative) fit.tip -= h;
+  fit.tip /= n;
+  Eigen::Matrix3Xd geometry(3, n);
+  for (int j = 0; j < n; ++j) geometry.col(j) = p.relative[j] + fit.tip;
+  fit.geometry = PointCloud(geometry);
+  fit.posts = p.posts;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const Eigen::Matrix3d rotation = FromCeresQuaternion(p.rotations[k]);
+    fit.poses.push_back(
+        MakeRigid(rotation, p.posts[p.PostOf(k)] - rotation * fit.tip));
+    fit.squared_norms.push_back(
+        (frames[k].points() -
+         fit.geometry.Transformed(fit.poses.back()).points())
+            .squaredNorm());
+  }
+  return fit;
+}
+
+// Stage 3: back to the probe frame, the per-frame residuals, the rejection
+// and the noise level; the rejected frames' rotations are held for the
+// covariance.
 void JointEpilogue(const std::vector<PointCloud>& frames,
                    const ceres::LossFunction* loss,
                    const RefineOptions& options, const JointParameters& p,
                    ceres::Problem* problem, PivotEstimate* estimate) {
   const int n = static_cast<int>(p.relative.size());
   const int num_frames = static_cast<int>(frames.size());
-  Vec3 tip = Vec3::Zero();
-  for (const Vec3& h : p.relative) tip -= h;
-  tip /= n;
-  Eigen::Matrix3Xd geometry(3, n);
-  for (int j = 0; j < n; ++j) geometry.col(j) = p.relative[j] + tip;
-  estimate->geometry = PointCloud(geometry);
-  estimate->pivot.tip = tip;
-  estimate->pivot.post = p.post;
+  JointPostsFit fit = ToProbeFrame(frames, p);
+  estimate->geometry = std::move(fit.geometry);
+  estimate->pivot.tip = fit.tip;
+  estimate->pivot.post = p.posts[0];
+  estimate->poses = std::move(fit.poses);
 
   double all_squares = 0.0;
-  std::vector<double> squared_norms;
-  for (int k = 0; k < num_frames; ++k) {
-    const Eigen::Matrix3d rotation = FromCeresQuaternion(p.rotations[k]);
-    estimate->poses.push_back(MakeRigid(rotation, p.post - rotation * tip));
-    const Eigen::Matrix3Xd error =
-        frames[k].points() -
-        estimate->geometry.Transformed(estimate->poses.back()).points();
-    const double s = error.squaredNorm();
+  const std::vector<double>& squared_norms = fit.squared_norms;
+  for (double s : squared_norms) {
     const double frame_rms = std::sqrt(s / n);
     estimate->pivot.frame_residuals_mm.push_back(frame_rms);
     estimate->pivot.max_mm = std::max(estimate->pivot.max_mm, frame_rms);
     all_squares += s;
-    squared_norms.push_back(s);
   }
   estimate->pivot.rms_mm = std::sqrt(all_squares / (n * num_frames));
   const BlockRejection rejection = RejectBlocks(loss, squared_norms);
@@ -133,7 +154,7 @@ void JointCovariance(const RefineOptions& options, const JointParameters& p,
   const int n = static_cast<int>(p.relative.size());
   std::vector<const double*> blocks;
   for (const Vec3& h : p.relative) blocks.push_back(h.data());
-  blocks.push_back(p.post.data());
+  blocks.push_back(p.posts[0].data());
   // The Schur complement of the per-frame rotations: linear in the frames,
   // where ceres::Covariance's dense SVD over every rotation was cubic.
   Eigen::MatrixXd covariance;
@@ -167,8 +188,9 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   const ceres::LossFunction* loss_view = loss.get();
 
   JointParameters parameters;
+  parameters.posts = {initial.post};
   ceres::Problem problem;
-  BuildJointProblem(frames, initial_poses, initial,
+  BuildJointProblem(frames, initial_poses, initial.tip,
                     loss.release() /* owned by `problem` */, &parameters,
                     &problem);
 
@@ -179,6 +201,30 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
   JointEpilogue(frames, loss_view, options, parameters, &problem, &estimate);
   JointCovariance(options, parameters, &problem, &estimate);
   return estimate;
+}
+
+JointPostsFit RefineJointPosts(const std::vector<PointCloud>& frames,
+                               const std::vector<int>& post_of_frame,
+                               const ProbePoses& initial_poses, const Vec3& tip,
+                               const std::vector<Vec3>& posts,
+                               const RefineOptions& options) {
+  options.Validate();
+  CheckFrames(frames, initial_poses);
+  CHECK_EQ(post_of_frame.size(), frames.size());
+  const int n = initial_poses.geometry.size();
+  JointParameters parameters;
+  parameters.posts = posts;
+  parameters.post_of_frame = post_of_frame;
+  ceres::Problem problem;
+  BuildJointProblem(frames, initial_poses, tip,
+                    MakeLoss(ScaledLossOptions(options.loss, std::sqrt(n)))
+                        .release() /* owned by `problem` */,
+                    &parameters, &problem);
+  const SolverStats solver =
+      SolveProblem(options, &problem, ceres::DENSE_SCHUR);
+  JointPostsFit fit = ToProbeFrame(frames, parameters);
+  fit.solver = solver;
+  return fit;
 }
 
 }  // namespace ciscal

@@ -50,6 +50,27 @@ PivotEstimate RefinePivotJoint(const std::vector<PointCloud>& frames,
                                const PivotResult& initial,
                                const RefineOptions& options = {});
 
+// The same model with a post per frame (landmark digitizing,
+// solvers/multi_pivot_markers.h):
+//   G_kj = R_k (g_j - tip) + q_e(k) + noise,   e(k) = post_of_frame[k],
+// in the same gauge, from `initial_poses` and the start's tip (in their
+// tool frame) and posts, with options.loss on each frame as above. Every
+// frame is used; the geometry, tip and poses come back in the probe frame
+// of the gauge (first frame's axes, markers' centroid). No covariance.
+struct JointPostsFit {
+  PointCloud geometry;
+  Vec3 tip = Vec3::Zero();
+  std::vector<Vec3> posts;
+  std::vector<Rigid3> poses;
+  std::vector<double> squared_norms;  // sum_j |e_kj|^2 per frame
+  SolverStats solver;
+};
+JointPostsFit RefineJointPosts(const std::vector<PointCloud>& frames,
+                               const std::vector<int>& post_of_frame,
+                               const ProbePoses& initial_poses, const Vec3& tip,
+                               const std::vector<Vec3>& posts,
+                               const RefineOptions& options);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_SOLVERS_PIVOT_JOINT_H_

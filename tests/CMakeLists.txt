@@ -341,3 +341,11 @@ target_compile_definitions(spin_app_test PRIVATE
   CISCAL_SYNTH_POSES_APP="$<TARGET_FILE:synth_poses_app>"
   CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(spin_app_test pivot_app synth_poses_app)
+
+# The multi-pivot marker model (issue 13 part 1, branch multimarker): the
+# joint tip and posts from the raw markers, their coverage.
+add_executable(multi_pivot_markers_test multi_pivot_markers_test.cc)
+target_link_libraries(multi_pivot_markers_test PRIVATE ciscal_test_support
+                      GTest::gtest_main ciscal_warnings)
+gtest_discover_tests(multi_pivot_markers_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS statistical)

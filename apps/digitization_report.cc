@@ -60,11 +60,11 @@ std::string DescribeMethod(const DigitizationOptions& options,
       "point for %g s while the tool origin moves %g mm (%g Hz; gate "
       "max(%g mm, the %g%% radius of the tip's noise)); episodes on one "
       "point (within the gate or by a %g%% test on their joint covariance) "
-      "are one post; one tip and all posts jointly, robust pose model "
-      "weighted in the tool frame, loss %s",
+      "are one post; one tip and all posts jointly, %s, loss %s",
       result.segmentation.gate_mm, e.window_s, e.min_shaft_motion_mm,
       e.frame_rate_hz, e.gate_mm, 100 * e.gate_quantile,
       100 * options.same_post_quantile,
+      DigitizationModelOf(options.model).description,
       LossTypeToString(result.estimate.loss.type));
 }
 
@@ -165,7 +165,7 @@ std::string DigitizationReportJson(const PivotInput& input,
   const auto list = [](const std::vector<std::string>& items) {
     return "[" + Join(items) + "]";
   };
-  field("method", JsonString("multi_pivot"));
+  field("method", JsonString(DigitizationModelOf(options.model).method));
   field("input", JsonString(input.source));
   field("frames", std::to_string(input.poses.size()));
   field("frame_rate_hz", JsonNumber(options.episodes.frame_rate_hz));

@@ -33,13 +33,15 @@ DEFINE_string(method, "robust",
               "below; or any method id of compare_app's list "
               "(solvers/pivot_methods.cc).");
 DEFINE_string(model, "",
-              "Model of --method=robust and ceres: pose (sum_k rho(|F_k tip "
-              "- post|^2) over the per-frame poses) or markers (joint "
-              "maximum likelihood over the raw markers). Default: markers "
-              "for marker recordings, pose for --poses.");
+              "Model of --method=robust and ceres, and of --pivots: pose "
+              "(sum_k rho(|F_k tip - post|^2) over the per-frame poses) or "
+              "markers (joint maximum likelihood over the raw markers). "
+              "Default: markers for marker recordings, pose for --poses "
+              "(and for --pivots with --tip).");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(pivots, "",
-              "A landmark-digitizing recording (--poses) that pivots on "
+              "A landmark-digitizing recording (--poses, --empivot, "
+              "--optpivot) that pivots on "
               "several points in turn: auto finds the pivot episodes and "
               "posts and solves one tip and all posts jointly; N requires N "
               "posts (solvers/landmark_digitization.h).");
@@ -88,12 +90,19 @@ const PivotMethodInfo& MethodFromFlags() {
 // loss from the shared flags.
 DigitizationOptions DigitizationOptionsFromFlags(
     const PivotCalibrationOptions& calibration) {
-  if (FLAGS_method != "robust" || !FLAGS_model.empty()) {
+  if (FLAGS_method != "robust") {
     throw InputError(
-        "--pivots runs the robust pose model; it takes no --method or "
-        "--model");
+        "--pivots runs the robust pose model (--model=pose) or marker model "
+        "(--model=markers); it takes no --method");
   }
   DigitizationOptions options;
+  // The single pivot's default: markers for marker recordings; a known tip
+  // goes with the pose model.
+  options.model = !FLAGS_model.empty()
+                      ? ParseDigitizationModel(FLAGS_model)
+                      : (FLAGS_poses.empty() && FLAGS_tip.empty()
+                             ? DigitizationModel::kMarkers
+                             : DigitizationModel::kPose);
   if (FLAGS_pivots != "auto" && !FLAGS_pivots.empty()) {
     uint64_t n = 0;
     if (!ParseUnsignedInteger(FLAGS_pivots, &n) || n < 1 || n > 10000) {
@@ -129,11 +138,12 @@ int RunDigitization(const PivotCalibrationOptions& calibration,
                     const std::optional<OutputRequest>& output,
                     const std::vector<std::string>& inputs) {
   const DigitizationOptions options = DigitizationOptionsFromFlags(calibration);
-  const PivotInput input = PivotInputFromFlags(calibration.registration);
-  if (input.poses.empty()) {
-    throw InputError("--pivots needs a pose recording (--poses=FILE_OR_DIR)");
-  }
-  const LandmarkDigitization result = DigitizeLandmarks(input.poses, options);
+  const bool markers = options.model == DigitizationModel::kMarkers;
+  const PivotInput input =
+      DigitizationInput(PivotInputFromFlags(calibration.registration), markers,
+                        calibration.registration);
+  const LandmarkDigitization result = DigitizeLandmarks(
+      input.poses, options, markers ? input.frames : std::vector<PointCloud>());
   const std::string json = DigitizationReportJson(input, options, result);
   std::cout << (FLAGS_format == "json"
                     ? json
@@ -210,6 +220,7 @@ int main(int argc, char** argv) {
       "        [--from_frame=StylusTip --to_frame=Stylus]]\n"
       "       [--spin=FILE_OR_DIR [--min_spin_deg=30]] (with --poses: the "
       "shaft axis, and --output writes the full tool-tip frame)\n"
-      "       --poses=... --pivots=auto|N [--tip=x,y,z] [--frame_rate_hz=20]",
+      "       --poses=...|--empivot=... --pivots=auto|N [--tip=x,y,z]\n"
+      "         [--model=pose|markers] [--frame_rate_hz=20]",
       ciscal::Run);
 }

@@ -12,6 +12,7 @@
 #include "ciscal/core/pose_io.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/solvers/pose_quality.h"
+#include "ciscal/solvers/probe_poses.h"
 #include "ciscal/solvers/tool_frame.h"
 #include "ciscal/solvers/tracker_error_model.h"
 
@@ -269,6 +270,35 @@ PivotEstimate EstimatePivotFromInput(const PivotInput& input,
     for (int& frame : estimate.rejected_frames) frame = numbers[frame];
   }
   return estimate;
+}
+
+PivotInput DigitizationInput(PivotInput input, bool markers,
+                             RegistrationMethod registration) {
+  if (markers && input.frames.empty()) {
+    throw InputError(
+        "--model=markers needs the markers (--empivot, --optpivot, or an NDI "
+        "CSV with marker columns); " +
+        input.source + " has none");
+  }
+  if (input.poses.empty()) {
+    input.poses = EstimateProbePoses(input.frames, registration).poses;
+  } else if (markers) {
+    PivotInput with_markers = input;
+    with_markers.poses.clear();
+    with_markers.frame_numbers.clear();
+    with_markers.frame_ids.clear();
+    for (int pose : input.marker_poses) {
+      with_markers.poses.push_back(input.poses[pose]);
+      if (!input.frame_numbers.empty()) {
+        with_markers.frame_numbers.push_back(input.frame_numbers[pose]);
+      }
+      if (!input.frame_ids.empty()) {
+        with_markers.frame_ids.push_back(input.frame_ids[pose]);
+      }
+    }
+    return with_markers;
+  }
+  return input;
 }
 
 }  // namespace ciscal

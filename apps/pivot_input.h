@@ -62,6 +62,14 @@ PivotEstimate EstimatePivotFromInput(const PivotInput& input,
                                      const PivotMethodInfo& method,
                                      const PivotCalibrationOptions& options);
 
+// The recording a landmark-digitizing run (pivot_app --pivots) segments
+// and solves: a pose recording's poses, or a marker recording's poses
+// registered from its markers (EstimateProbePoses: the tip in its probe
+// frame). With `markers`, only the poses that have markers, frames
+// numbered as in the source; InputError when the recording has none.
+PivotInput DigitizationInput(PivotInput input, bool markers,
+                             RegistrationMethod registration);
+
 // The shared flags --registration, --loss, --loss_scale, --loss_scale2,
 // --noise_sigma, --max_iterations, --min_rotation_deg copied into the
 // options (names parsed; the library validates the values).

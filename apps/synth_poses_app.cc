@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "apps/app_main.h"
+#include "ciscal/core/course_io.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/json_util.h"
 #include "ciscal/core/output_files.h"
@@ -38,8 +39,9 @@ DEFINE_int32(posts, 0,
              "transits, still moments and short slips "
              "(sim/synthetic_multi_pivot.h), its truth in pivot-truth.json, "
              "the posts in a model frame (turned 30 degrees about z, moved "
-             "by 10, -20, 1500 mm) in pivot-model.csv and their centroid in "
-             "pivot-targets.csv.");
+             "by 10, -20, 1500 mm) in pivot-model.csv, their centroid in "
+             "pivot-targets.csv and the measured markers of every frame in "
+             "pivot-empivot.txt (PA1 empivot format).");
 DEFINE_bool(revisit, false, "--posts: the last episode revisits post 0.");
 DEFINE_double(slipped_fraction, 0.0,
               "--posts: share of the pivoting frames slipped, in runs.");
@@ -190,6 +192,9 @@ int Run(const std::vector<std::string>& args) {
     out.Add(root + "-truth.json", truth_json);
     out.Add(root + "-model.csv", "label,x,y,z\n" + model_csv);
     out.Add(root + "-targets.csv", "label,x,y,z\n" + targets_csv);
+    // The markers themselves, for the marker model (pivot_app --empivot).
+    out.Add(root + "-empivot.txt",
+            PointFramesText(root + "-empivot.txt", frames));
   }
   // Drawn after the pivot recording, which stays the same with or without.
   SpinRecording spin;
@@ -212,7 +217,9 @@ int Run(const std::vector<std::string>& args) {
       root.c_str(), root.c_str(), root.c_str(), root.c_str(),
       truth_json.empty()
           ? ""
-          : (", " + root + "-truth.json, -model.csv, -targets.csv").c_str(),
+          : (", " + root +
+             "-truth.json, -model.csv, -targets.csv, -empivot.txt")
+                .c_str(),
       static_cast<unsigned long long>(FLAGS_seed), summary.c_str());
   if (FLAGS_posts == 0) {
     const PivotResult result = SolvePivotAlgebraic(recording.poses);

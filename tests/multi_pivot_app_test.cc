@@ -84,5 +84,52 @@ TEST(MultiPivotApp, Refusals) {
       << single.err;
 }
 
+// The marker model (branch multimarker): the same session's markers as a
+// PA1 empivot file; pivot_app picks the marker model for a marker
+// recording and reports the posts in the same JSON shape.
+TEST(MultiPivotApp, MarkerModelOnTheMarkers) {
+  TempDir dir;
+  Generate(dir);
+  const std::string markers = dir.path() + "/pivot-empivot.txt";
+  const std::string json = dir.path() + "/posts.json";
+  const CommandResult run = RunCommand(
+      kPivot + " --empivot=" + markers +
+      " --pivots=4 --frame_rate_hz=30 --format=json --output=" + json);
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_NE(run.out.find("\"method\": \"multi_pivot_markers\""),
+            std::string::npos);
+  EXPECT_NE(run.out.find("\"post_sigma_mm\""), std::string::npos);
+  EXPECT_NE(run.out.find("\"episodes\": ["), std::string::npos);
+  EXPECT_NE(run.out.find("\"unused_frames\""), std::string::npos);
+  const PointList posts = ReadPointList(json);
+  const PointList truth = ReadPointList(dir.path() + "/pivot-truth.json");
+  ASSERT_EQ(posts.points.size(), 4);
+  for (int p = 0; p < 4; ++p) {
+    EXPECT_LT((posts.points.point(p) - truth.points.point(p)).norm(), 0.5);
+  }
+  const CommandResult text = RunCommand(kPivot + " --empivot=" + markers +
+                                        " --pivots=auto --frame_rate_hz=30");
+  ASSERT_EQ(text.exit_code, 0) << text.output();
+  EXPECT_NE(text.out.find("robust joint marker model"), std::string::npos);
+  // --model=pose on the poses registered from the same markers.
+  const CommandResult pose =
+      RunCommand(kPivot + " --empivot=" + markers +
+                 " --pivots=auto --model=pose --frame_rate_hz=30");
+  ASSERT_EQ(pose.exit_code, 0) << pose.output();
+  EXPECT_NE(pose.out.find("robust pose model"), std::string::npos);
+
+  const auto refused = [&](const std::string& flags, const std::string& what) {
+    const CommandResult bad = RunCommand(kPivot + " " + flags);
+    EXPECT_EQ(bad.exit_code, 1) << flags << ": " << bad.output();
+    EXPECT_NE(bad.err.find(what), std::string::npos) << bad.err;
+  };
+  refused("--poses=" + dir.path() + "/pivot.csv --pivots=auto --model=markers",
+          "--model=markers needs the markers");
+  refused("--empivot=" + markers + " --tip=0,0,-150 --model=markers",
+          "a known tip goes with the pose model");
+  refused("--empivot=" + markers + " --pivots=auto --model=joint",
+          "unknown --model \"joint\"; valid: pose, markers");
+}
+
 }  // namespace
 }  // namespace ciscal

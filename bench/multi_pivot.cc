@@ -7,7 +7,9 @@
 // radius), the one that happens to lie closest to the truth (an oracle no
 // user has), and any episode (RMSE over all of them). Also: how often every
 // episode and post was found, and the 95% coverage of the joint tip and
-// posts.
+// posts. Then the same for the marker model (solvers/multi_pivot_markers.h:
+// the joint tip from the markers) against the single-post robust marker
+// model (robust_markers) on one episode's markers.
 
 #include <gflags/gflags.h>
 
@@ -26,6 +28,8 @@
 #include "ciscal/solvers/landmark_digitization.h"
 #include "ciscal/solvers/pivot_methods.h"
 #include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/tool_frame.h"
+#include "ciscal/solvers/tracker_error_model.h"
 
 DEFINE_int32(trials, 200, "Trials per scenario.");
 DEFINE_uint64(seed, 1313, "Base seed; trial i uses TrialRng(seed, i).");
@@ -50,10 +54,15 @@ std::vector<Scenario> Scenarios() {
   noisy.noise_sigma_mm = 0.25;
   MultiPivotScenario long_tool = done_when;
   long_tool.tip_offset_mm = 400.0;
+  // A new smooth tracker error field per session, which the estimate's
+  // total region is told of (--tracker): does it cover over sessions?
+  MultiPivotScenario field = done_when;
+  field.field_accuracy_mm = 0.25;
   return {{"clean (4 posts)", clean},
           {"transits, pauses, slips, 10% slipped, revisit", done_when},
           {"the same, marker noise 0.25 mm", noisy},
-          {"the same as the second, 400 mm tip", long_tool}};
+          {"the same as the second, 400 mm tip", long_tool},
+          {"the second + tracker field 0.25 mm, new each", field}};
 }
 
 struct Trial {
@@ -72,7 +81,8 @@ bool Covers(const PointUncertainty& u, const Vec3& error) {
          axis * axis / eigen.eigenvalues().maxCoeff();
 }
 
-Trial RunTrial(const MultiPivotScenario& scenario, uint64_t seed, int i) {
+Trial RunTrial(const MultiPivotScenario& scenario, DigitizationModel model,
+               uint64_t seed, int i) {
   Rng rng = TrialRng(seed, i);
   const MultiPivotRecording truth = GenerateMultiPivotRecording(scenario, &rng);
   std::vector<Rigid3> poses;
@@ -81,7 +91,15 @@ Trial RunTrial(const MultiPivotScenario& scenario, uint64_t seed, int i) {
   }
   DigitizationOptions options;
   options.episodes.frame_rate_hz = truth.rate_hz;
-  const LandmarkDigitization result = DigitizeLandmarks(poses, options);
+  options.model = model;
+  // The field the recording has (none but in the last scenario).
+  TrackerErrorModel tracker;
+  tracker.accuracy_mm = scenario.field_accuracy_mm;
+  tracker.correlation_length_mm = scenario.field_length_mm;
+  options.solve.tracker = tracker;
+  const bool markers = model == DigitizationModel::kMarkers;
+  const LandmarkDigitization result = DigitizeLandmarks(
+      poses, options, markers ? truth.frames : std::vector<PointCloud>());
   Trial trial;
   const MultiPivotEstimate& estimate = result.estimate;
   trial.found = result.segmentation.episodes.size() == truth.episodes.size() &&
@@ -100,17 +118,31 @@ Trial RunTrial(const MultiPivotScenario& scenario, uint64_t seed, int i) {
                                     estimate.posts[p] - truth.posts[p]);
     }
   }
-  const PivotMethodInfo& robust = FindPivotMethod("robust_pose");
+  const PivotMethodInfo& robust =
+      FindPivotMethod(markers ? "robust_markers" : "robust_pose");
   PivotCalibrationOptions single;
   single.refine.loss.type = LossType::kArctan;
   single.robust.auto_scale = true;
+  single.tracker = tracker;
   double best_radius = 1e300;
   trial.oracle = 1e300;
   for (const PivotEpisode& episode : result.segmentation.episodes) {
-    const std::vector<Rigid3> frames(poses.begin() + episode.first_frame,
-                                     poses.begin() + episode.last_frame + 1);
-    const PivotEstimate one = EstimatePivotFromPoses(robust, frames, single);
-    const double error = (one.pivot.tip - truth.tip).norm();
+    const int first = episode.first_frame, end = episode.last_frame + 1;
+    const std::vector<Rigid3> on(poses.begin() + first, poses.begin() + end);
+    Vec3 tip;
+    PivotEstimate one;
+    if (markers) {
+      // From the model's frame to the tool definition's, as pivot_app does.
+      const std::vector<PointCloud> frames(truth.frames.begin() + first,
+                                           truth.frames.begin() + end);
+      one = EstimatePivot(robust, frames, single);
+      tip = ModelToToolFrame(one.geometry, MarkersInToolFrame(on, frames)) *
+            one.pivot.tip;
+    } else {
+      one = EstimatePivotFromPoses(robust, on, single);
+      tip = one.pivot.tip;
+    }
+    const double error = (tip - truth.tip).norm();
     trial.any.push_back(error);
     trial.oracle = std::min(trial.oracle, error);
     if (Radius95(HeadlineTip(one)) < best_radius) {
@@ -127,21 +159,15 @@ double Rms(const std::vector<double>& values) {
   return std::sqrt(sum / values.size());
 }
 
-int Run(const std::vector<std::string>& args) {
-  if (!args.empty()) throw InputError("unexpected argument " + args[0]);
-  CheckFlagRange("trials", FLAGS_trials, 1, 1e6);
-  CheckFlagRange("threads", FLAGS_threads, 1, 256);
-  std::printf(
-      "multi-pivot tip RMSE (mm), seed %llu, trials %d per scenario (trial i: "
-      "TrialRng(seed, i)); single episode = robust_pose on its frames\n",
-      static_cast<unsigned long long>(FLAGS_seed), FLAGS_trials);
+// One row per scenario for `model`.
+void PrintModel(DigitizationModel model) {
   std::printf("%-48s %7s %8s %8s %8s %8s %8s %7s %7s %7s\n", "scenario",
               "found", "joint", "claimed", "picked", "oracle", "any", "joint/p",
               "tip95", "post95");
   for (const Scenario& s : Scenarios()) {
     std::vector<Trial> trials(FLAGS_trials);
     ParallelFor(FLAGS_trials, FLAGS_threads, [&](int64_t i) {
-      trials[i] = RunTrial(s.scenario, FLAGS_seed, static_cast<int>(i));
+      trials[i] = RunTrial(s.scenario, model, FLAGS_seed, static_cast<int>(i));
     });
     std::vector<double> joint, claimed, picked, oracle, any;
     int found = 0, tip_covered = 0, posts = 0, posts_covered = 0;
@@ -162,6 +188,25 @@ int Run(const std::vector<std::string>& args) {
         Rms(picked), Rms(oracle), Rms(any), Rms(joint) / Rms(picked),
         100.0 * tip_covered / FLAGS_trials,
         posts > 0 ? 100.0 * posts_covered / posts : 0.0);
+  }
+}
+
+int Run(const std::vector<std::string>& args) {
+  if (!args.empty()) throw InputError("unexpected argument " + args[0]);
+  CheckFlagRange("trials", FLAGS_trials, 1, 1e6);
+  CheckFlagRange("threads", FLAGS_threads, 1, 256);
+  std::printf(
+      "multi-pivot tip RMSE (mm), seed %llu, trials %d per scenario (trial i: "
+      "TrialRng(seed, i)); single episode = robust_pose on its frames\n",
+      static_cast<unsigned long long>(FLAGS_seed), FLAGS_trials);
+  for (DigitizationModel model :
+       {DigitizationModel::kPose, DigitizationModel::kMarkers}) {
+    if (model == DigitizationModel::kMarkers) {
+      std::printf(
+          "\nmarker model (pivot_app --pivots on the markers); single episode "
+          "= robust_markers on its markers\n");
+    }
+    PrintModel(model);
   }
   return 0;
 }

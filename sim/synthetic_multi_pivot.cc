@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ciscal/sim/smooth_error_field.h"
 #include "ciscal/sim/synthetic.h"
 
 namespace ciscal {
@@ -257,6 +258,17 @@ MultiPivotRecording GenerateMultiPivotRecording(const MultiPivotScenario& s,
       markers.col(j) += s.noise_sigma_mm * noise;
     }
     out.frames.push_back(PointCloud(markers));
+  }
+  if (s.field_accuracy_mm > 0.0) {
+    const SmoothErrorField field = RandomSmoothErrorField(
+        s.field_accuracy_mm, s.field_length_mm, s.field_modes, rng);
+    for (PointCloud& frame : out.frames) {
+      Eigen::Matrix3Xd markers = frame.points();
+      for (int j = 0; j < markers.cols(); ++j) {
+        markers.col(j) += field.Displacement(markers.col(j));
+      }
+      frame = PointCloud(markers);
+    }
   }
   out.kinds = std::move(t.kinds);
   out.episode_of_frame = std::move(t.episodes);

@@ -66,6 +66,13 @@ struct MultiPivotScenario {
   // deviation (degrees) and correlation time (seconds).
   double orientation_error_deg = 0.1;
   double orientation_correlation_s = 0.25;
+  // A smooth tracker error field of this 3D RMS (RandomSmoothErrorField,
+  // new per recording, drawn after everything else so that the rest of the
+  // recording is the same with or without it): every marker at x is
+  // measured at x + e(x). 0: none.
+  double field_accuracy_mm = 0.0;
+  double field_length_mm = 200.0;
+  int field_modes = 256;
 };
 
 // What a frame of the recording is.

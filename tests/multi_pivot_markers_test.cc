@@ -25,37 +25,15 @@
 #include "ciscal/solvers/probe_poses.h"
 #include "ciscal/solvers/registration.h"
 #include "ciscal/solvers/tool_frame.h"
+#include "tests/multi_pivot_support.h"
 
 namespace ciscal {
 namespace {
 
-// The scenario: transits, pauses, short slips, 10% slipped frames,
-// a revisit of the first post.
-MultiPivotScenario DoneWhenScenario() {
-  MultiPivotScenario s;
-  s.num_posts = 4;
-  s.revisit_first = true;
-  s.slipped_fraction = 0.1;
-  return s;
-}
-
-// Poses registered from the markers (the tool definition onto each frame):
-// the tip is then in the tool definition's frame, the truth's.
-std::vector<Rigid3> RegisteredPoses(const MultiPivotRecording& recording) {
-  std::vector<Rigid3> poses;
-  for (const PointCloud& frame : recording.frames) {
-    poses.push_back(
-        Register(RegistrationMethod::kHorn, recording.geometry, frame));
-  }
-  return poses;
-}
-
 LandmarkDigitization DigitizeMarkers(const MultiPivotRecording& recording) {
-  DigitizationOptions options;
-  options.episodes.frame_rate_hz = recording.rate_hz;
+  DigitizationOptions options = OptionsFor(recording);
   options.model = DigitizationModel::kMarkers;
-  return DigitizeLandmarks(RegisteredPoses(recording), options,
-                           recording.frames);
+  return DigitizeLandmarks(TrackerPoses(recording), options, recording.frames);
 }
 
 // The true episodes' posts per frame (-1 outside them).
@@ -65,13 +43,6 @@ std::vector<int> TruePostOfFrame(const MultiPivotRecording& recording) {
     post.push_back(e < 0 ? -1 : recording.episodes[e].post);
   }
   return post;
-}
-
-bool Covers(const PointUncertainty& u, const Vec3& error) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(u.covariance);
-  const double axis = u.semi_axes_95_mm.maxCoeff();
-  const double quantile = axis * axis / eigen.eigenvalues().maxCoeff();
-  return error.dot(u.covariance.inverse() * error) <= quantile;
 }
 
 // The Done-when for the marker model: the joint tip error at or
@@ -90,7 +61,7 @@ TEST(MultiPivotMarkers, JointTipBeatsTheBestSingleEpisode) {
     Rng rng = TrialRng(1302, trial);
     const MultiPivotRecording truth =
         GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
-    const std::vector<Rigid3> poses = RegisteredPoses(truth);
+    const std::vector<Rigid3> poses = TrackerPoses(truth);
     const LandmarkDigitization result = DigitizeMarkers(truth);
     joint_se += (result.estimate.tip - truth.tip).squaredNorm();
     claimed += result.estimate.tip_uncertainty.covariance.trace();
@@ -173,7 +144,7 @@ TEST(MultiPivotMarkers, TipCovarianceIsFreeOfTheGauge) {
   const MultiPivotRecording truth =
       GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
   std::vector<PointCloud> frames = truth.frames;
-  std::vector<Rigid3> poses = RegisteredPoses(truth);
+  std::vector<Rigid3> poses = TrackerPoses(truth);
   std::vector<int> post = TruePostOfFrame(truth);
   const int num_posts = static_cast<int>(truth.posts.size());
   const MultiPivotEstimate forward =

@@ -18,45 +18,10 @@
 #include "ciscal/solvers/pivot_types.h"
 #include "ciscal/solvers/registration.h"
 #include "ciscal/solvers/tracker_error_model.h"
+#include "tests/multi_pivot_support.h"
 
 namespace ciscal {
 namespace {
-
-// The scenario: transits, pauses, short slips, 10% slipped frames,
-// a revisit of the first post.
-MultiPivotScenario DoneWhenScenario() {
-  MultiPivotScenario s;
-  s.num_posts = 4;
-  s.revisit_first = true;
-  s.slipped_fraction = 0.1;
-  return s;
-}
-
-// Poses as a tracker reports them: the tool definition registered to the
-// measured markers.
-std::vector<Rigid3> TrackerPoses(const MultiPivotRecording& recording) {
-  std::vector<Rigid3> poses;
-  for (const PointCloud& frame : recording.frames) {
-    poses.push_back(
-        Register(RegistrationMethod::kHorn, recording.geometry, frame));
-  }
-  return poses;
-}
-
-DigitizationOptions OptionsFor(const MultiPivotRecording& recording) {
-  DigitizationOptions options;
-  options.episodes.frame_rate_hz = recording.rate_hz;
-  return options;
-}
-
-// Inside the 95% ellipsoid: (x - truth)^T C^-1 (x - truth) at most the
-// quantile its semi-axes were drawn at.
-bool Covers(const PointUncertainty& u, const Vec3& error) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(u.covariance);
-  const double axis = u.semi_axes_95_mm.maxCoeff();
-  const double quantile = axis * axis / eigen.eigenvalues().maxCoeff();
-  return error.dot(u.covariance.inverse() * error) <= quantile;
-}
 
 TEST(MultiPivot, EveryEpisodeAndPostIsFound) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {

@@ -256,14 +256,7 @@ PivotEstimate EstimatePivotFromInput(const PivotInput& input,
       }
     }
     // The model's own frame to the tool frame the tracker's poses use.
-    const Rigid3 to_tool = ModelToToolFrame(
-        estimate.geometry, MarkersInToolFrame(poses, input.frames));
-    estimate.pivot.tip = to_tool * estimate.pivot.tip;
-    if (estimate.tip.valid) {
-      const Eigen::Matrix3d r = to_tool.linear();
-      estimate.tip =
-          MakePointUncertainty(r * estimate.tip.covariance * r.transpose());
-    }
+    MoveTipToToolFrame(poses, input.frames, &estimate);
   }
   // Report rejected frames by the source's numbering.
   if (!numbers.empty()) {

@@ -28,7 +28,6 @@
 #include "ciscal/solvers/landmark_digitization.h"
 #include "ciscal/solvers/pivot_methods.h"
 #include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tool_frame.h"
 #include "ciscal/solvers/tracker_error_model.h"
 
 DEFINE_int32(trials, 200, "Trials per scenario.");
@@ -118,8 +117,6 @@ Trial RunTrial(const MultiPivotScenario& scenario, DigitizationModel model,
                                     estimate.posts[p] - truth.posts[p]);
     }
   }
-  const PivotMethodInfo& robust =
-      FindPivotMethod(markers ? "robust_markers" : "robust_pose");
   PivotCalibrationOptions single;
   single.refine.loss.type = LossType::kArctan;
   single.robust.auto_scale = true;
@@ -127,22 +124,9 @@ Trial RunTrial(const MultiPivotScenario& scenario, DigitizationModel model,
   double best_radius = 1e300;
   trial.oracle = 1e300;
   for (const PivotEpisode& episode : result.segmentation.episodes) {
-    const int first = episode.first_frame, end = episode.last_frame + 1;
-    const std::vector<Rigid3> on(poses.begin() + first, poses.begin() + end);
-    Vec3 tip;
-    PivotEstimate one;
-    if (markers) {
-      // From the model's frame to the tool definition's, as pivot_app does.
-      const std::vector<PointCloud> frames(truth.frames.begin() + first,
-                                           truth.frames.begin() + end);
-      one = EstimatePivot(robust, frames, single);
-      tip = ModelToToolFrame(one.geometry, MarkersInToolFrame(on, frames)) *
-            one.pivot.tip;
-    } else {
-      one = EstimatePivotFromPoses(robust, on, single);
-      tip = one.pivot.tip;
-    }
-    const double error = (tip - truth.tip).norm();
+    const PivotEstimate one =
+        CalibrateOneEpisode(poses, truth.frames, episode, model, single);
+    const double error = (one.pivot.tip - truth.tip).norm();
     trial.any.push_back(error);
     trial.oracle = std::min(trial.oracle, error);
     if (Radius95(HeadlineTip(one)) < best_radius) {

@@ -9,6 +9,7 @@
 #include "ciscal/core/string_util.h"
 #include "ciscal/solvers/loss_scale.h"
 #include "ciscal/solvers/multi_pivot_markers.h"
+#include "ciscal/solvers/tool_frame.h"
 
 namespace ciscal {
 namespace {
@@ -178,6 +179,24 @@ LandmarkDigitization DigitizeLandmarks(const std::vector<Rigid3>& poses,
                      std::to_string(options.required_posts) + " were required");
   }
   return result;
+}
+
+PivotEstimate CalibrateOneEpisode(const std::vector<Rigid3>& poses,
+                                  const std::vector<PointCloud>& frames,
+                                  const PivotEpisode& episode,
+                                  DigitizationModel model,
+                                  const PivotCalibrationOptions& options) {
+  const int first = episode.first_frame, end = episode.last_frame + 1;
+  const std::vector<Rigid3> on(poses.begin() + first, poses.begin() + end);
+  if (model == DigitizationModel::kPose) {
+    return EstimatePivotFromPoses(FindPivotMethod("robust_pose"), on, options);
+  }
+  const std::vector<PointCloud> markers(frames.begin() + first,
+                                        frames.begin() + end);
+  PivotEstimate estimate =
+      EstimatePivot(FindPivotMethod("robust_markers"), markers, options);
+  MoveTipToToolFrame(on, markers, &estimate);
+  return estimate;
 }
 
 }  // namespace ciscal

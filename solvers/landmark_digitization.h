@@ -7,6 +7,7 @@
 #include "ciscal/core/point_cloud.h"
 #include "ciscal/solvers/multi_pivot.h"
 #include "ciscal/solvers/pivot_episodes.h"
+#include "ciscal/solvers/pivot_methods.h"
 
 namespace ciscal {
 
@@ -71,6 +72,16 @@ struct LandmarkDigitization {
 LandmarkDigitization DigitizeLandmarks(
     const std::vector<Rigid3>& poses, const DigitizationOptions& options,
     const std::vector<PointCloud>& frames = {});
+
+// The baseline the joint solve is measured against: one episode's frames
+// (first to last, slips included) calibrated alone by the model's
+// single-post robust method (robust_pose; robust_markers on `frames`), the
+// tip in the tool frame of `poses` (MoveTipToToolFrame).
+PivotEstimate CalibrateOneEpisode(const std::vector<Rigid3>& poses,
+                                  const std::vector<PointCloud>& frames,
+                                  const PivotEpisode& episode,
+                                  DigitizationModel model,
+                                  const PivotCalibrationOptions& options);
 
 }  // namespace ciscal
 

@@ -30,4 +30,17 @@ Rigid3 ModelToToolFrame(const PointCloud& geometry,
   return Register(RegistrationMethod::kHorn, geometry, tool_markers);
 }
 
+void MoveTipToToolFrame(const std::vector<Rigid3>& poses,
+                        const std::vector<PointCloud>& markers,
+                        PivotEstimate* estimate) {
+  const Rigid3 to_tool =
+      ModelToToolFrame(estimate->geometry, MarkersInToolFrame(poses, markers));
+  estimate->pivot.tip = to_tool * estimate->pivot.tip;
+  if (estimate->tip.valid) {
+    const Eigen::Matrix3d r = to_tool.linear();
+    estimate->tip =
+        MakePointUncertainty(r * estimate->tip.covariance * r.transpose());
+  }
+}
+
 }  // namespace ciscal

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "ciscal/core/point_cloud.h"
+#include "ciscal/solvers/pivot_types.h"
 
 namespace ciscal {
 
@@ -25,6 +26,14 @@ PointCloud MarkersInToolFrame(const std::vector<Rigid3>& poses,
 // ModelToToolFrame(...) * t in the tool frame.
 Rigid3 ModelToToolFrame(const PointCloud& geometry,
                         const PointCloud& tool_markers);
+
+// A marker-model estimate's tip (and the tip's independent-noise
+// covariance, when valid) moved from the model's frame into the tool frame
+// of `poses`, the poses of `markers`' frames (ModelToToolFrame of its
+// geometry onto MarkersInToolFrame(poses, markers)).
+void MoveTipToToolFrame(const std::vector<Rigid3>& poses,
+                        const std::vector<PointCloud>& markers,
+                        PivotEstimate* estimate);
 
 }  // namespace ciscal
 

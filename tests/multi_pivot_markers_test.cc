@@ -8,11 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <string>
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
@@ -20,8 +16,6 @@
 #include "ciscal/solvers/landmark_digitization.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_types.h"
 #include "ciscal/solvers/probe_poses.h"
 #include "ciscal/solvers/registration.h"
 #include "ciscal/solvers/tool_frame.h"
@@ -29,12 +23,6 @@
 
 namespace ciscal {
 namespace {
-
-LandmarkDigitization DigitizeMarkers(const MultiPivotRecording& recording) {
-  DigitizationOptions options = OptionsFor(recording);
-  options.model = DigitizationModel::kMarkers;
-  return DigitizeLandmarks(TrackerPoses(recording), options, recording.frames);
-}
 
 // The true episodes' posts per frame (-1 outside them).
 std::vector<int> TruePostOfFrame(const MultiPivotRecording& recording) {
@@ -45,94 +33,15 @@ std::vector<int> TruePostOfFrame(const MultiPivotRecording& recording) {
   return post;
 }
 
-// The Done-when for the marker model: the joint tip error at or
-// below the best single-episode calibration's (the single-post robust
-// marker model on one episode's markers, best = the smallest claimed 95%
-// radius) and within 1.2 times its own bound (RMS error against the RMS
-// of its claimed sigma).
+// The Done-when, as tests/multi_pivot_test.cc asks it of the pose
+// model, with the single-post robust marker model on one episode's markers
+// as the baseline; and every episode found and put on its post.
 TEST(MultiPivotMarkers, JointTipBeatsTheBestSingleEpisode) {
-  constexpr int kTrials = 60;
-  const PivotMethodInfo& robust = FindPivotMethod("robust_markers");
-  PivotCalibrationOptions single;
-  single.refine.loss.type = LossType::kArctan;
-  single.robust.auto_scale = true;
-  double joint_se = 0.0, claimed = 0.0, best_se = 0.0, oracle_se = 0.0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    Rng rng = TrialRng(1302, trial);
-    const MultiPivotRecording truth =
-        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
-    const std::vector<Rigid3> poses = TrackerPoses(truth);
-    const LandmarkDigitization result = DigitizeMarkers(truth);
-    joint_se += (result.estimate.tip - truth.tip).squaredNorm();
-    claimed += result.estimate.tip_uncertainty.covariance.trace();
-    double best_radius = 1e300, best_error = 0.0, oracle = 1e300;
-    for (const PivotEpisode& episode : result.segmentation.episodes) {
-      const int first = episode.first_frame, end = episode.last_frame + 1;
-      const std::vector<PointCloud> frames(truth.frames.begin() + first,
-                                           truth.frames.begin() + end);
-      const std::vector<Rigid3> on(poses.begin() + first, poses.begin() + end);
-      const PivotEstimate one = EstimatePivot(robust, frames, single);
-      // Its tip from the model's frame to the tool definition's, as
-      // pivot_app reports it.
-      const Vec3 tip =
-          ModelToToolFrame(one.geometry, MarkersInToolFrame(on, frames)) *
-          one.pivot.tip;
-      const double error = (tip - truth.tip).norm();
-      oracle = std::min(oracle, error);
-      if (Radius95(HeadlineTip(one)) < best_radius) {
-        best_radius = Radius95(HeadlineTip(one));
-        best_error = error;
-      }
-    }
-    best_se += best_error * best_error;
-    oracle_se += oracle * oracle;
-  }
-  const double joint = std::sqrt(joint_se / kTrials);
-  const double bound = std::sqrt(claimed / kTrials);
-  const double best = std::sqrt(best_se / kTrials);
-  std::printf(
-      "marker model, tip RMSE over %d trials (seeds TrialRng(1302, i)): "
-      "joint %.4f mm (claimed RMS %.4f mm), best single episode %.4f mm, "
-      "the single episode closest to the truth (an oracle) %.4f mm\n",
-      kTrials, joint, bound, best, std::sqrt(oracle_se / kTrials));
-  EXPECT_LE(joint, best);
-  EXPECT_LE(joint, 1.2 * bound);
+  ExpectJointTipBeatsTheBestSingleEpisode(60, 1302, DigitizationModel::kMarkers,
+                                          "marker model, ");
 }
-
-// Every episode found and put on its post, and the 95% coverage of the tip
-// and of every post in 90-98%.
 TEST(MultiPivotMarkers, NinetyFivePercentRegionsCover) {
-  constexpr int kTrials = 200;
-  int tip_covered = 0, post_covered = 0, posts = 0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    Rng rng = TrialRng(1303, trial);
-    const MultiPivotRecording truth =
-        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
-    const LandmarkDigitization result = DigitizeMarkers(truth);
-    ASSERT_EQ(result.segmentation.episodes.size(), truth.episodes.size());
-    ASSERT_EQ(result.estimate.posts.size(), truth.posts.size());
-    for (size_t j = 0; j < truth.episodes.size(); ++j) {
-      EXPECT_EQ(result.post_of_episode[j], truth.episodes[j].post);
-    }
-    tip_covered += Covers(result.estimate.tip_uncertainty,
-                          result.estimate.tip - truth.tip);
-    for (size_t p = 0; p < truth.posts.size(); ++p) {
-      post_covered += Covers(result.estimate.post_uncertainty[p],
-                             result.estimate.posts[p] - truth.posts[p]);
-      ++posts;
-    }
-  }
-  const double tip = static_cast<double>(tip_covered) / kTrials;
-  const double post = static_cast<double>(post_covered) / posts;
-  std::printf(
-      "marker model, 95%% coverage over %d trials (seeds TrialRng(1303, i)): "
-      "tip %.1f%%, posts %.1f%% of %d\n",
-      kTrials, 100.0 * tip, 100.0 * post, posts);
-  EXPECT_GE(tip, 0.90);
-  EXPECT_LE(tip, 0.98);
-  EXPECT_GE(post, 0.90);
-  EXPECT_LE(post, 0.98);
+  ExpectRegionsCover(200, 1303, DigitizationModel::kMarkers, "marker model, ");
 }
 
 // The model's axes are its first frame's (the gauge); the tip in the tool

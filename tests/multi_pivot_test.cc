@@ -52,77 +52,13 @@ TEST(MultiPivot, EveryEpisodeAndPostIsFound) {
 // within 1.2 times its own bound (RMS error against the RMS of its claimed
 // sigma).
 TEST(MultiPivot, JointTipBeatsTheBestSingleEpisode) {
-  constexpr int kTrials = 60;
-  const PivotMethodInfo& robust = FindPivotMethod("robust_pose");
-  PivotCalibrationOptions single;
-  single.refine.loss.type = LossType::kArctan;
-  single.robust.auto_scale = true;
-  double joint_se = 0.0, claimed = 0.0, best_se = 0.0, oracle_se = 0.0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    Rng rng = TrialRng(1300, trial);
-    const MultiPivotRecording truth =
-        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
-    const std::vector<Rigid3> poses = TrackerPoses(truth);
-    const LandmarkDigitization result =
-        DigitizeLandmarks(poses, OptionsFor(truth));
-    joint_se += (result.estimate.tip - truth.tip).squaredNorm();
-    claimed += result.estimate.tip_uncertainty.covariance.trace();
-    double best_radius = 1e300, best_error = 0.0, oracle = 1e300;
-    for (const PivotEpisode& episode : result.segmentation.episodes) {
-      const std::vector<Rigid3> frames(poses.begin() + episode.first_frame,
-                                       poses.begin() + episode.last_frame + 1);
-      const PivotEstimate one = EstimatePivotFromPoses(robust, frames, single);
-      const double error = (one.pivot.tip - truth.tip).norm();
-      oracle = std::min(oracle, error);
-      if (Radius95(HeadlineTip(one)) < best_radius) {
-        best_radius = Radius95(HeadlineTip(one));
-        best_error = error;
-      }
-    }
-    best_se += best_error * best_error;
-    oracle_se += oracle * oracle;
-  }
-  const double joint = std::sqrt(joint_se / kTrials);
-  const double bound = std::sqrt(claimed / kTrials);
-  const double best = std::sqrt(best_se / kTrials);
-  std::printf(
-      "tip RMSE over %d trials (seeds TrialRng(1300, i)): joint %.4f mm "
-      "(claimed RMS %.4f mm), best single episode %.4f mm, the single "
-      "episode closest to the truth (an oracle) %.4f mm\n",
-      kTrials, joint, bound, best, std::sqrt(oracle_se / kTrials));
-  EXPECT_LE(joint, best);
-  EXPECT_LE(joint, 1.2 * bound);
+  ExpectJointTipBeatsTheBestSingleEpisode(60, 1300, DigitizationModel::kPose,
+                                          "");
 }
 
 // 95% coverage of the tip and of every post in 90-98%.
 TEST(MultiPivot, NinetyFivePercentRegionsCover) {
-  constexpr int kTrials = 200;
-  int tip_covered = 0, post_covered = 0, posts = 0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    Rng rng = TrialRng(1301, trial);
-    const MultiPivotRecording truth =
-        GenerateMultiPivotRecording(DoneWhenScenario(), &rng);
-    const LandmarkDigitization result =
-        DigitizeLandmarks(TrackerPoses(truth), OptionsFor(truth));
-    ASSERT_EQ(result.estimate.posts.size(), truth.posts.size());
-    tip_covered += Covers(result.estimate.tip_uncertainty,
-                          result.estimate.tip - truth.tip);
-    for (size_t p = 0; p < truth.posts.size(); ++p) {
-      post_covered += Covers(result.estimate.post_uncertainty[p],
-                             result.estimate.posts[p] - truth.posts[p]);
-      ++posts;
-    }
-  }
-  const double tip = static_cast<double>(tip_covered) / kTrials;
-  const double post = static_cast<double>(post_covered) / posts;
-  std::printf(
-      "95%% coverage over %d trials (seeds TrialRng(1301, i)): tip "
-      "%.1f%%, posts %.1f%% of %d\n",
-      kTrials, 100.0 * tip, 100.0 * post, posts);
-  EXPECT_GE(tip, 0.90);
-  EXPECT_LE(tip, 0.98);
-  EXPECT_GE(post, 0.90);
-  EXPECT_LE(post, 0.98);
+  ExpectRegionsCover(200, 1301, DigitizationModel::kPose, "");
 }
 
 // With the tip known only the posts are estimated; they lie close to the

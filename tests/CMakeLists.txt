@@ -306,7 +306,7 @@ target_link_libraries(multi_pivot_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 gtest_discover_tests(multi_pivot_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS statistical)
-add_executable(multi_pivot_app_test multi_pivot_app_test.cc)
+add_executable(multi_pivot_app_test multi_pivot_app_test.cc ndi_fixture.cc)
 target_link_libraries(multi_pivot_app_test PRIVATE ciscal_test_support
                       GTest::gtest_main ciscal_warnings)
 target_compile_definitions(multi_pivot_app_test PRIVATE

@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cstdio>
 #include <string>
 
+#include "ciscal/core/pa1_io.h"
 #include "ciscal/core/point_list_io.h"
+#include "ciscal/core/pose_io.h"
+#include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -129,6 +134,59 @@ TEST(MultiPivotApp, MarkerModelOnTheMarkers) {
           "a known tip goes with the pose model");
   refused("--empivot=" + markers + " --pivots=auto --model=joint",
           "unknown --model \"joint\"; valid: pose, markers");
+}
+
+// The same session as NDI ToolTracker exports it (its markers in every row,
+// the frames the tracker lost as "Missing" rows): --model=markers takes the
+// markers from the CSV and finds the same posts.
+TEST(MultiPivotApp, MarkerModelOnAnNdiExport) {
+  TempDir dir;
+  const PoseRecording poses = ReadPoseRecording(Generate(dir));
+  const EmPivot markers = ReadEmPivot(dir.path() + "/pivot-empivot.txt");
+  const int width = 1 + 13 + 4 * 4;
+  std::string csv = NdiHeaderRow(1, width);
+  size_t next_pose = 0;
+  for (size_t frame = 0; frame < markers.frames.size(); ++frame) {
+    const bool tracked = next_pose < poses.frame_ids.size() &&
+                         poses.frame_ids[next_pose] == std::to_string(frame);
+    if (!tracked) {
+      csv += NdiPadded("1," + NdiToolFields(kNdiTool1, frame, false), width);
+      continue;
+    }
+    const Rigid3& pose = poses.poses[next_pose++];
+    const Eigen::Quaterniond q(pose.linear());
+    const PointCloud& seen = markers.frames[frame];
+    char buffer[160];
+    std::snprintf(buffer, sizeof(buffer),
+                  "1,%s,%zu,1,OK,%.9f,%.9f,%.9f,%.9f,%.4f,%.4f,%.4f,0.1,%d",
+                  kNdiTool1, frame, q.w(), q.x(), q.y(), q.z(),
+                  pose.translation().x(), pose.translation().y(),
+                  pose.translation().z(), seen.size());
+    std::string row = buffer;
+    for (int m = 0; m < seen.size(); ++m) {
+      std::snprintf(buffer, sizeof(buffer), ",OK,%.4f,%.4f,%.4f",
+                    seen.point(m).x(), seen.point(m).y(), seen.point(m).z());
+      row += buffer;
+    }
+    csv += NdiPadded(row, width);
+  }
+  ASSERT_EQ(next_pose, poses.poses.size());
+  const std::string ndi = dir.Write("ndi.csv", csv);
+  const std::string json = dir.path() + "/posts.json";
+  const CommandResult run =
+      RunCommand(kPivot + " --poses=" + ndi +
+                 " --pivots=4 --model=markers --frame_rate_hz=30 "
+                 "--format=json --output=" +
+                 json);
+  ASSERT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_NE(run.out.find("\"method\": \"multi_pivot_markers\""),
+            std::string::npos);
+  const PointList posts = ReadPointList(json);
+  const PointList truth = ReadPointList(dir.path() + "/pivot-truth.json");
+  ASSERT_EQ(posts.points.size(), 4);
+  for (int p = 0; p < 4; ++p) {
+    EXPECT_LT((posts.points.point(p) - truth.points.point(p)).norm(), 0.5);
+  }
 }
 
 }  // namespace

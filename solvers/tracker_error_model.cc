@@ -110,16 +110,6 @@ Eigen::MatrixXd TrackerFieldResponse(
   if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, 0);
   const int num_frames = static_cast<int>(poses.size());
   const int modes = model.num_modes;
-  // Per frame, the response to the translation (g) and to the rotation
-  // increment (q = g [R t]x), stored as columns of 3p numbers (p x 3,
-  // column-major).
-  Eigen::MatrixXd g(3 * p, num_frames), q(3 * p, num_frames);
-  for (int k = 0; k < num_frames; ++k) {
-    const Eigen::MatrixXd qk = response[k] * Skew(arms[k]);
-    g.col(k) = Eigen::Map<const Eigen::VectorXd>(response[k].data(), 3 * p);
-    q.col(k) = Eigen::Map<const Eigen::VectorXd>(qk.data(), 3 * p);
-  }
-
   // Mode m: e(x) = s (a_m cos(f_m . x) + b_m sin(f_m . x)), s =
   // sigma / sqrt(M), sigma = accuracy / sqrt(3) per component; then
   // curl e / 2 = s / 2 f_m x (b_m cos - a_m sin).
@@ -146,14 +136,21 @@ Eigen::MatrixXd TrackerFieldResponse(
     cell_of[k] =
         cells.emplace(key, static_cast<int>(cells.size())).first->second;
   }
+  // Per cell, the summed response to the translation (g) and to the
+  // rotation increment (q = g [R t]x) of its frames, as columns of 3p
+  // numbers (p x 3, column-major).
   const int num_cells = static_cast<int>(cells.size());
   Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
   Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
   Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
+  Eigen::MatrixXd qk(p, 3);
   for (int k = 0; k < num_frames; ++k) {
-    g_cells.col(cell_of[k]) += g.col(k);
-    q_cells.col(cell_of[k]) += q.col(k);
+    qk.noalias() = response[k] * Skew(arms[k]);
+    g_cells.col(cell_of[k]) +=
+        Eigen::Map<const Eigen::VectorXd>(response[k].data(), 3 * p);
+    q_cells.col(cell_of[k]) +=
+        Eigen::Map<const Eigen::VectorXd>(qk.data(), 3 * p);
     origins.col(cell_of[k]) += poses[k].translation();
     counts(cell_of[k]) += 1.0;
   }

@@ -6,7 +6,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <memory>
 
 namespace ciscal {
@@ -303,12 +302,13 @@ CorrelatedPivotUncertainty Summarise(
 }
 
 // Frame k's part of the sandwich: its information in the IRLS form (rho''
-// left out) and exact, and its score.
+// left out) and exact, and its score; P parameters (Eigen::Dynamic: known
+// at run time).
+template <int P>
 struct FrameTerms {
-  Eigen::MatrixXd irls, exact;
-  Eigen::VectorXd score;
+  Eigen::Matrix<double, P, P> irls, exact;
+  Eigen::Matrix<double, P, 1> score;
 };
-using FrameTermsFn = std::function<void(int k, FrameTerms* terms)>;
 
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
@@ -319,29 +319,38 @@ using FrameTermsFn = std::function<void(int k, FrameTerms* terms)>;
 // trace through `to_pivot` (1 / K when every frame weighs the same). The
 // terms are computed twice rather than kept: one p x p matrix per frame was
 // most of the memory at 10^6 frames.
+// `frame_terms(k, &terms)` fills FrameTerms<P>; the per-frame work is in
+// P x P matrices, the rest in dynamic ones.
+template <int P, typename FrameTermsFn>
 CorrelatedPivotUncertainty Sandwich(
     int num_frames, int p, const FrameTermsFn& frame_terms,
     const Eigen::MatrixXd& to_pivot, const PivotEstimate& estimate,
     const CorrelatedCovarianceOptions& options) {
-  Eigen::MatrixXd exact = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd irls = Eigen::MatrixXd::Zero(p, p);
+  using Square = Eigen::Matrix<double, P, P>;
+  Square exact_sum = Square::Zero(p, p);
+  Square irls_sum = Square::Zero(p, p);
   Eigen::MatrixXd scores(p, num_frames);
-  FrameTerms terms;
+  FrameTerms<P> terms;
   for (int k = 0; k < num_frames; ++k) {
     frame_terms(k, &terms);
-    exact += terms.exact;
-    irls += terms.irls;
+    exact_sum += terms.exact;
+    irls_sum += terms.irls;
     scores.col(k) = terms.score;
   }
+  const Eigen::MatrixXd exact = exact_sum;
+  const Eigen::MatrixXd irls = irls_sum;
   const bool exact_definite =
       Eigen::LLT<Eigen::MatrixXd>(exact).info() == Eigen::Success;
   const Eigen::MatrixXd h_inverse = (exact_definite ? exact : irls).inverse();
   const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
+  const Square h_inverse_p = h_inverse;
+  const Eigen::Matrix<double, 6, P> t_p = t;
   double shortfall = 0.0;
   for (int k = 0; k < num_frames; ++k) {
     frame_terms(k, &terms);
     shortfall +=
-        (t * terms.exact * h_inverse * terms.exact * t.transpose()).trace();
+        (t_p * terms.exact * h_inverse_p * terms.exact * t_p.transpose())
+            .trace();
   }
   const double leverage = shortfall / (t * to_pivot.transpose()).trace();
   return Summarise(h_inverse * scores, to_pivot, leverage, estimate, options);
@@ -365,13 +374,13 @@ Eigen::Matrix3d Skew(const Vec3& v) {
 // Frame k's terms of the pose model at `estimate`'s solution with the loss it
 // was fitted with: e_k = R_k tip + p_k - post, J_k = [R_k  -I], whitened by
 // S R_k^T for the weighted model. Refers to poses and estimate.
-FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
-                                 const PivotEstimate& estimate,
-                                 const LossOptions& loss) {
+auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
+                         const PivotEstimate& estimate,
+                         const LossOptions& loss) {
   const std::shared_ptr<ceres::LossFunction> rho = MakeLoss(loss);
   const bool least_squares =
       dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
-  return [&poses, &estimate, rho, least_squares](int k, FrameTerms* terms) {
+  return [&poses, &estimate, rho, least_squares](int k, FrameTerms<6>* terms) {
     const Vec3& tip = estimate.pivot.tip;
     const Vec3& post = estimate.pivot.post;
     const std::vector<int>& rejected = estimate.rejected_frames;
@@ -404,8 +413,8 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  return Sandwich(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
-                  Eigen::MatrixXd::Identity(6, 6), estimate, options);
+  return Sandwich<6>(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
+                     Eigen::MatrixXd::Identity(6, 6), estimate, options);
 }
 
 CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
@@ -414,27 +423,26 @@ CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
     const LossOptions& loss_b, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  const FrameTermsFn terms_a = PoseModelFrameTerms(poses, a, loss_a);
-  const FrameTermsFn terms_b = PoseModelFrameTerms(poses, b, loss_b);
-  FrameTerms part_a, part_b;
-  const auto stacked = [&](int k, FrameTerms* terms) {
+  const auto terms_a = PoseModelFrameTerms(poses, a, loss_a);
+  const auto terms_b = PoseModelFrameTerms(poses, b, loss_b);
+  FrameTerms<6> part_a, part_b;
+  const auto stacked = [&](int k, FrameTerms<12>* terms) {
     terms_a(k, &part_a);
     terms_b(k, &part_b);
-    terms->irls = Eigen::MatrixXd::Zero(12, 12);
-    terms->exact = Eigen::MatrixXd::Zero(12, 12);
+    terms->irls.setZero();
+    terms->exact.setZero();
     terms->irls.topLeftCorner<6, 6>() = part_a.irls;
     terms->irls.bottomRightCorner<6, 6>() = part_b.irls;
     terms->exact.topLeftCorner<6, 6>() = part_a.exact;
     terms->exact.bottomRightCorner<6, 6>() = part_b.exact;
-    terms->score.resize(12);
     terms->score << part_a.score, part_b.score;
   };
   Eigen::MatrixXd to_difference(6, 12);
   to_difference << Eigen::MatrixXd::Identity(6, 6),
       -Eigen::MatrixXd::Identity(6, 6);
   // No floor: the independent-noise covariance of a difference is not known.
-  return Sandwich(num_frames, 12, stacked, to_difference, PivotEstimate{},
-                  options);
+  return Sandwich<12>(num_frames, 12, stacked, to_difference, PivotEstimate{},
+                      options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -449,7 +457,7 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
       MakeLoss(ScaledLossOptions(loss, std::sqrt(n)));
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
-  const auto frame_terms = [&](int k, FrameTerms* terms) {
+  const auto frame_terms = [&](int k, FrameTerms<Eigen::Dynamic>* terms) {
     const Eigen::Matrix3d rotation = estimate.poses[k].linear();
     // Residuals and Jacobians in theta (jt) and in a left rotation
     // increment of R_k (jr), stacked over the markers.
@@ -480,7 +488,8 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Sandwich(num_frames, p, frame_terms, to_pivot, estimate, options);
+  return Sandwich<Eigen::Dynamic>(num_frames, p, frame_terms, to_pivot,
+                                  estimate, options);
 }
 
 }  // namespace ciscal

@@ -4,6 +4,7 @@
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 
 #include "ciscal/core/point_cloud.h"
 
@@ -13,6 +14,9 @@ namespace ciscal {
 // with F_k the probe's (fixed) pose and S the tool-frame metric
 // (solvers/pivot_pose_metric.h): |r| = |S R_k^T (F_k tip - post)|, and the
 // identity gives r = F_k tip - post exactly. Parameters: tip (3), post (3).
+// Create() gives its cost with the Jacobian [W R_k, -W] (W = R_k S R_k^T)
+// in closed form, summed in the order automatic differentiation of
+// operator() sums it.
 class PivotPoseErrorTerm {
  public:
   PivotPoseErrorTerm(const Rigid3& pose, const Eigen::Matrix3d& metric)
@@ -35,16 +39,65 @@ class PivotPoseErrorTerm {
 
   static ceres::CostFunction* Create(
       const Rigid3& pose,
-      const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity()) {
-    return new ceres::AutoDiffCostFunction<PivotPoseErrorTerm, 3, 3, 3>(
-        new PivotPoseErrorTerm(pose, metric));
-  }
+      const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity());
 
  private:
+  class Cost;
+
   const Eigen::Matrix3d rotation_;
   const Vec3 translation_;
   const Eigen::Matrix3d whitening_;  // R S R^T
 };
+
+class PivotPoseErrorTerm::Cost : public ceres::SizedCostFunction<3, 3, 3> {
+ public:
+  explicit Cost(const PivotPoseErrorTerm& term) : term_(term) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    const double* tip = parameters[0];
+    const double* post = parameters[1];
+    if (jacobians == nullptr) return term_(tip, post, residuals);
+    // Three-term sums as Eigen's unrolled products sum them (a0 + (a1 +
+    // a2)), so that value and Jacobian are automatic differentiation's.
+    const auto sum3 = [](double a0, double a1, double a2) {
+      return a0 + (a1 + a2);
+    };
+    const Eigen::Matrix3d& r = term_.rotation_;
+    const Eigen::Matrix3d& w = term_.whitening_;
+    double e[3];
+    for (int i = 0; i < 3; ++i) {
+      e[i] = sum3(r(i, 0) * tip[0], r(i, 1) * tip[1], r(i, 2) * tip[2]) +
+             term_.translation_[i] - post[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+      residuals[i] = sum3(w(i, 0) * e[0], w(i, 1) * e[1], w(i, 2) * e[2]);
+    }
+    // Row-major 3 x 3 blocks: d r / d tip = W R, d r / d post = -W.
+    if (jacobians[0] != nullptr) {
+      for (int i = 0; i < 3; ++i) {
+        for (int c = 0; c < 3; ++c) {
+          jacobians[0][3 * i + c] =
+              sum3(w(i, 0) * r(0, c), w(i, 1) * r(1, c), w(i, 2) * r(2, c));
+        }
+      }
+    }
+    if (jacobians[1] != nullptr) {
+      for (int i = 0; i < 3; ++i) {
+        for (int c = 0; c < 3; ++c) jacobians[1][3 * i + c] = -w(i, c);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const PivotPoseErrorTerm term_;
+};
+
+inline ceres::CostFunction* PivotPoseErrorTerm::Create(
+    const Rigid3& pose, const Eigen::Matrix3d& metric) {
+  return new Cost(PivotPoseErrorTerm(pose, metric));
+}
 
 // Marker-level pivot residuals of one frame k (see pivot_joint.h): for every
 // marker j,

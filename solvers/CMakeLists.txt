@@ -5,6 +5,7 @@ add_library(ciscal_solvers
   distortion_fit.cc
   horn_registration.cc
   loss_scale.cc
+  loss_slope.cc
   marker_conditioning.cc
   pivot_algebraic.cc
   pivot_algebraic_uncertainty.cc

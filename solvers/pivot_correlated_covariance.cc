@@ -8,6 +8,8 @@
 #include <cmath>
 #include <memory>
 
+#include "ciscal/solvers/loss_slope.h"
+
 namespace ciscal {
 namespace {
 
@@ -357,12 +359,10 @@ CorrelatedPivotUncertainty Sandwich(
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
-std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
-                                          double s) {
-  if (loss == nullptr) return {1.0, 0.0};
-  double rho[3];
-  loss->Evaluate(s, rho);
-  return {rho[1], rho[2]};
+std::pair<double, double> LossDerivatives(const LossSlope& loss, double s) {
+  double slope, curvature;
+  loss.Evaluate(s, &slope, &curvature);
+  return {slope, curvature};
 }
 
 Eigen::Matrix3d Skew(const Vec3& v) {
@@ -377,9 +377,8 @@ Eigen::Matrix3d Skew(const Vec3& v) {
 auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
                          const PivotEstimate& estimate,
                          const LossOptions& loss) {
-  const std::shared_ptr<ceres::LossFunction> rho = MakeLoss(loss);
-  const bool least_squares =
-      dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
+  const auto rho = std::make_shared<const LossSlope>(loss);
+  const bool least_squares = loss.type == LossType::kTrivial;
   return [&poses, &estimate, rho, least_squares](int k, FrameTerms<6>* terms) {
     const Vec3& tip = estimate.pivot.tip;
     const Vec3& post = estimate.pivot.post;
@@ -394,7 +393,7 @@ auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
       e = whitening * e;
       j = whitening * j;
     }
-    auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    auto [d1, d2] = LossDerivatives(*rho, e.squaredNorm());
     if (least_squares &&
         std::binary_search(rejected.begin(), rejected.end(), k)) {
       d1 = d2 = 0.0;  // a method without a loss left this frame out
@@ -453,8 +452,7 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
   CHECK_EQ(estimate.poses.size(), frames.size());
   const int n = estimate.geometry.size();
   const int p = 3 * n + 3;
-  const std::unique_ptr<ceres::LossFunction> rho =
-      MakeLoss(ScaledLossOptions(loss, std::sqrt(n)));
+  const LossSlope rho(ScaledLossOptions(loss, std::sqrt(n)));
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
   const auto frame_terms = [&](int k, FrameTerms<Eigen::Dynamic>* terms) {
@@ -471,7 +469,7 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
       jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
       jr.block<3, 3>(3 * j, 0) = Skew(rh);
     }
-    const auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    const auto [d1, d2] = LossDerivatives(rho, e.squaredNorm());
     Eigen::MatrixXd hk = jt.transpose() * jt;
     if (k > 0) {  // frame 0's rotation is the gauge, not a parameter
       const Eigen::MatrixXd cross = jr.transpose() * jt;

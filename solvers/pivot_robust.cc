@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/pivot_joint.h"
 #include "ciscal/solvers/pivot_normal_equations.h"
 #include "ciscal/solvers/pivot_pose_metric.h"
@@ -42,11 +43,7 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
                             const LossOptions& loss_options,
                             Eigen::Matrix3d* metric = nullptr,
                             const TrackerErrorModel& tracker = {}) {
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
-  // RobustWeight's rho'(s) / rho'(0), with rho'(0) evaluated once.
-  double rho[3];
-  loss->Evaluate(0.0, rho);
-  const double slope_at_zero = rho[1];
+  const LossSlope loss(loss_options);
   PivotResult result = start;
   std::vector<double> weights(poses.size());
   for (int i = 0; i < kMaxIrlsIterations; ++i) {
@@ -54,17 +51,15 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
     if (metric == nullptr) {
       PivotNormalEquations equations;
       for (const Rigid3& pose : poses) {
-        loss->Evaluate((pose * result.tip - result.post).squaredNorm(), rho);
-        equations.Add(pose, rho[1] / slope_at_zero);
+        equations.Add(
+            pose, loss.Weight((pose * result.tip - result.post).squaredNorm()));
       }
       if (!equations.Solve(&tip, &post)) break;
     } else {
       for (size_t k = 0; k < poses.size(); ++k) {
-        loss->Evaluate(
+        weights[k] = loss.Weight(
             WhitenedPoseResidual(poses[k], result.tip, result.post, *metric)
-                .squaredNorm(),
-            rho);
-        weights[k] = rho[1] / slope_at_zero;
+                .squaredNorm());
       }
       *metric =
           EstimatePoseMetric(poses, result.tip, result.post, weights, tracker);
@@ -107,15 +102,14 @@ std::vector<double> PoseResidualNorms(const PivotEstimate& estimate) {
 template <typename FitNoise>
 void FinishReport(const std::vector<double>& residual_norms, double norm_scale,
                   const FitNoise& fit_noise, RobustPivotEstimate* robust) {
-  const std::unique_ptr<ceres::LossFunction> loss =
-      MakeLoss(ScaledLossOptions(robust->loss, norm_scale));
+  const LossSlope loss(ScaledLossOptions(robust->loss, norm_scale));
   robust->frame_weights.clear();
   double slope_sum = 0.0;
   for (double r : residual_norms) {
-    robust->frame_weights.push_back(RobustWeight(loss.get(), r * r));
-    double rho[3];
-    loss->Evaluate(r * r, rho);
-    slope_sum += rho[1];
+    robust->frame_weights.push_back(loss.Weight(r * r));
+    double slope;
+    loss.Evaluate(r * r, &slope);
+    slope_sum += slope;
   }
   robust->mean_loss_slope = slope_sum / residual_norms.size();
   if (robust->mean_loss_slope < kMinMeanLossSlope) {

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/loss_slope.h"
 
 namespace ciscal {
 namespace {
@@ -71,7 +72,7 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
   ValidateTrackerErrorModel(model);
   if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(6, 0);
   const int num_frames = static_cast<int>(poses.size());
-  const std::unique_ptr<ceres::LossFunction> rho = MakeLoss(loss);
+  const LossSlope rho(loss);
   const Vec3& tip = estimate.pivot.tip;
 
   // Per frame, how the estimating equations' sum moves with the pose's
@@ -92,7 +93,7 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
         isotropic
             ? Eigen::Matrix3d::Identity()
             : Eigen::Matrix3d(rotation * information * rotation.transpose());
-    const double w = RobustWeight(rho.get(), e.dot(weighting * e));
+    const double w = rho.Weight(e.dot(weighting * e));
     Eigen::Matrix<double, 3, 6> a;
     a << rotation, -Eigen::Matrix3d::Identity();
     response[k] = w * a.transpose() * weighting;

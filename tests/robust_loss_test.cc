@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/point_uncertainty.h"
 
 namespace ciscal {
@@ -120,6 +121,24 @@ TEST(RobustLoss, RefusesNonPositiveScales) {
           HasSubstr("second scale must be a positive")));
   // Least squares has no scale to check.
   EXPECT_NE(MakeLoss({LossType::kTrivial, 0.0, 0.0}), nullptr);
+}
+
+// speed (issue 11): the reweighting's derivatives without the loss's value.
+TEST(LossSlope, GivesTheCeresLossDerivativesAndWeight) {
+  for (LossType type : AllLossTypes()) {
+    SCOPED_TRACE(LossTypeToString(type));
+    const LossOptions options{type, 1.7, 0.6};
+    const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
+    const LossSlope slope(options);
+    for (double s : {0.0, 1e-3, 0.4, 1.0, 2.89, 7.5, 40.0, 1e4, 1e12}) {
+      double rho[3], d1, d2;
+      loss->Evaluate(s, rho);
+      slope.Evaluate(s, &d1, &d2);
+      EXPECT_DOUBLE_EQ(d1, rho[1]) << s;
+      EXPECT_DOUBLE_EQ(d2, rho[2]) << s;
+      EXPECT_DOUBLE_EQ(slope.Weight(s), RobustWeight(loss.get(), s)) << s;
+    }
+  }
 }
 
 TEST(PointUncertainty, AxesAndSigmasOfADiagonalCovariance) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ciscal/core/error.h"
 
@@ -137,7 +138,9 @@ double EffectiveDof(const Eigen::Matrix3d& scatter, int samples) {
   return std::clamp(c_trace_squared / c_squares, 1.0, 3.0);
 }
 
-double RejectionPoint(LossType loss_type) {
+namespace {
+
+double BisectRejectionPoint(LossType loss_type) {
   if (loss_type == LossType::kTrivial || loss_type == LossType::kTolerant) {
     return 0.0;
   }
@@ -152,6 +155,21 @@ double RejectionPoint(LossType loss_type) {
     (RobustWeight(loss.get(), mid * mid) >= kRejectedWeight ? low : high) = mid;
   }
   return 0.5 * (low + high);
+}
+
+}  // namespace
+
+double RejectionPoint(LossType loss_type) {
+  // Bisected once per loss: the automatic scale asks for it at every
+  // refinement.
+  static const std::map<LossType, double>* const points = [] {
+    auto* table = new std::map<LossType, double>;
+    for (LossType type : AllLossTypes()) {
+      (*table)[type] = BisectRejectionPoint(type);
+    }
+    return table;
+  }();
+  return points->at(loss_type);
 }
 
 const char* LossScaleSourceName(LossScaleSource source) {

@@ -159,12 +159,16 @@ void DescribeFixedScale(RobustPivotEstimate* robust) {
 }
 
 // Stage 1: the consensus start, with the recording's rotation spread;
-// `robust` may hold a consensus of these poses already (done).
+// `robust` may hold a consensus of these poses already (done), and
+// `checked_spread_deg` (>= 0) their spread, checked already.
 PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
                            const RobustPivotOptions& options,
                            const PivotOptions& pivot,
-                           RobustPivotEstimate* robust) {
-  const double spread = CheckPivotPoses(poses, pivot);
+                           RobustPivotEstimate* robust,
+                           double checked_spread_deg) {
+  const double spread = checked_spread_deg >= 0.0
+                            ? checked_spread_deg
+                            : CheckPivotPoses(poses, pivot);
   if (!robust->consensus_used) {
     robust->consensus = PivotConsensus(poses, options.consensus);
   }
@@ -182,9 +186,10 @@ bool RejectsFrames(const RobustPivotOptions& options) {
 // for), else the closed form.
 PivotResult Start(const std::vector<Rigid3>& poses,
                   const RobustPivotOptions& options, const PivotOptions& pivot,
-                  RobustPivotEstimate* robust) {
+                  RobustPivotEstimate* robust,
+                  double checked_spread_deg = -1.0) {
   if (RejectsFrames(options) && options.consensus_start) {
-    return ConsensusStart(poses, options, pivot, robust);
+    return ConsensusStart(poses, options, pivot, robust, checked_spread_deg);
   }
   return SolvePivotAlgebraic(poses, pivot);
 }
@@ -231,18 +236,20 @@ void RobustPivotOptions::Validate() const {
 namespace {
 
 // Stages 1-3 on poses, with the metric the options ask for; the consensus
-// of `reuse` when it has one.
+// of `reuse` when it has one (and then its check of the poses).
 RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
                                  const RobustPivotOptions& options,
                                  const PivotOptions& pivot,
                                  const RobustPivotEstimate* reuse = nullptr) {
   RobustPivotEstimate robust;
+  double checked_spread_deg = -1.0;
   if (reuse != nullptr && reuse->consensus_used) {
     robust.consensus = reuse->consensus;
     robust.consensus_used = true;
+    checked_spread_deg = reuse->estimate.pivot.rotation_spread_deg;
   }
   robust.loss = options.loss;
-  PivotResult start = Start(poses, options, pivot, &robust);
+  PivotResult start = Start(poses, options, pivot, &robust, checked_spread_deg);
   Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d* const metric_or_null =
       options.tool_frame_metric ? &metric : nullptr;

@@ -18,9 +18,10 @@ PoseMetricCheck CheckPoseMetric(const std::vector<Rigid3>& poses,
   check.post_difference_mm = weighted.pivot.post - isotropic.pivot.post;
   check.tip_difference_mm = weighted.pivot.tip - isotropic.pivot.tip;
   if (poses.size() < 3) return check;
+  const TrackerFieldSample sample = SampleTrackerField(poses, tracker);
   const Eigen::MatrixXd field =
-      TrackerErrorResponse(poses, weighted, weighted_loss, tracker) -
-      TrackerErrorResponse(poses, isotropic, isotropic_loss, tracker);
+      TrackerErrorResponse(poses, weighted, weighted_loss, tracker, &sample) -
+      TrackerErrorResponse(poses, isotropic, isotropic_loss, tracker, &sample);
   const CorrelatedPivotUncertainty difference = AddTrackerError(
       PoseModelDifferenceUncertainty(poses, weighted, weighted_loss, isotropic,
                                      isotropic_loss, options),

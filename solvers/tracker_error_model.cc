@@ -1,5 +1,7 @@
 #include "ciscal/solvers/tracker_error_model.h"
 
+#include <glog/logging.h>
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -68,7 +70,8 @@ void ValidateTrackerErrorModel(const TrackerErrorModel& model) {
 Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
                                      const PivotEstimate& estimate,
                                      const LossOptions& loss,
-                                     const TrackerErrorModel& model) {
+                                     const TrackerErrorModel& model,
+                                     const TrackerFieldSample* field) {
   ValidateTrackerErrorModel(model);
   if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(6, 0);
   const int num_frames = static_cast<int>(poses.size());
@@ -99,16 +102,17 @@ Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
     response[k] = w * a.transpose() * weighting;
     h += response[k] * a;
   }
+  if (field != nullptr) {
+    return TrackerFieldResponse(*field, response, arms, h, model);
+  }
   return TrackerFieldResponse(poses, response, arms, h, model);
 }
 
-Eigen::MatrixXd TrackerFieldResponse(
-    const std::vector<Rigid3>& poses,
-    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
-    const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
+TrackerFieldSample SampleTrackerField(const std::vector<Rigid3>& poses,
+                                      const TrackerErrorModel& model) {
   ValidateTrackerErrorModel(model);
-  const int p = static_cast<int>(information.rows());
-  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, 0);
+  TrackerFieldSample field;
+  if (model.accuracy_mm == 0.0) return field;
   const int num_frames = static_cast<int>(poses.size());
   const int modes = model.num_modes;
   // Mode m: e(x) = s (a_m cos(f_m . x) + b_m sin(f_m . x)), s =
@@ -117,9 +121,9 @@ Eigen::MatrixXd TrackerFieldResponse(
   std::mt19937_64 rng(model.seed);
   std::normal_distribution<double> normal(0.0,
                                           1.0 / model.correlation_length_mm);
-  Eigen::Matrix3Xd frequencies(3, modes);
+  field.frequencies.resize(3, modes);
   for (int m = 0; m < modes; ++m) {
-    for (int i = 0; i < 3; ++i) frequencies(i, m) = normal(rng);
+    for (int i = 0; i < 3; ++i) field.frequencies(i, m) = normal(rng);
   }
   // Frames whose tool origins share a cell of l / 8 see the same field to
   // within a phase of about 0.1 rad (|f| ~ 1 / l, 0.9 cells from the
@@ -127,24 +131,56 @@ Eigen::MatrixXd TrackerFieldResponse(
   // not with the frames.
   const double cell = model.correlation_length_mm / 8.0;
   std::map<std::array<int64_t, 3>, int> cells;
-  std::vector<int> cell_of(num_frames);
+  field.cell_of.resize(num_frames);
   for (int k = 0; k < num_frames; ++k) {
     const Vec3 c = poses[k].translation() / cell;
     const std::array<int64_t, 3> key = {
         static_cast<int64_t>(std::floor(c.x())),
         static_cast<int64_t>(std::floor(c.y())),
         static_cast<int64_t>(std::floor(c.z()))};
-    cell_of[k] =
+    field.cell_of[k] =
         cells.emplace(key, static_cast<int>(cells.size())).first->second;
   }
+  const int num_cells = static_cast<int>(cells.size());
+  Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
+  Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
+  for (int k = 0; k < num_frames; ++k) {
+    origins.col(field.cell_of[k]) += poses[k].translation();
+    counts(field.cell_of[k]) += 1.0;
+  }
+  origins = origins.array().rowwise() / counts.transpose().array();
+  const Eigen::MatrixXd phase = origins.transpose() * field.frequencies;
+  field.cosines = phase.array().cos().matrix();
+  field.sines = phase.array().sin().matrix();
+  return field;
+}
+
+Eigen::MatrixXd TrackerFieldResponse(
+    const std::vector<Rigid3>& poses,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
+  return TrackerFieldResponse(SampleTrackerField(poses, model), response, arms,
+                              information, model);
+}
+
+Eigen::MatrixXd TrackerFieldResponse(
+    const TrackerFieldSample& sample,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model) {
+  ValidateTrackerErrorModel(model);
+  const int p = static_cast<int>(information.rows());
+  if (model.accuracy_mm == 0.0) return Eigen::MatrixXd::Zero(p, 0);
+  CHECK_EQ(sample.cell_of.size(), response.size());
+  const int num_frames = static_cast<int>(response.size());
+  const int modes = model.num_modes;
+  const std::vector<int>& cell_of = sample.cell_of;
+  const Eigen::Matrix3Xd& frequencies = sample.frequencies;
   // Per cell, the summed response to the translation (g) and to the
   // rotation increment (q = g [R t]x) of its frames, as columns of 3p
   // numbers (p x 3, column-major).
-  const int num_cells = static_cast<int>(cells.size());
+  const int num_cells = static_cast<int>(sample.cosines.rows());
   Eigen::MatrixXd g_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
   Eigen::MatrixXd q_cells = Eigen::MatrixXd::Zero(3 * p, num_cells);
-  Eigen::Matrix3Xd origins = Eigen::Matrix3Xd::Zero(3, num_cells);
-  Eigen::VectorXd counts = Eigen::VectorXd::Zero(num_cells);
   Eigen::MatrixXd qk(p, 3);
   for (int k = 0; k < num_frames; ++k) {
     qk.noalias() = response[k] * Skew(arms[k]);
@@ -152,17 +188,11 @@ Eigen::MatrixXd TrackerFieldResponse(
         Eigen::Map<const Eigen::VectorXd>(response[k].data(), 3 * p);
     q_cells.col(cell_of[k]) +=
         Eigen::Map<const Eigen::VectorXd>(qk.data(), 3 * p);
-    origins.col(cell_of[k]) += poses[k].translation();
-    counts(cell_of[k]) += 1.0;
   }
-  origins = origins.array().rowwise() / counts.transpose().array();
-  const Eigen::MatrixXd phase = origins.transpose() * frequencies;  // C x M
-  const Eigen::MatrixXd cosines = phase.array().cos().matrix();
-  const Eigen::MatrixXd sines = phase.array().sin().matrix();
-  const Eigen::MatrixXd g_cos = g_cells * cosines;  // 3p x M
-  const Eigen::MatrixXd g_sin = g_cells * sines;
-  const Eigen::MatrixXd q_cos = q_cells * cosines;
-  const Eigen::MatrixXd q_sin = q_cells * sines;
+  const Eigen::MatrixXd g_cos = g_cells * sample.cosines;  // 3p x M
+  const Eigen::MatrixXd g_sin = g_cells * sample.sines;
+  const Eigen::MatrixXd q_cos = q_cells * sample.cosines;
+  const Eigen::MatrixXd q_sin = q_cells * sample.sines;
 
   // d(sum) = sum_k g_k dp_k - q_k dw_k, per unit coefficient; the
   // estimate moves by -s H^-1 d(sum).

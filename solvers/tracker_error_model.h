@@ -54,14 +54,28 @@ const std::vector<std::string>& TrackerNames();
 // correlation length or fewer than 1 mode.
 void ValidateTrackerErrorModel(const TrackerErrorModel& model);
 
+// The part of TrackerFieldResponse (below) that depends on the poses and
+// the model only: the modes' frequencies, each frame's cell of l / 8 and the
+// modes' phases at the cells' mean tool origins. Estimates from the same
+// poses share it (empty when accuracy_mm is 0).
+struct TrackerFieldSample {
+  Eigen::Matrix3Xd frequencies;    // 3 x M
+  std::vector<int> cell_of;        // per frame, its cell
+  Eigen::MatrixXd cosines, sines;  // cells x M
+};
+TrackerFieldSample SampleTrackerField(const std::vector<Rigid3>& poses,
+                                      const TrackerErrorModel& model);
+
 // How [tip; post] responds to the field's coefficients: a 6 x 6M matrix
 // (6 x 0 when accuracy_mm is 0) whose product with its transpose is
 // TrackerErrorCovariance. Two estimates from the same poses share the field,
 // so their difference responds with the difference of their responses.
+// `field`, when given, is SampleTrackerField(poses, model).
 Eigen::MatrixXd TrackerErrorResponse(const std::vector<Rigid3>& poses,
                                      const PivotEstimate& estimate,
                                      const LossOptions& loss,
-                                     const TrackerErrorModel& model);
+                                     const TrackerErrorModel& model,
+                                     const TrackerFieldSample* field = nullptr);
 
 // The covariance of [tip; post] (6 x 6, mm^2) that the model's field adds to
 // a pose-model estimate (algebraic, pose or marker model: the marker model
@@ -79,6 +93,12 @@ Eigen::Matrix<double, 6, 6> TrackerErrorCovariance(
 // (solvers/multi_pivot.h), with a post per episode.
 Eigen::MatrixXd TrackerFieldResponse(
     const std::vector<Rigid3>& poses,
+    const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
+    const Eigen::MatrixXd& information, const TrackerErrorModel& model);
+
+// TrackerFieldResponse with the sample of its poses.
+Eigen::MatrixXd TrackerFieldResponse(
+    const TrackerFieldSample& sample,
     const std::vector<Eigen::MatrixXd>& response, const std::vector<Vec3>& arms,
     const Eigen::MatrixXd& information, const TrackerErrorModel& model);
 

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -237,13 +238,10 @@ LongRunCovariance EstimateLongRunCovariance(
 namespace {
 
 // The common tail of both models: the influence of every frame on
-// (tip, post) through `to_pivot` (6 x p), the long-run covariance, and the
-// summaries.
+// (tip, post) (6 x K), the long-run covariance, and the summaries.
 CorrelatedPivotUncertainty Summarise(
-    const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
-    double leverage, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
-  const Eigen::MatrixXd pivot_influence = to_pivot * influence;
+    const Eigen::MatrixXd& pivot_influence, double leverage,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
   // correlate the tip's influence far longer than the post's, which the
@@ -268,7 +266,7 @@ CorrelatedPivotUncertainty Summarise(
   result.tip_bandwidth_frames = tip_lrc.bandwidth;
   result.tip_degrees_of_freedom = tip_lrc.degrees_of_freedom;
   result.tip_quantile_95 = Hotelling3Quantile95(tip_lrc.degrees_of_freedom);
-  const int num_frames = static_cast<int>(influence.cols());
+  const int num_frames = static_cast<int>(pivot_influence.cols());
   const double trace = lrc.covariance.bottomRightCorner<3, 3>().trace();
   const double trace_iid = lrc.covariance_iid.bottomRightCorner<3, 3>().trace();
   result.effective_frames =
@@ -321,41 +319,71 @@ struct FrameTerms {
 // trace through `to_pivot` (1 / K when every frame weighs the same). The
 // terms are computed twice rather than kept: one p x p matrix per frame was
 // most of the memory at 10^6 frames.
-// `frame_terms(k, &terms)` fills FrameTerms<P>; the per-frame work is in
-// P x P matrices, the rest in dynamic ones.
-template <int P, typename FrameTermsFn>
+// M models fitted to the same frames stack their estimating equations, so
+// that H is block diagonal: `frame_terms(k, terms)` fills terms[0 .. M-1]
+// (FrameTerms<P>, the per-frame work in P x P matrices), and the summary is
+// of sum_m to_pivot[m] theta_m (6 x p each; M = 2: the difference of two
+// fits).
+template <int P, int M, typename FrameTermsFn>
 CorrelatedPivotUncertainty Sandwich(
     int num_frames, int p, const FrameTermsFn& frame_terms,
-    const Eigen::MatrixXd& to_pivot, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
+    const std::array<Eigen::MatrixXd, M>& to_pivot,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   using Square = Eigen::Matrix<double, P, P>;
-  Square exact_sum = Square::Zero(p, p);
-  Square irls_sum = Square::Zero(p, p);
-  Eigen::MatrixXd scores(p, num_frames);
-  FrameTerms<P> terms;
-  for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    exact_sum += terms.exact;
-    irls_sum += terms.irls;
-    scores.col(k) = terms.score;
+  std::array<Square, M> exact_sum, irls_sum;
+  std::array<Eigen::MatrixXd, M> scores;
+  for (int m = 0; m < M; ++m) {
+    exact_sum[m] = Square::Zero(p, p);
+    irls_sum[m] = Square::Zero(p, p);
+    scores[m].resize(p, num_frames);
   }
-  const Eigen::MatrixXd exact = exact_sum;
-  const Eigen::MatrixXd irls = irls_sum;
-  const bool exact_definite =
-      Eigen::LLT<Eigen::MatrixXd>(exact).info() == Eigen::Success;
-  const Eigen::MatrixXd h_inverse = (exact_definite ? exact : irls).inverse();
-  const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
-  const Square h_inverse_p = h_inverse;
-  const Eigen::Matrix<double, 6, P> t_p = t;
+  std::array<FrameTerms<P>, M> terms;
+  for (int k = 0; k < num_frames; ++k) {
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      exact_sum[m] += terms[m].exact;
+      irls_sum[m] += terms[m].irls;
+      scores[m].col(k) = terms[m].score;
+    }
+  }
+  bool exact_definite = true;
+  for (int m = 0; m < M; ++m) {
+    exact_definite =
+        exact_definite &&
+        Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(exact_sum[m])).info() ==
+            Eigen::Success;
+  }
+  std::array<Eigen::MatrixXd, M> h_inverse, t;  // t: 6 x p
+  std::array<Square, M> h_inverse_p;
+  std::array<Eigen::Matrix<double, 6, P>, M> t_p;
+  double reference = 0.0;
+  for (int m = 0; m < M; ++m) {
+    const Eigen::MatrixXd h = exact_definite ? exact_sum[m] : irls_sum[m];
+    h_inverse[m] = h.inverse();
+    t[m] = to_pivot[m] * h_inverse[m];
+    h_inverse_p[m] = h_inverse[m];
+    t_p[m] = t[m];
+    reference += (t[m] * to_pivot[m].transpose()).trace();
+  }
   double shortfall = 0.0;
   for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    shortfall +=
-        (t_p * terms.exact * h_inverse_p * terms.exact * t_p.transpose())
-            .trace();
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      shortfall += (t_p[m] * terms[m].exact * h_inverse_p[m] * terms[m].exact *
+                    t_p[m].transpose())
+                       .trace();
+    }
   }
-  const double leverage = shortfall / (t * to_pivot.transpose()).trace();
-  return Summarise(h_inverse * scores, to_pivot, leverage, estimate, options);
+  Eigen::MatrixXd pivot_influence;
+  for (int m = 0; m < M; ++m) {
+    const Eigen::MatrixXd influence = h_inverse[m] * scores[m];
+    if (m == 0) {
+      pivot_influence = to_pivot[m] * influence;
+    } else {
+      pivot_influence += to_pivot[m] * influence;
+    }
+  }
+  return Summarise(pivot_influence, shortfall / reference, estimate, options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
@@ -412,8 +440,9 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  return Sandwich<6>(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
-                     Eigen::MatrixXd::Identity(6, 6), estimate, options);
+  return Sandwich<6, 1>(num_frames, 6,
+                        PoseModelFrameTerms(poses, estimate, loss),
+                        {Eigen::MatrixXd::Identity(6, 6)}, estimate, options);
 }
 
 CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
@@ -424,24 +453,15 @@ CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
   CHECK_GE(num_frames, 3);
   const auto terms_a = PoseModelFrameTerms(poses, a, loss_a);
   const auto terms_b = PoseModelFrameTerms(poses, b, loss_b);
-  FrameTerms<6> part_a, part_b;
-  const auto stacked = [&](int k, FrameTerms<12>* terms) {
-    terms_a(k, &part_a);
-    terms_b(k, &part_b);
-    terms->irls.setZero();
-    terms->exact.setZero();
-    terms->irls.topLeftCorner<6, 6>() = part_a.irls;
-    terms->irls.bottomRightCorner<6, 6>() = part_b.irls;
-    terms->exact.topLeftCorner<6, 6>() = part_a.exact;
-    terms->exact.bottomRightCorner<6, 6>() = part_b.exact;
-    terms->score << part_a.score, part_b.score;
+  const auto stacked = [&](int k, FrameTerms<6>* terms) {
+    terms_a(k, &terms[0]);
+    terms_b(k, &terms[1]);
   };
-  Eigen::MatrixXd to_difference(6, 12);
-  to_difference << Eigen::MatrixXd::Identity(6, 6),
-      -Eigen::MatrixXd::Identity(6, 6);
   // No floor: the independent-noise covariance of a difference is not known.
-  return Sandwich<12>(num_frames, 12, stacked, to_difference, PivotEstimate{},
-                      options);
+  return Sandwich<6, 2>(
+      num_frames, 6, stacked,
+      {Eigen::MatrixXd::Identity(6, 6), -Eigen::MatrixXd::Identity(6, 6)},
+      PivotEstimate{}, options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -486,8 +506,8 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Sandwich<Eigen::Dynamic>(num_frames, p, frame_terms, to_pivot,
-                                  estimate, options);
+  return Sandwich<Eigen::Dynamic, 1>(num_frames, p, frame_terms, {to_pivot},
+                                     estimate, options);
 }
 
 }  // namespace ciscal

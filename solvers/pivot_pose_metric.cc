@@ -10,12 +10,22 @@ Eigen::Matrix3d EstimatePoseMetric(const std::vector<Rigid3>& poses,
                                    const Vec3& tip, const Vec3& post,
                                    const std::vector<double>& weights,
                                    const TrackerErrorModel& tracker) {
+  std::vector<Vec3> residuals(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    residuals[k] = ToolFramePoseResidual(poses[k], tip, post);
+  }
+  return PoseMetricFromResiduals(residuals, tip, weights, tracker);
+}
+
+Eigen::Matrix3d PoseMetricFromResiduals(const std::vector<Vec3>& residuals,
+                                        const Vec3& tip,
+                                        const std::vector<double>& weights,
+                                        const TrackerErrorModel& tracker) {
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   double total = 0.0;
-  for (size_t k = 0; k < poses.size(); ++k) {
+  for (size_t k = 0; k < residuals.size(); ++k) {
     const double w = weights.empty() ? 1.0 : weights[k];
-    const Vec3 v =
-        WhitenedPoseResidual(poses[k], tip, post, Eigen::Matrix3d::Identity());
+    const Vec3& v = residuals[k];
     scatter += w * v * v.transpose();
     total += w;
   }

@@ -49,12 +49,25 @@ Eigen::Matrix3d EstimatePoseMetric(const std::vector<Rigid3>& poses,
                                    const std::vector<double>& weights = {},
                                    const TrackerErrorModel& tracker = {});
 
+// The same from the residuals v_k = ToolFramePoseResidual(...) already
+// computed.
+Eigen::Matrix3d PoseMetricFromResiduals(const std::vector<Vec3>& residuals,
+                                        const Vec3& tip,
+                                        const std::vector<double>& weights,
+                                        const TrackerErrorModel& tracker);
+
+// R^T (F tip - post) = tip + R^T (p - post): the pose model's residual in
+// the tool frame, before the metric.
+inline Vec3 ToolFramePoseResidual(const Rigid3& pose, const Vec3& tip,
+                                  const Vec3& post) {
+  return tip + pose.linear().transpose() * (pose.translation() - post);
+}
+
 // S R^T (F tip - post), the residual the weighted pose model sees.
 inline Vec3 WhitenedPoseResidual(const Rigid3& pose, const Vec3& tip,
                                  const Vec3& post,
                                  const Eigen::Matrix3d& metric) {
-  return metric *
-         (tip + pose.linear().transpose() * (pose.translation() - post));
+  return metric * ToolFramePoseResidual(pose, tip, post);
 }
 
 // The normal equations of the weighted problem above in O(K) time, O(1)

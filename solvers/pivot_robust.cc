@@ -46,6 +46,7 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
   const LossSlope loss(loss_options);
   PivotResult result = start;
   std::vector<double> weights(poses.size());
+  std::vector<Vec3> residuals(metric == nullptr ? 0 : poses.size());
   for (int i = 0; i < kMaxIrlsIterations; ++i) {
     Vec3 tip, post;
     if (metric == nullptr) {
@@ -56,13 +57,13 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
       }
       if (!equations.Solve(&tip, &post)) break;
     } else {
+      // The tool-frame residuals serve the weights and the metric.
       for (size_t k = 0; k < poses.size(); ++k) {
-        weights[k] = loss.Weight(
-            WhitenedPoseResidual(poses[k], result.tip, result.post, *metric)
-                .squaredNorm());
+        residuals[k] = ToolFramePoseResidual(poses[k], result.tip, result.post);
+        weights[k] = loss.Weight((*metric * residuals[k]).squaredNorm());
       }
       *metric =
-          EstimatePoseMetric(poses, result.tip, result.post, weights, tracker);
+          PoseMetricFromResiduals(residuals, result.tip, weights, tracker);
       PivotMetricNormalEquations equations(*metric);
       for (size_t k = 0; k < poses.size(); ++k) {
         equations.Add(poses[k], weights[k]);

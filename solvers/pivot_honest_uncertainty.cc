@@ -3,6 +3,28 @@
 #include "ciscal/solvers/pose_metric_check.h"
 
 namespace ciscal {
+namespace {
+
+// The tracker's covariance through `estimate` fitted with `loss`: the
+// weighting check's, when it computed it with this model and loss.
+Eigen::Matrix<double, 6, 6> TrackerCovariance(
+    const PivotEstimate& estimate, const LossOptions& loss,
+    const TrackerErrorModel& tracker) {
+  const PoseMetricCheck& check = estimate.metric_check;
+  const TrackerErrorModel& used = check.tracker;
+  if (check.tracker_covariance_done &&
+      used.accuracy_mm == tracker.accuracy_mm &&
+      used.correlation_length_mm == tracker.correlation_length_mm &&
+      used.num_modes == tracker.num_modes && used.seed == tracker.seed &&
+      check.weighted_loss.type == loss.type &&
+      check.weighted_loss.scale_mm == loss.scale_mm &&
+      check.weighted_loss.scale2_mm == loss.scale2_mm) {
+    return check.weighted_tracker_covariance;
+  }
+  return TrackerErrorCovariance(estimate.poses, estimate, loss, tracker);
+}
+
+}  // namespace
 
 HonestUncertainty EstimateHonestUncertainty(
     const PivotEstimate& estimate, bool marker_model,
@@ -22,8 +44,8 @@ HonestUncertainty EstimateHonestUncertainty(
   // through the pose model without one.
   result.total = AddTrackerError(
       result.within,
-      TrackerErrorCovariance(estimate.poses, estimate,
-                             marker_model ? LossOptions{} : loss, tracker));
+      TrackerCovariance(estimate, marker_model ? LossOptions{} : loss,
+                        tracker));
   result.tip = result.total.tip;
   result.post = result.total.post;
   result.tracker_accuracy_mm = tracker.accuracy_mm;

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "ciscal/solvers/point_uncertainty.h"
+#include "ciscal/solvers/robust_loss.h"
 
 namespace ciscal {
 
@@ -71,6 +72,15 @@ struct PoseMetricCheck {
   double level = 0.0;  // the test's size
   // p_value < level: the honest covariance takes in the disagreement.
   bool rejected = false;
+  // The tracker field's covariance through the weighted fit, which the check
+  // computes on its way (TrackerErrorCovariance with `tracker` and
+  // `weighted_loss`), for its total uncertainty (EstimateHonestUncertainty)
+  // not to compute it again.
+  bool tracker_covariance_done = false;
+  Eigen::Matrix<double, 6, 6> weighted_tracker_covariance =
+      Eigen::Matrix<double, 6, 6>::Zero();
+  TrackerErrorModel tracker;
+  LossOptions weighted_loss;
 };
 
 }  // namespace ciscal

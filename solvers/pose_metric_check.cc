@@ -19,8 +19,15 @@ PoseMetricCheck CheckPoseMetric(const std::vector<Rigid3>& poses,
   check.tip_difference_mm = weighted.pivot.tip - isotropic.pivot.tip;
   if (poses.size() < 3) return check;
   const TrackerFieldSample sample = SampleTrackerField(poses, tracker);
+  const Eigen::MatrixXd weighted_response =
+      TrackerErrorResponse(poses, weighted, weighted_loss, tracker, &sample);
+  check.tracker_covariance_done = true;
+  check.weighted_tracker_covariance =
+      weighted_response * weighted_response.transpose();
+  check.tracker = tracker;
+  check.weighted_loss = weighted_loss;
   const Eigen::MatrixXd field =
-      TrackerErrorResponse(poses, weighted, weighted_loss, tracker, &sample) -
+      weighted_response -
       TrackerErrorResponse(poses, isotropic, isotropic_loss, tracker, &sample);
   const CorrelatedPivotUncertainty difference = AddTrackerError(
       PoseModelDifferenceUncertainty(poses, weighted, weighted_loss, isotropic,

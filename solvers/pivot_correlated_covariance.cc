@@ -353,25 +353,25 @@ CorrelatedPivotUncertainty Sandwich(
         Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(exact_sum[m])).info() ==
             Eigen::Success;
   }
-  std::array<Eigen::MatrixXd, M> h_inverse, t;  // t: 6 x p
-  std::array<Square, M> h_inverse_p;
-  std::array<Eigen::Matrix<double, 6, P>, M> t_p;
+  // tr(t H_k H^-1 H_k t^T) = sum (H_k H^-1) o (T H_k), T = t^T t, for
+  // symmetric H_k: two products a frame instead of four.
+  std::array<Eigen::MatrixXd, M> h_inverse;
+  std::array<Square, M> h_inverse_p, t_t;
   double reference = 0.0;
   for (int m = 0; m < M; ++m) {
     const Eigen::MatrixXd h = exact_definite ? exact_sum[m] : irls_sum[m];
     h_inverse[m] = h.inverse();
-    t[m] = to_pivot[m] * h_inverse[m];
+    const Eigen::MatrixXd t = to_pivot[m] * h_inverse[m];  // 6 x p
     h_inverse_p[m] = h_inverse[m];
-    t_p[m] = t[m];
-    reference += (t[m] * to_pivot[m].transpose()).trace();
+    t_t[m] = t.transpose() * t;
+    reference += (t * to_pivot[m].transpose()).trace();
   }
   double shortfall = 0.0;
   for (int k = 0; k < num_frames; ++k) {
     frame_terms(k, terms.data());
     for (int m = 0; m < M; ++m) {
-      shortfall += (t_p[m] * terms[m].exact * h_inverse_p[m] * terms[m].exact *
-                    t_p[m].transpose())
-                       .trace();
+      const Square& e = terms[m].exact;
+      shortfall += (e * h_inverse_p[m]).cwiseProduct(t_t[m] * e).sum();
     }
   }
   Eigen::MatrixXd pivot_influence;

@@ -41,9 +41,9 @@ class PivotPoseErrorTerm {
       const Rigid3& pose,
       const Eigen::Matrix3d& metric = Eigen::Matrix3d::Identity());
 
- private:
-  class Cost;
+  class Cost;  // what Create() makes
 
+ private:
   const Eigen::Matrix3d rotation_;
   const Vec3 translation_;
   const Eigen::Matrix3d whitening_;  // R S R^T

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 #include "ciscal/solvers/ceres_solve.h"
 #include "ciscal/solvers/pivot_algebraic.h"
@@ -25,7 +26,7 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
                                const RefineOptions& options,
                                const Eigen::Matrix3d& metric) {
   options.Validate();
-  std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
+  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options.loss);
   const ceres::LossFunction* loss_view = loss.get();
   PivotEstimate estimate;
   estimate.pivot = initial;
@@ -33,11 +34,17 @@ PivotEstimate RefinePivotPoses(const std::vector<Rigid3>& poses,
   Vec3& tip = estimate.pivot.tip;
   Vec3& post = estimate.pivot.post;
 
-  ceres::Problem problem;
-  ceres::LossFunction* shared_loss = loss.release();  // owned by `problem`
+  // The residuals and the loss outlive `problem`, which does not own them:
+  // no allocation and ownership count per block.
+  std::deque<PivotPoseErrorTerm::Cost> costs;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
   for (const Rigid3& pose : poses) {
-    problem.AddResidualBlock(PivotPoseErrorTerm::Create(pose, metric),
-                             shared_loss, tip.data(), post.data());
+    costs.emplace_back(PivotPoseErrorTerm(pose, metric));
+    problem.AddResidualBlock(&costs.back(), loss.get(), tip.data(),
+                             post.data());
   }
   // Six unknowns: the normal equations, not a QR of the dense 3K x 6
   // Jacobian's copy (144 bytes a frame).

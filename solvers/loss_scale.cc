@@ -70,15 +70,21 @@ double NoiseScale::Radius(double quantile) const {
 
 NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
                               double dof, double initial_sigma_mm) {
-  if (residual_norms_mm.size() < 2) {
-    throw InputError(
-        "estimating the noise level needs at least 2 residuals, "
-        "got " +
-        std::to_string(residual_norms_mm.size()));
-  }
   // Sorted once, the median of the residuals inside a radius is a lookup.
   std::vector<double> sorted = residual_norms_mm;
   std::sort(sorted.begin(), sorted.end());
+  return EstimateNoiseScaleSorted(sorted, dof, initial_sigma_mm);
+}
+
+NoiseScale EstimateNoiseScaleSorted(const std::vector<double>& sorted_norms_mm,
+                                    double dof, double initial_sigma_mm) {
+  const std::vector<double>& sorted = sorted_norms_mm;
+  if (sorted.size() < 2) {
+    throw InputError(
+        "estimating the noise level needs at least 2 residuals, "
+        "got " +
+        std::to_string(sorted.size()));
+  }
   auto median_of_first = [&](size_t count) {
     return count % 2 == 1 ? sorted[count / 2]
                           : 0.5 * (sorted[count / 2 - 1] + sorted[count / 2]);

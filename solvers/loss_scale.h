@@ -48,6 +48,10 @@ struct NoiseScale {
 inline constexpr double kMinNoiseSigmaMm = 1e-6;
 NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
                               double dof, double initial_sigma_mm = 0.0);
+// The same from the norms sorted in increasing order (for callers that
+// estimate repeatedly from the same norms).
+NoiseScale EstimateNoiseScaleSorted(const std::vector<double>& sorted_norms_mm,
+                                    double dof, double initial_sigma_mm = 0.0);
 
 // The residual norm, in units of the loss's scale, at which the loss's
 // robust weight rho'(s) / rho'(0) falls to kRejectedWeight: 2 for huber,

@@ -284,6 +284,8 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
     radius = sorted[n / 2];
     noise.sigma_mm = 0.0;  // EstimateNoiseScale starts at the plain median
   }
+  std::vector<double> sorted_norms = norms;
+  std::sort(sorted_norms.begin(), sorted_norms.end());
   constexpr int kMaxDofIterations = 10;
   for (int i = 0; i < kMaxDofIterations; ++i) {
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
@@ -295,7 +297,7 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
     }
     const double dof = EffectiveDof(scatter, inside);
     const bool settled = i > 0 && std::abs(dof - noise.dof) < 0.01;
-    noise = EstimateNoiseScale(norms, dof, noise.sigma_mm);
+    noise = EstimateNoiseScaleSorted(sorted_norms, dof, noise.sigma_mm);
     // A fit to K frames leaves residuals sqrt(1 - 2 / K) of the errors (6
     // parameters over 3K equations).
     if (noise.inliers > 2) {

@@ -31,7 +31,8 @@ void LossSlope::Evaluate(double s, double* slope, double* curvature) const {
 double LossSlope::Weight(double s) const {
   double slope;
   Evaluate(s, &slope);
-  return slope / slope_at_zero_;
+  // x / 1 is x: no division for the losses whose rho'(0) is 1 (all here).
+  return slope_at_zero_ == 1.0 ? slope : slope / slope_at_zero_;
 }
 
 }  // namespace ciscal

@@ -168,7 +168,11 @@ double Hotelling3Quantile95(double nu) {
   double lo = std::log(1e-3), hi = std::log(1e6);
   for (int i = 0; i < 100; ++i) {
     const double mid = 0.5 * (lo + hi);
+    const double was_lo = lo, was_hi = hi;
     (FisherCdf(std::exp(mid), 3.0, d2) < 0.95 ? lo : hi) = mid;
+    // Within an ulp the bisection stands still: the remaining steps would
+    // repeat this one.
+    if (lo == was_lo && hi == was_hi) break;
   }
   return 3.0 * nu / d2 * std::exp(0.5 * (lo + hi));
 }

@@ -270,7 +270,8 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
   std::vector<Vec3> tool_frame(n);
   for (int k = 0; k < n; ++k) {
     const Vec3 error = poses[k] * tip - post;
-    tool_frame[k] = metric * (poses[k].linear().transpose() * error);
+    const Vec3 rotated = poses[k].linear().transpose() * error;
+    tool_frame[k] = isotropic ? rotated : Vec3(metric * rotated);
     norms[k] = isotropic ? error.norm() : tool_frame[k].norm();
   }
   double radius;

@@ -149,9 +149,10 @@ TrackerFieldSample SampleTrackerField(const std::vector<Rigid3>& poses,
     counts(field.cell_of[k]) += 1.0;
   }
   origins = origins.array().rowwise() / counts.transpose().array();
-  const Eigen::MatrixXd phase = origins.transpose() * field.frequencies;
-  field.cosines = phase.array().cos().matrix();
-  field.sines = phase.array().sin().matrix();
+  // The phases (cells x M) in `sines`, overwritten in place by theirs.
+  field.sines = origins.transpose() * field.frequencies;
+  field.cosines = field.sines.array().cos().matrix();
+  field.sines = field.sines.array().sin().matrix();
   return field;
 }
 

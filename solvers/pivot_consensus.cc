@@ -69,6 +69,14 @@ double MsacScore(const std::vector<double>& squares, double threshold_mm) {
   return score;
 }
 
+// MedianScore(squares) < bound, without selecting the median: more than
+// half of them (the median's rank) lie below the bound.
+bool MedianBelow(const std::vector<double>& squares, double bound) {
+  size_t below = 0;
+  for (double s : squares) below += s < bound;
+  return below > squares.size() / 2;
+}
+
 double MedianScore(std::vector<double>* scratch,
                    const std::vector<double>& squares) {
   *scratch = squares;
@@ -128,9 +136,8 @@ class Consensus {
       ++result_.samples;
       SquaredResiduals(poses_, model, &squares);
       if (result_.samples <= bootstrap) {
-        const double score = MedianScore(&scratch, squares);
-        if (score < median_best_score) {
-          median_best_score = score;
+        if (MedianBelow(squares, median_best_score)) {
+          median_best_score = MedianScore(&scratch, squares);
           median_best = model;
         }
         if (result_.samples < bootstrap) continue;

@@ -3,6 +3,8 @@
 
 #include <ceres/loss_function.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "ciscal/solvers/robust_loss.h"
@@ -20,11 +22,29 @@ class LossSlope {
  public:
   explicit LossSlope(const LossOptions& options);
 
-  // rho'(s) and, when asked for, rho''(s).
-  void Evaluate(double s, double* slope, double* curvature = nullptr) const;
+  // rho'(s) and, when asked for, rho''(s). Inline: the reweighting calls it
+  // for every frame and step.
+  void Evaluate(double s, double* slope, double* curvature = nullptr) const {
+    if (!arctan_) {
+      double rho[3];
+      loss_->Evaluate(s, rho);
+      *slope = rho[1];
+      if (curvature != nullptr) *curvature = rho[2];
+      return;
+    }
+    // As ceres::ArctanLoss::Evaluate computes them.
+    const double inv = 1 / (1 + s * s * arctan_b_);
+    *slope = std::max(std::numeric_limits<double>::min(), inv);
+    if (curvature != nullptr) *curvature = -2.0 * s * arctan_b_ * (inv * inv);
+  }
 
   // RobustWeight(MakeLoss(options).get(), s): rho'(s) / rho'(0).
-  double Weight(double s) const;
+  double Weight(double s) const {
+    double slope;
+    Evaluate(s, &slope);
+    // x / 1 is x: no division for the losses whose rho'(0) is 1 (all here).
+    return slope_at_zero_ == 1.0 ? slope : slope / slope_at_zero_;
+  }
 
  private:
   std::unique_ptr<ceres::LossFunction> loss_;

@@ -378,13 +378,17 @@ CorrelatedPivotUncertainty Sandwich(
       shortfall += (e * h_inverse_p[m]).cwiseProduct(t_t[m] * e).sum();
     }
   }
-  Eigen::MatrixXd pivot_influence;
-  for (int m = 0; m < M; ++m) {
-    const Eigen::MatrixXd influence = h_inverse[m] * scores[m];
-    if (m == 0) {
-      pivot_influence = to_pivot[m] * influence;
-    } else {
-      pivot_influence += to_pivot[m] * influence;
+  // Frame by frame, without K-column temporaries.
+  Eigen::MatrixXd pivot_influence(6, num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    for (int m = 0; m < M; ++m) {
+      const Eigen::Matrix<double, P, 1> influence =
+          h_inverse_p[m] * scores[m].col(k);
+      if (m == 0) {
+        pivot_influence.col(k) = to_pivot[m] * influence;
+      } else {
+        pivot_influence.col(k) += to_pivot[m] * influence;
+      }
     }
   }
   return Summarise(pivot_influence, shortfall / reference, estimate, options);

@@ -237,7 +237,9 @@ void RobustPivotOptions::Validate() const {
 namespace {
 
 // Stages 1-3 on poses, with the metric the options ask for; the consensus
-// of `reuse` when it has one (and then its check of the poses).
+// of `reuse` when it has one (and then its check of the poses). The check's
+// isotropic fit (`reuse` given) leaves estimate.poses empty: it is compared
+// on `poses`, and the copy is 128 bytes a frame.
 RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
                                  const RobustPivotOptions& options,
                                  const PivotOptions& pivot,
@@ -290,7 +292,7 @@ RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
   robust.estimate = RefinePivotPoses(
       poses, start, RefineWith(options, robust.loss, true), metric);
   robust.estimate.pivot.rotation_spread_deg = start.rotation_spread_deg;
-  robust.estimate.poses = poses;
+  if (reuse == nullptr) robust.estimate.poses = poses;
   const Vec3& tip = robust.estimate.pivot.tip;
   const Vec3& post = robust.estimate.pivot.post;
   FinishReport(

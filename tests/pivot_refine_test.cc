@@ -339,6 +339,39 @@ TEST(PivotMethodRegistry, FindsMethodsByIdAndChecksTheOptionsFirst) {
   EXPECT_EQ(algebraic.solver.iterations, 0);
 }
 
+// speed (issue 11): the pose term's closed-form Jacobian is automatic
+// differentiation's, with and without a tool-frame metric.
+TEST(PivotErrorTerms, PoseJacobianInClosedFormIsAutodiffs) {
+  Rng rng(43);
+  const double tip[3] = {3.0, -1.0, 160.0};
+  const double post[3] = {-800.0, -80.0, -2100.0};
+  const double* parameters[2] = {tip, post};
+  Eigen::Matrix3d skewed;
+  skewed << 3.0, 0.2, -0.1, 0.0, 0.5, 0.3, 0.0, 0.0, 0.7;
+  for (const Eigen::Matrix3d& metric :
+       {Eigen::Matrix3d::Identity().eval(), skewed}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Rigid3 pose = RandomRigid(300.0, &rng);
+      ceres::AutoDiffCostFunction<PivotPoseErrorTerm, 3, 3, 3> autodiff(
+          new PivotPoseErrorTerm(pose, metric));
+      std::unique_ptr<ceres::CostFunction> closed(
+          PivotPoseErrorTerm::Create(pose, metric));
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> ja[2], jc[2];
+      double* jacobians_a[2] = {ja[0].data(), ja[1].data()};
+      double* jacobians_c[2] = {jc[0].data(), jc[1].data()};
+      Vec3 ra, rc, r_only;
+      ASSERT_TRUE(autodiff.Evaluate(parameters, ra.data(), jacobians_a));
+      ASSERT_TRUE(closed->Evaluate(parameters, rc.data(), jacobians_c));
+      ASSERT_TRUE(closed->Evaluate(parameters, r_only.data(), nullptr));
+      EXPECT_LE((rc - ra).norm(), 1e-12 * ra.norm());
+      EXPECT_LE((r_only - ra).norm(), 1e-12 * ra.norm());
+      for (int b = 0; b < 2; ++b) {
+        EXPECT_LE((jc[b] - ja[b]).norm(), 1e-12 * ja[b].norm()) << b;
+      }
+    }
+  }
+}
+
 TEST(PivotErrorTerms, AutodiffJacobiansMatchNumeric) {
   Rng rng(41);
   const double post[3] = {200.0, 190.0, 210.0};

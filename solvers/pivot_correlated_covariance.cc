@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "ciscal/solvers/loss_slope.h"
+#include "ciscal/solvers/pivot_sandwich_internal.h"
 
 namespace ciscal {
 namespace {
@@ -305,11 +306,11 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
-// Frame k's part of the sandwich: its information in the IRLS form (rho''
-// left out) and exact, and its score; P parameters (Eigen::Dynamic: known
-// at run time).
+// FrameTerms (pivot_sandwich_internal.h) of a model with P parameters
+// known at compile time: the pose model's per-frame work in fixed-size
+// matrices.
 template <int P>
-struct FrameTerms {
+struct SizedFrameTerms {
   Eigen::Matrix<double, P, P> irls, exact;
   Eigen::Matrix<double, P, 1> score;
 };
@@ -325,15 +326,16 @@ struct FrameTerms {
 // most of the memory at 10^6 frames.
 // M models fitted to the same frames stack their estimating equations, so
 // that H is block diagonal: `frame_terms(k, terms)` fills terms[0 .. M-1]
-// (FrameTerms<P>, the per-frame work in P x P matrices), and the summary is
-// of sum_m to_pivot[m] theta_m (6 x p each; M = 2: the difference of two
-// fits).
-template <int P, int M, typename FrameTermsFn>
+// (Terms: FrameTerms or SizedFrameTerms<P>, the per-frame work in its P x P
+// matrices), and the summary is of sum_m to_pivot[m] theta_m (6 x p each;
+// M = 2: the difference of two fits).
+template <typename Terms, int M, typename FrameTermsFn>
 CorrelatedPivotUncertainty Sandwich(
     int num_frames, int p, const FrameTermsFn& frame_terms,
     const std::array<Eigen::MatrixXd, M>& to_pivot,
     const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
-  using Square = Eigen::Matrix<double, P, P>;
+  using Square = decltype(Terms::exact);
+  constexpr int P = Square::RowsAtCompileTime;
   std::array<Square, M> exact_sum, irls_sum;
   std::array<Eigen::MatrixXd, M> scores;
   for (int m = 0; m < M; ++m) {
@@ -341,7 +343,7 @@ CorrelatedPivotUncertainty Sandwich(
     irls_sum[m] = Square::Zero(p, p);
     scores[m].resize(p, num_frames);
   }
-  std::array<FrameTerms<P>, M> terms;
+  std::array<Terms, M> terms;
   for (int k = 0; k < num_frames; ++k) {
     frame_terms(k, terms.data());
     for (int m = 0; m < M; ++m) {
@@ -395,16 +397,18 @@ CorrelatedPivotUncertainty Sandwich(
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
+std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
+                                          double s) {
+  if (loss == nullptr) return {1.0, 0.0};
+  double rho[3];
+  loss->Evaluate(s, rho);
+  return {rho[1], rho[2]};
+}
+
 std::pair<double, double> LossDerivatives(const LossSlope& loss, double s) {
   double slope, curvature;
   loss.Evaluate(s, &slope, &curvature);
   return {slope, curvature};
-}
-
-Eigen::Matrix3d Skew(const Vec3& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
 }
 
 // Frame k's terms of the pose model at `estimate`'s solution with the loss it
@@ -415,7 +419,8 @@ auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
                          const LossOptions& loss) {
   const auto rho = std::make_shared<const LossSlope>(loss);
   const bool least_squares = loss.type == LossType::kTrivial;
-  return [&poses, &estimate, rho, least_squares](int k, FrameTerms<6>* terms) {
+  return [&poses, &estimate, rho, least_squares](int k,
+                                                 SizedFrameTerms<6>* terms) {
     const Vec3& tip = estimate.pivot.tip;
     const Vec3& post = estimate.pivot.post;
     const std::vector<int>& rejected = estimate.rejected_frames;
@@ -443,14 +448,46 @@ auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
 
 }  // namespace
 
+void MarkerModelFrameTerms(const PointCloud& markers,
+                           const Eigen::Matrix3d& rotation,
+                           const PointCloud& geometry, const Vec3& tip,
+                           const Vec3& post, const ceres::LossFunction* loss,
+                           bool profile_rotation, FrameTerms* terms) {
+  const int n = geometry.size();
+  const int p = 3 * n + 3;
+  // Residuals and Jacobians in theta (jt) and in a left rotation increment
+  // of R (jr), stacked over the markers.
+  Eigen::VectorXd e(3 * n);
+  Eigen::MatrixXd jt = Eigen::MatrixXd::Zero(3 * n, p);
+  Eigen::MatrixXd jr(3 * n, 3);
+  for (int j = 0; j < n; ++j) {
+    const Vec3 rh = rotation * (geometry.point(j) - tip);
+    e.segment<3>(3 * j) = markers.point(j) - rh - post;
+    jt.block<3, 3>(3 * j, 3 * j) = -rotation;
+    jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
+    jr.block<3, 3>(3 * j, 0) = Skew(rh);
+  }
+  const auto [d1, d2] = LossDerivatives(loss, e.squaredNorm());
+  Eigen::MatrixXd hk = jt.transpose() * jt;
+  if (profile_rotation) {
+    const Eigen::MatrixXd cross = jr.transpose() * jt;
+    hk -= cross.transpose() * (jr.transpose() * jr).ldlt().solve(cross);
+  }
+  // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
+  const Eigen::VectorXd g = jt.transpose() * e;
+  terms->irls = d1 * hk;
+  terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
+  terms->score = d1 * g;
+}
+
 CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const std::vector<Rigid3>& poses, const PivotEstimate& estimate,
     const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  return Sandwich<6, 1>(num_frames, 6,
-                        PoseModelFrameTerms(poses, estimate, loss),
-                        {Eigen::MatrixXd::Identity(6, 6)}, estimate, options);
+  return Sandwich<SizedFrameTerms<6>, 1>(
+      num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
+      {Eigen::MatrixXd::Identity(6, 6)}, estimate, options);
 }
 
 CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
@@ -461,12 +498,12 @@ CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
   CHECK_GE(num_frames, 3);
   const auto terms_a = PoseModelFrameTerms(poses, a, loss_a);
   const auto terms_b = PoseModelFrameTerms(poses, b, loss_b);
-  const auto stacked = [&](int k, FrameTerms<6>* terms) {
+  const auto stacked = [&](int k, SizedFrameTerms<6>* terms) {
     terms_a(k, &terms[0]);
     terms_b(k, &terms[1]);
   };
   // No floor: the independent-noise covariance of a difference is not known.
-  return Sandwich<6, 2>(
+  return Sandwich<SizedFrameTerms<6>, 2>(
       num_frames, 6, stacked,
       {Eigen::MatrixXd::Identity(6, 6), -Eigen::MatrixXd::Identity(6, 6)},
       PivotEstimate{}, options);
@@ -480,42 +517,23 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
   CHECK_EQ(estimate.poses.size(), frames.size());
   const int n = estimate.geometry.size();
   const int p = 3 * n + 3;
-  const LossSlope rho(ScaledLossOptions(loss, std::sqrt(n)));
+  const std::unique_ptr<ceres::LossFunction> rho =
+      MakeLoss(ScaledLossOptions(loss, std::sqrt(n)));
   const Vec3& tip = estimate.pivot.tip;
   const Vec3& post = estimate.pivot.post;
-  const auto frame_terms = [&](int k, FrameTerms<Eigen::Dynamic>* terms) {
-    const Eigen::Matrix3d rotation = estimate.poses[k].linear();
-    // Residuals and Jacobians in theta (jt) and in a left rotation
-    // increment of R_k (jr), stacked over the markers.
-    Eigen::VectorXd e(3 * n);
-    Eigen::MatrixXd jt = Eigen::MatrixXd::Zero(3 * n, p);
-    Eigen::MatrixXd jr(3 * n, 3);
-    for (int j = 0; j < n; ++j) {
-      const Vec3 rh = rotation * (estimate.geometry.point(j) - tip);
-      e.segment<3>(3 * j) = frames[k].point(j) - rh - post;
-      jt.block<3, 3>(3 * j, 3 * j) = -rotation;
-      jt.block<3, 3>(3 * j, 3 * n) = -Eigen::Matrix3d::Identity();
-      jr.block<3, 3>(3 * j, 0) = Skew(rh);
-    }
-    const auto [d1, d2] = LossDerivatives(rho, e.squaredNorm());
-    Eigen::MatrixXd hk = jt.transpose() * jt;
-    if (k > 0) {  // frame 0's rotation is the gauge, not a parameter
-      const Eigen::MatrixXd cross = jr.transpose() * jt;
-      hk -= cross.transpose() * (jr.transpose() * jr).ldlt().solve(cross);
-    }
-    // jr^T e = 0 at the solution, so rho'' only adds to the theta block.
-    const Eigen::VectorXd g = jt.transpose() * e;
-    terms->irls = d1 * hk;
-    terms->exact = terms->irls + 2.0 * d2 * g * g.transpose();
-    terms->score = d1 * g;
+  const auto frame_terms = [&](int k, FrameTerms* terms) {
+    // Frame 0's rotation is the gauge, not a parameter.
+    MarkerModelFrameTerms(frames[k], estimate.poses[k].linear(),
+                          estimate.geometry, tip, post, rho.get(), k > 0,
+                          terms);
   };
   Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Zero(6, p);
   for (int j = 0; j < n; ++j) {
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Sandwich<Eigen::Dynamic, 1>(num_frames, p, frame_terms, {to_pivot},
-                                     estimate, options);
+  return Sandwich<FrameTerms, 1>(num_frames, p, frame_terms, {to_pivot},
+                                 estimate, options);
 }
 
 }  // namespace ciscal

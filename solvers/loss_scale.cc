@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ciscal/core/error.h"
 
@@ -69,15 +70,21 @@ double NoiseScale::Radius(double quantile) const {
 
 NoiseScale EstimateNoiseScale(const std::vector<double>& residual_norms_mm,
                               double dof, double initial_sigma_mm) {
-  if (residual_norms_mm.size() < 2) {
-    throw InputError(
-        "estimating the noise level needs at least 2 residuals, "
-        "got " +
-        std::to_string(residual_norms_mm.size()));
-  }
   // Sorted once, the median of the residuals inside a radius is a lookup.
   std::vector<double> sorted = residual_norms_mm;
   std::sort(sorted.begin(), sorted.end());
+  return EstimateNoiseScaleSorted(sorted, dof, initial_sigma_mm);
+}
+
+NoiseScale EstimateNoiseScaleSorted(const std::vector<double>& sorted_norms_mm,
+                                    double dof, double initial_sigma_mm) {
+  const std::vector<double>& sorted = sorted_norms_mm;
+  if (sorted.size() < 2) {
+    throw InputError(
+        "estimating the noise level needs at least 2 residuals, "
+        "got " +
+        std::to_string(sorted.size()));
+  }
   auto median_of_first = [&](size_t count) {
     return count % 2 == 1 ? sorted[count / 2]
                           : 0.5 * (sorted[count / 2 - 1] + sorted[count / 2]);
@@ -137,7 +144,9 @@ double EffectiveDof(const Eigen::Matrix3d& scatter, int samples) {
   return std::clamp(c_trace_squared / c_squares, 1.0, 3.0);
 }
 
-double RejectionPoint(LossType loss_type) {
+namespace {
+
+double BisectRejectionPoint(LossType loss_type) {
   if (loss_type == LossType::kTrivial || loss_type == LossType::kTolerant) {
     return 0.0;
   }
@@ -152,6 +161,21 @@ double RejectionPoint(LossType loss_type) {
     (RobustWeight(loss.get(), mid * mid) >= kRejectedWeight ? low : high) = mid;
   }
   return 0.5 * (low + high);
+}
+
+}  // namespace
+
+double RejectionPoint(LossType loss_type) {
+  // Bisected once per loss: the automatic scale asks for it at every
+  // refinement.
+  static const std::map<LossType, double>* const points = [] {
+    auto* table = new std::map<LossType, double>;
+    for (LossType type : AllLossTypes()) {
+      (*table)[type] = BisectRejectionPoint(type);
+    }
+    return table;
+  }();
+  return points->at(loss_type);
 }
 
 const char* LossScaleSourceName(LossScaleSource source) {

@@ -69,6 +69,14 @@ double MsacScore(const std::vector<double>& squares, double threshold_mm) {
   return score;
 }
 
+// MedianScore(squares) < bound, without selecting the median: more than
+// half of them (the median's rank) lie below the bound.
+bool MedianBelow(const std::vector<double>& squares, double bound) {
+  size_t below = 0;
+  for (double s : squares) below += s < bound;
+  return below > squares.size() / 2;
+}
+
 double MedianScore(std::vector<double>* scratch,
                    const std::vector<double>& squares) {
   *scratch = squares;
@@ -128,9 +136,8 @@ class Consensus {
       ++result_.samples;
       SquaredResiduals(poses_, model, &squares);
       if (result_.samples <= bootstrap) {
-        const double score = MedianScore(&scratch, squares);
-        if (score < median_best_score) {
-          median_best_score = score;
+        if (MedianBelow(squares, median_best_score)) {
+          median_best_score = MedianScore(&scratch, squares);
           median_best = model;
         }
         if (result_.samples < bootstrap) continue;
@@ -270,7 +277,8 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
   std::vector<Vec3> tool_frame(n);
   for (int k = 0; k < n; ++k) {
     const Vec3 error = poses[k] * tip - post;
-    tool_frame[k] = metric * (poses[k].linear().transpose() * error);
+    const Vec3 rotated = poses[k].linear().transpose() * error;
+    tool_frame[k] = isotropic ? rotated : Vec3(metric * rotated);
     norms[k] = isotropic ? error.norm() : tool_frame[k].norm();
   }
   double radius;
@@ -284,6 +292,8 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
     radius = sorted[n / 2];
     noise.sigma_mm = 0.0;  // EstimateNoiseScale starts at the plain median
   }
+  std::vector<double> sorted_norms = norms;
+  std::sort(sorted_norms.begin(), sorted_norms.end());
   constexpr int kMaxDofIterations = 10;
   for (int i = 0; i < kMaxDofIterations; ++i) {
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
@@ -295,7 +305,7 @@ NoiseScale EstimatePoseNoise(const std::vector<Rigid3>& poses, const Vec3& tip,
     }
     const double dof = EffectiveDof(scatter, inside);
     const bool settled = i > 0 && std::abs(dof - noise.dof) < 0.01;
-    noise = EstimateNoiseScale(norms, dof, noise.sigma_mm);
+    noise = EstimateNoiseScaleSorted(sorted_norms, dof, noise.sigma_mm);
     // A fit to K frames leaves residuals sqrt(1 - 2 / K) of the errors (6
     // parameters over 3K equations).
     if (noise.inliers > 2) {

@@ -5,10 +5,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <functional>
 #include <memory>
 
+#include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/pivot_sandwich_internal.h"
 
 namespace ciscal {
@@ -168,7 +169,11 @@ double Hotelling3Quantile95(double nu) {
   double lo = std::log(1e-3), hi = std::log(1e6);
   for (int i = 0; i < 100; ++i) {
     const double mid = 0.5 * (lo + hi);
+    const double was_lo = lo, was_hi = hi;
     (FisherCdf(std::exp(mid), 3.0, d2) < 0.95 ? lo : hi) = mid;
+    // Within an ulp the bisection stands still: the remaining steps would
+    // repeat this one.
+    if (lo == was_lo && hi == was_hi) break;
   }
   return 3.0 * nu / d2 * std::exp(0.5 * (lo + hi));
 }
@@ -238,13 +243,10 @@ LongRunCovariance EstimateLongRunCovariance(
 namespace {
 
 // The common tail of both models: the influence of every frame on
-// (tip, post) through `to_pivot` (6 x p), the long-run covariance, and the
-// summaries.
+// (tip, post) (6 x K), the long-run covariance, and the summaries.
 CorrelatedPivotUncertainty Summarise(
-    const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
-    double leverage, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
-  const Eigen::MatrixXd pivot_influence = to_pivot * influence;
+    const Eigen::MatrixXd& pivot_influence, double leverage,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
   // correlate the tip's influence far longer than the post's, which the
@@ -269,7 +271,7 @@ CorrelatedPivotUncertainty Summarise(
   result.tip_bandwidth_frames = tip_lrc.bandwidth;
   result.tip_degrees_of_freedom = tip_lrc.degrees_of_freedom;
   result.tip_quantile_95 = Hotelling3Quantile95(tip_lrc.degrees_of_freedom);
-  const int num_frames = static_cast<int>(influence.cols());
+  const int num_frames = static_cast<int>(pivot_influence.cols());
   const double trace = lrc.covariance.bottomRightCorner<3, 3>().trace();
   const double trace_iid = lrc.covariance_iid.bottomRightCorner<3, 3>().trace();
   result.effective_frames =
@@ -304,6 +306,15 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
+// FrameTerms (pivot_sandwich_internal.h) of a model with P parameters
+// known at compile time: the pose model's per-frame work in fixed-size
+// matrices.
+template <int P>
+struct SizedFrameTerms {
+  Eigen::Matrix<double, P, P> irls, exact;
+  Eigen::Matrix<double, P, 1> score;
+};
+
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
 // many frames on its descending side, the IRLS one), and the leverage: the
@@ -313,32 +324,76 @@ CorrelatedPivotUncertainty Summarise(
 // trace through `to_pivot` (1 / K when every frame weighs the same). The
 // terms are computed twice rather than kept: one p x p matrix per frame was
 // most of the memory at 10^6 frames.
+// M models fitted to the same frames stack their estimating equations, so
+// that H is block diagonal: `frame_terms(k, terms)` fills terms[0 .. M-1]
+// (Terms: FrameTerms or SizedFrameTerms<P>, the per-frame work in its P x P
+// matrices), and the summary is of sum_m to_pivot[m] theta_m (6 x p each;
+// M = 2: the difference of two fits).
+template <typename Terms, int M, typename FrameTermsFn>
 CorrelatedPivotUncertainty Sandwich(
     int num_frames, int p, const FrameTermsFn& frame_terms,
-    const Eigen::MatrixXd& to_pivot, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
-  Eigen::MatrixXd exact = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd irls = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd scores(p, num_frames);
-  FrameTerms terms;
-  for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    exact += terms.exact;
-    irls += terms.irls;
-    scores.col(k) = terms.score;
+    const std::array<Eigen::MatrixXd, M>& to_pivot,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
+  using Square = decltype(Terms::exact);
+  constexpr int P = Square::RowsAtCompileTime;
+  std::array<Square, M> exact_sum, irls_sum;
+  std::array<Eigen::MatrixXd, M> scores;
+  for (int m = 0; m < M; ++m) {
+    exact_sum[m] = Square::Zero(p, p);
+    irls_sum[m] = Square::Zero(p, p);
+    scores[m].resize(p, num_frames);
   }
-  const bool exact_definite =
-      Eigen::LLT<Eigen::MatrixXd>(exact).info() == Eigen::Success;
-  const Eigen::MatrixXd h_inverse = (exact_definite ? exact : irls).inverse();
-  const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
+  std::array<Terms, M> terms;
+  for (int k = 0; k < num_frames; ++k) {
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      exact_sum[m] += terms[m].exact;
+      irls_sum[m] += terms[m].irls;
+      scores[m].col(k) = terms[m].score;
+    }
+  }
+  bool exact_definite = true;
+  for (int m = 0; m < M; ++m) {
+    exact_definite =
+        exact_definite &&
+        Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(exact_sum[m])).info() ==
+            Eigen::Success;
+  }
+  // tr(t H_k H^-1 H_k t^T) = sum (H_k H^-1) o (T H_k), T = t^T t, for
+  // symmetric H_k: two products a frame instead of four.
+  std::array<Eigen::MatrixXd, M> h_inverse;
+  std::array<Square, M> h_inverse_p, t_t;
+  double reference = 0.0;
+  for (int m = 0; m < M; ++m) {
+    const Eigen::MatrixXd h = exact_definite ? exact_sum[m] : irls_sum[m];
+    h_inverse[m] = h.inverse();
+    const Eigen::MatrixXd t = to_pivot[m] * h_inverse[m];  // 6 x p
+    h_inverse_p[m] = h_inverse[m];
+    t_t[m] = t.transpose() * t;
+    reference += (t * to_pivot[m].transpose()).trace();
+  }
   double shortfall = 0.0;
   for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    shortfall +=
-        (t * terms.exact * h_inverse * terms.exact * t.transpose()).trace();
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      const Square& e = terms[m].exact;
+      shortfall += (e * h_inverse_p[m]).cwiseProduct(t_t[m] * e).sum();
+    }
   }
-  const double leverage = shortfall / (t * to_pivot.transpose()).trace();
-  return Summarise(h_inverse * scores, to_pivot, leverage, estimate, options);
+  // Frame by frame, without K-column temporaries.
+  Eigen::MatrixXd pivot_influence(6, num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    for (int m = 0; m < M; ++m) {
+      const Eigen::Matrix<double, P, 1> influence =
+          h_inverse_p[m] * scores[m].col(k);
+      if (m == 0) {
+        pivot_influence.col(k) = to_pivot[m] * influence;
+      } else {
+        pivot_influence.col(k) += to_pivot[m] * influence;
+      }
+    }
+  }
+  return Summarise(pivot_influence, shortfall / reference, estimate, options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).
@@ -350,16 +405,22 @@ std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
   return {rho[1], rho[2]};
 }
 
+std::pair<double, double> LossDerivatives(const LossSlope& loss, double s) {
+  double slope, curvature;
+  loss.Evaluate(s, &slope, &curvature);
+  return {slope, curvature};
+}
+
 // Frame k's terms of the pose model at `estimate`'s solution with the loss it
 // was fitted with: e_k = R_k tip + p_k - post, J_k = [R_k  -I], whitened by
 // S R_k^T for the weighted model. Refers to poses and estimate.
-FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
-                                 const PivotEstimate& estimate,
-                                 const LossOptions& loss) {
-  const std::shared_ptr<ceres::LossFunction> rho = MakeLoss(loss);
-  const bool least_squares =
-      dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
-  return [&poses, &estimate, rho, least_squares](int k, FrameTerms* terms) {
+auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
+                         const PivotEstimate& estimate,
+                         const LossOptions& loss) {
+  const auto rho = std::make_shared<const LossSlope>(loss);
+  const bool least_squares = loss.type == LossType::kTrivial;
+  return [&poses, &estimate, rho, least_squares](int k,
+                                                 SizedFrameTerms<6>* terms) {
     const Vec3& tip = estimate.pivot.tip;
     const Vec3& post = estimate.pivot.post;
     const std::vector<int>& rejected = estimate.rejected_frames;
@@ -373,7 +434,7 @@ FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
       e = whitening * e;
       j = whitening * j;
     }
-    auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    auto [d1, d2] = LossDerivatives(*rho, e.squaredNorm());
     if (least_squares &&
         std::binary_search(rejected.begin(), rejected.end(), k)) {
       d1 = d2 = 0.0;  // a method without a loss left this frame out
@@ -424,8 +485,9 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  return Sandwich(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
-                  Eigen::MatrixXd::Identity(6, 6), estimate, options);
+  return Sandwich<SizedFrameTerms<6>, 1>(
+      num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
+      {Eigen::MatrixXd::Identity(6, 6)}, estimate, options);
 }
 
 CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
@@ -434,27 +496,17 @@ CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
     const LossOptions& loss_b, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  const FrameTermsFn terms_a = PoseModelFrameTerms(poses, a, loss_a);
-  const FrameTermsFn terms_b = PoseModelFrameTerms(poses, b, loss_b);
-  FrameTerms part_a, part_b;
-  const auto stacked = [&](int k, FrameTerms* terms) {
-    terms_a(k, &part_a);
-    terms_b(k, &part_b);
-    terms->irls = Eigen::MatrixXd::Zero(12, 12);
-    terms->exact = Eigen::MatrixXd::Zero(12, 12);
-    terms->irls.topLeftCorner<6, 6>() = part_a.irls;
-    terms->irls.bottomRightCorner<6, 6>() = part_b.irls;
-    terms->exact.topLeftCorner<6, 6>() = part_a.exact;
-    terms->exact.bottomRightCorner<6, 6>() = part_b.exact;
-    terms->score.resize(12);
-    terms->score << part_a.score, part_b.score;
+  const auto terms_a = PoseModelFrameTerms(poses, a, loss_a);
+  const auto terms_b = PoseModelFrameTerms(poses, b, loss_b);
+  const auto stacked = [&](int k, SizedFrameTerms<6>* terms) {
+    terms_a(k, &terms[0]);
+    terms_b(k, &terms[1]);
   };
-  Eigen::MatrixXd to_difference(6, 12);
-  to_difference << Eigen::MatrixXd::Identity(6, 6),
-      -Eigen::MatrixXd::Identity(6, 6);
   // No floor: the independent-noise covariance of a difference is not known.
-  return Sandwich(num_frames, 12, stacked, to_difference, PivotEstimate{},
-                  options);
+  return Sandwich<SizedFrameTerms<6>, 2>(
+      num_frames, 6, stacked,
+      {Eigen::MatrixXd::Identity(6, 6), -Eigen::MatrixXd::Identity(6, 6)},
+      PivotEstimate{}, options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -480,7 +532,8 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Sandwich(num_frames, p, frame_terms, to_pivot, estimate, options);
+  return Sandwich<FrameTerms, 1>(num_frames, p, frame_terms, {to_pivot},
+                                 estimate, options);
 }
 
 }  // namespace ciscal

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/pivot_joint.h"
 #include "ciscal/solvers/pivot_normal_equations.h"
 #include "ciscal/solvers/pivot_pose_metric.h"
@@ -42,32 +43,27 @@ PivotResult ReweightedPivot(const std::vector<Rigid3>& poses,
                             const LossOptions& loss_options,
                             Eigen::Matrix3d* metric = nullptr,
                             const TrackerErrorModel& tracker = {}) {
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(loss_options);
-  // RobustWeight's rho'(s) / rho'(0), with rho'(0) evaluated once.
-  double rho[3];
-  loss->Evaluate(0.0, rho);
-  const double slope_at_zero = rho[1];
+  const LossSlope loss(loss_options);
   PivotResult result = start;
   std::vector<double> weights(poses.size());
+  std::vector<Vec3> residuals(metric == nullptr ? 0 : poses.size());
   for (int i = 0; i < kMaxIrlsIterations; ++i) {
     Vec3 tip, post;
     if (metric == nullptr) {
       PivotNormalEquations equations;
       for (const Rigid3& pose : poses) {
-        loss->Evaluate((pose * result.tip - result.post).squaredNorm(), rho);
-        equations.Add(pose, rho[1] / slope_at_zero);
+        equations.Add(
+            pose, loss.Weight((pose * result.tip - result.post).squaredNorm()));
       }
       if (!equations.Solve(&tip, &post)) break;
     } else {
+      // The tool-frame residuals serve the weights and the metric.
       for (size_t k = 0; k < poses.size(); ++k) {
-        loss->Evaluate(
-            WhitenedPoseResidual(poses[k], result.tip, result.post, *metric)
-                .squaredNorm(),
-            rho);
-        weights[k] = rho[1] / slope_at_zero;
+        residuals[k] = ToolFramePoseResidual(poses[k], result.tip, result.post);
+        weights[k] = loss.Weight((*metric * residuals[k]).squaredNorm());
       }
       *metric =
-          EstimatePoseMetric(poses, result.tip, result.post, weights, tracker);
+          PoseMetricFromResiduals(residuals, result.tip, weights, tracker);
       PivotMetricNormalEquations equations(*metric);
       for (size_t k = 0; k < poses.size(); ++k) {
         equations.Add(poses[k], weights[k]);
@@ -107,15 +103,14 @@ std::vector<double> PoseResidualNorms(const PivotEstimate& estimate) {
 template <typename FitNoise>
 void FinishReport(const std::vector<double>& residual_norms, double norm_scale,
                   const FitNoise& fit_noise, RobustPivotEstimate* robust) {
-  const std::unique_ptr<ceres::LossFunction> loss =
-      MakeLoss(ScaledLossOptions(robust->loss, norm_scale));
+  const LossSlope loss(ScaledLossOptions(robust->loss, norm_scale));
   robust->frame_weights.clear();
   double slope_sum = 0.0;
   for (double r : residual_norms) {
-    robust->frame_weights.push_back(RobustWeight(loss.get(), r * r));
-    double rho[3];
-    loss->Evaluate(r * r, rho);
-    slope_sum += rho[1];
+    robust->frame_weights.push_back(loss.Weight(r * r));
+    double slope;
+    loss.Evaluate(r * r, &slope);
+    slope_sum += slope;
   }
   robust->mean_loss_slope = slope_sum / residual_norms.size();
   if (robust->mean_loss_slope < kMinMeanLossSlope) {
@@ -165,12 +160,16 @@ void DescribeFixedScale(RobustPivotEstimate* robust) {
 }
 
 // Stage 1: the consensus start, with the recording's rotation spread;
-// `robust` may hold a consensus of these poses already (done).
+// `robust` may hold a consensus of these poses already (done), and
+// `checked_spread_deg` (>= 0) their spread, checked already.
 PivotResult ConsensusStart(const std::vector<Rigid3>& poses,
                            const RobustPivotOptions& options,
                            const PivotOptions& pivot,
-                           RobustPivotEstimate* robust) {
-  const double spread = CheckPivotPoses(poses, pivot);
+                           RobustPivotEstimate* robust,
+                           double checked_spread_deg) {
+  const double spread = checked_spread_deg >= 0.0
+                            ? checked_spread_deg
+                            : CheckPivotPoses(poses, pivot);
   if (!robust->consensus_used) {
     robust->consensus = PivotConsensus(poses, options.consensus);
   }
@@ -188,9 +187,10 @@ bool RejectsFrames(const RobustPivotOptions& options) {
 // for), else the closed form.
 PivotResult Start(const std::vector<Rigid3>& poses,
                   const RobustPivotOptions& options, const PivotOptions& pivot,
-                  RobustPivotEstimate* robust) {
+                  RobustPivotEstimate* robust,
+                  double checked_spread_deg = -1.0) {
   if (RejectsFrames(options) && options.consensus_start) {
-    return ConsensusStart(poses, options, pivot, robust);
+    return ConsensusStart(poses, options, pivot, robust, checked_spread_deg);
   }
   return SolvePivotAlgebraic(poses, pivot);
 }
@@ -237,18 +237,22 @@ void RobustPivotOptions::Validate() const {
 namespace {
 
 // Stages 1-3 on poses, with the metric the options ask for; the consensus
-// of `reuse` when it has one.
+// of `reuse` when it has one (and then its check of the poses). The check's
+// isotropic fit (`reuse` given) leaves estimate.poses empty: it is compared
+// on `poses`, and the copy is 128 bytes a frame.
 RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
                                  const RobustPivotOptions& options,
                                  const PivotOptions& pivot,
                                  const RobustPivotEstimate* reuse = nullptr) {
   RobustPivotEstimate robust;
+  double checked_spread_deg = -1.0;
   if (reuse != nullptr && reuse->consensus_used) {
     robust.consensus = reuse->consensus;
     robust.consensus_used = true;
+    checked_spread_deg = reuse->estimate.pivot.rotation_spread_deg;
   }
   robust.loss = options.loss;
-  PivotResult start = Start(poses, options, pivot, &robust);
+  PivotResult start = Start(poses, options, pivot, &robust, checked_spread_deg);
   Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d* const metric_or_null =
       options.tool_frame_metric ? &metric : nullptr;
@@ -288,7 +292,7 @@ RobustPivotEstimate FitPoseModel(const std::vector<Rigid3>& poses,
   robust.estimate = RefinePivotPoses(
       poses, start, RefineWith(options, robust.loss, true), metric);
   robust.estimate.pivot.rotation_spread_deg = start.rotation_spread_deg;
-  robust.estimate.poses = poses;
+  if (reuse == nullptr) robust.estimate.poses = poses;
   const Vec3& tip = robust.estimate.pivot.tip;
   const Vec3& post = robust.estimate.pivot.post;
   FinishReport(

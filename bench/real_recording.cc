@@ -82,11 +82,11 @@ const std::vector<Method>& Methods() {
        }},
       {"pose cauchy 1 mm",
        [](const std::vector<Rigid3>& poses) {
-         RefineOptions refine;
-         refine.loss = {LossType::kCauchy, 1.0, 1.0};
-         return std::make_pair(EstimatePivotFromPoses(FindPivotMethod("pose"),
-                                                      poses, {{}, refine}),
-                               refine.loss);
+         PivotCalibrationOptions options;
+         options.refine.loss = {LossType::kCauchy, 1.0, 1.0};
+         return std::make_pair(
+             EstimatePivotFromPoses(FindPivotMethod("pose"), poses, options),
+             options.refine.loss);
        }},
   };
   return methods;

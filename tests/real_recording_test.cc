@@ -63,11 +63,11 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
        }},
       {"pose cauchy 1 mm",
        [](const std::vector<Rigid3>& p) {
-         RefineOptions refine;
-         refine.loss = {LossType::kCauchy, 1.0, 1.0};
+         PivotCalibrationOptions options;
+         options.refine.loss = {LossType::kCauchy, 1.0, 1.0};
          return std::make_pair(
-             EstimatePivotFromPoses(FindPivotMethod("pose"), p, {{}, refine}),
-             refine.loss);
+             EstimatePivotFromPoses(FindPivotMethod("pose"), p, options),
+             options.refine.loss);
        }},
   };
   for (const auto& [name, solve] : methods) {
@@ -80,7 +80,9 @@ TEST_F(RealRecording, PartsScatterAsTheirHonestSigmasAllow) {
       // tracker's field moves alike within a part and differently between
       // parts: its within-recording part alone is 2.2 times too small over
       // the quarters, its total (the headline) is not.
-      if (name != "robust default") EXPECT_LE(s.within, 2.0);
+      if (name != "robust default") {
+        EXPECT_LE(s.within, 2.0);
+      }
       EXPECT_GE(s.total, 0.5);
       EXPECT_LE(s.total, 2.0);
       EXPECT_LE(s.total, s.within);

@@ -57,16 +57,23 @@ double FisherCdf(double f, double d1, double d2) {
 }
 
 // The pooled autocorrelation of the rows `components` at lags 1, 2, ...
-// up to and including the first one below 2 / sqrt(K) (the noise level of
-// a sample autocorrelation); element 0 is lag 1.
+// up to and including the first one below its noise level (the header's:
+// 2 / sqrt(K) for one row, less for rows that vary independently); element
+// 0 is lag 1.
 std::vector<double> PooledAutocorrelation(const Eigen::MatrixXd& series,
                                           const std::vector<int>& components) {
   const int num_frames = static_cast<int>(series.cols());
-  double lag0 = 0.0;
-  for (int a : components) lag0 += series.row(a).squaredNorm();
+  double lag0 = 0.0, lag0_squared = 0.0;
+  for (int a : components) {
+    lag0 += series.row(a).squaredNorm();
+    for (int b : components) {
+      lag0_squared += std::pow(series.row(a).dot(series.row(b)), 2);
+    }
+  }
   std::vector<double> acf;
   if (lag0 <= 0.0) return acf;
-  const double threshold = 2.0 / std::sqrt(static_cast<double>(num_frames));
+  const double threshold = 2.0 * std::sqrt(lag0_squared) / lag0 /
+                           std::sqrt(static_cast<double>(num_frames));
   for (int l = 1; l < num_frames; ++l) {
     double sum = 0.0;
     for (int a : components) {
@@ -198,7 +205,8 @@ PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
 LongRunCovariance EstimateLongRunCovariance(
     const Eigen::MatrixXd& influence, double leverage,
     const std::vector<int>& components,
-    const CorrelatedCovarianceOptions& options) {
+    const CorrelatedCovarianceOptions& options,
+    const std::function<double(double)>& kept_share) {
   const int p = static_cast<int>(influence.rows());
   const int num_frames = static_cast<int>(influence.cols());
   CHECK_GE(num_frames, 2) << "a long-run covariance needs two frames or more";
@@ -228,7 +236,9 @@ LongRunCovariance EstimateLongRunCovariance(
   const Eigen::MatrixXd sum = BartlettSum(influence, m);
   const double b = std::min(1.0, m * leverage);
   const double lag0_b = std::min(1.0, leverage);
-  result.covariance = sum / ((1.0 - b + b * b / 3.0) * recovery);
+  const double kept =
+      kept_share ? std::max(1.0 / 3.0, kept_share(m)) : 1.0 - b + b * b / 3.0;
+  result.covariance = sum / (kept * recovery);
   result.covariance_iid = gamma0 / (1.0 - lag0_b + lag0_b * lag0_b / 3.0);
   result.degrees_of_freedom =
       std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / m));
@@ -242,8 +252,8 @@ namespace {
 // summaries.
 CorrelatedPivotUncertainty Summarise(
     const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
-    double leverage, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
+    double leverage, const std::function<double(double, int)>& kept_share,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   const Eigen::MatrixXd pivot_influence = to_pivot * influence;
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
@@ -252,9 +262,11 @@ CorrelatedPivotUncertainty Summarise(
   // small long-correlated part of it hides in its lag-1 autocorrelation yet
   // dominates its long-run variance.
   const LongRunCovariance lrc =
-      EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
+      EstimateLongRunCovariance(pivot_influence, leverage, {}, options,
+                                [&](double m) { return kept_share(m, 6); });
   const LongRunCovariance own_tip = EstimateLongRunCovariance(
-      pivot_influence.topRows(3), leverage, {}, options);
+      pivot_influence.topRows(3), leverage, {}, options,
+      [&](double m) { return kept_share(m, 3); });
   const bool tip_longer = own_tip.bandwidth > lrc.bandwidth;
   const LongRunCovariance& tip_lrc = tip_longer ? own_tip : lrc;
   CorrelatedPivotUncertainty result;
@@ -304,6 +316,39 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
+// tr X(m) (header) over the rows of `t` (T H^-1, r x p): with b_k = t H_k L
+// (H^-1 = L L^T), sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T by moving sums
+// of the b_k as in BartlettSum, in one pass over the frames (O(m) of them
+// kept, not K).
+double BartlettLeverage(int num_frames, const FrameTermsFn& frame_terms,
+                        const Eigen::MatrixXd& t, const Eigen::MatrixXd& root,
+                        double m) {
+  const int whole = static_cast<int>(std::floor(m));
+  const double fraction = m - whole;
+  const int widths[2] = {whole, whole + 1};
+  std::vector<Eigen::MatrixXd> ring(whole + 1);
+  Eigen::MatrixXd window[2] = {Eigen::MatrixXd::Zero(t.rows(), t.cols()),
+                               Eigen::MatrixXd::Zero(t.rows(), t.cols())};
+  double scatter[2] = {0.0, 0.0};
+  FrameTerms terms;
+  Eigen::MatrixXd b;
+  for (int k = 0; k < num_frames + whole; ++k) {
+    if (k < num_frames) {
+      frame_terms(k, &terms);
+      b = t * terms.exact * root;
+    }
+    for (int i = 0; i < 2; ++i) {
+      // Window k holds frames [k - w + 1, k], k = 0 .. K + w - 2.
+      if (k > num_frames + widths[i] - 2) continue;
+      if (k < num_frames) window[i] += b;
+      if (k >= widths[i]) window[i] -= ring[(k - widths[i]) % (whole + 1)];
+      scatter[i] += window[i].squaredNorm();
+    }
+    if (k < num_frames) ring[k % (whole + 1)] = b;
+  }
+  return ((1.0 - fraction) * scatter[0] + fraction * scatter[1]) / m;
+}
+
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
 // many frames on its descending side, the IRLS one), and the leverage: the
@@ -337,8 +382,16 @@ CorrelatedPivotUncertainty Sandwich(
     shortfall +=
         (t * terms.exact * h_inverse * terms.exact * t.transpose()).trace();
   }
-  const double leverage = shortfall / (t * to_pivot.transpose()).trace();
-  return Summarise(h_inverse * scores, to_pivot, leverage, estimate, options);
+  const Eigen::MatrixXd reference = t * to_pivot.transpose();
+  const double leverage = shortfall / reference.trace();
+  const Eigen::MatrixXd root = Eigen::LLT<Eigen::MatrixXd>(h_inverse).matrixL();
+  const auto kept_share = [&](double m, int first_rows) {
+    return 1.0 - BartlettLeverage(num_frames, frame_terms,
+                                  t.topRows(first_rows), root, m) /
+                     reference.topLeftCorner(first_rows, first_rows).trace();
+  };
+  return Summarise(h_inverse * scores, to_pivot, leverage, kept_share, estimate,
+                   options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).

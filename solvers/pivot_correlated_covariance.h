@@ -2,6 +2,7 @@
 #define CISCAL_SOLVERS_PIVOT_CORRELATED_COVARIANCE_H_
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "ciscal/core/point_cloud.h"
@@ -36,13 +37,23 @@ namespace ciscal {
 //   alpha = sum_a 4 rho_a^2 v_a^2 / ((1 - rho_a)^6 (1 + rho_a)^2)
 //           / sum_a v_a^2 / (1 - rho_a)^4
 // over the components a of psi (rho_a their lag-1 autocorrelation, v_a the
-// AR(1) innovation variance), and c the small-sample correction: the psi_k
-// sum to zero at the estimate, so the plain estimator's expectation is
-// (1 - b + b^2 / 3) times the truth (Kiefer and Vogelsang 2005, Bartlett
-// kernel, b = M lev with lev the share by which the lag-0 sandwich falls
-// short under independent errors, tr T H^-1 (sum_k H_k H^-1 H_k) H^-1 T^T /
-// tr T H^-1 T^T for T the map to (tip, post), 1 / K for equal frames);
-// c divides it out.
+// AR(1) innovation variance; rho_a from the lags whose pooled
+// autocorrelation stands above its noise level 2 sqrt(tr G_0^2) / (tr G_0
+// sqrt(K)), G_0 the lag-0 scatter of the pooled rows: Bartlett's (1946)
+// standard error of a sample autocorrelation, for a white vector series),
+// and c the small-sample correction. The psi_k are computed at the estimate
+// and sum to zero, so under independent errors (Var s_k proportional to
+// H_k) the estimator's expectation falls short of the truth T H^-1 T^T (T
+// the map to (tip, post)) by exactly
+//   X(M) = sum_{k,m} (1 - |k - m| / M)_+ T H^-1 H_k H^-1 H_m H^-1 T^T,
+// and c divides out the share 1 - tr X(M) / tr T H^-1 T^T. When every frame
+// weighs the same (H_k = H / K) that share is Kiefer and Vogelsang's (2005)
+// fixed-b mean 1 - b + b^2 / 3 of the Bartlett kernel, b = M / K, and at
+// M = 1 it is one minus the leverage lev of the lag-0 sandwich, tr T H^-1
+// (sum_k H_k H^-1 H_k) H^-1 T^T / tr T H^-1 T^T. Scaling lev by M instead (b =
+// M lev) would assume that the frames' information stays the same across the
+// bandwidth; a hand's sweep repeats within it, which made the region too wide
+// (issue 11, `correlated`: 98.7% coverage).
 //
 // A robust loss does not shrink this covariance by down-weighting frames:
 // weights enter H and s_k alike, so a uniform weight cancels, and a frame
@@ -86,11 +97,15 @@ struct LongRunCovariance {
 // `influence` is p x K (column k = psi_k, frames in time order); `leverage`
 // the mean leverage lev above (1 / K when every frame weighs the same).
 // `components` selects the rows the bandwidth is chosen from (all when
-// empty). CHECKs K >= 2.
+// empty). `kept_share(M)`, when given, is the share of the truth the
+// Bartlett sum keeps under independent errors (1 - tr X(M) / tr T H^-1 T^T
+// above; at least 1/3); without it 1 - b + b^2 / 3, b = min(1, M lev).
+// CHECKs K >= 2.
 LongRunCovariance EstimateLongRunCovariance(
     const Eigen::MatrixXd& influence, double leverage,
     const std::vector<int>& components = {},
-    const CorrelatedCovarianceOptions& options = {});
+    const CorrelatedCovarianceOptions& options = {},
+    const std::function<double(double)>& kept_share = {});
 
 // The Bartlett kernel's sum sum_{|l| < m} (1 - |l| / m) Gamma_l of the
 // columns of x (p x K), Gamma_l = sum_k x_{k+l} x_k^T, by moving sums in

@@ -5,10 +5,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <functional>
 #include <memory>
 
+#include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/pivot_sandwich_internal.h"
 
 namespace ciscal {
@@ -175,7 +176,11 @@ double Hotelling3Quantile95(double nu) {
   double lo = std::log(1e-3), hi = std::log(1e6);
   for (int i = 0; i < 100; ++i) {
     const double mid = 0.5 * (lo + hi);
+    const double was_lo = lo, was_hi = hi;
     (FisherCdf(std::exp(mid), 3.0, d2) < 0.95 ? lo : hi) = mid;
+    // Within an ulp the bisection stands still: the remaining steps would
+    // repeat this one.
+    if (lo == was_lo && hi == was_hi) break;
   }
   return 3.0 * nu / d2 * std::exp(0.5 * (lo + hi));
 }
@@ -248,13 +253,11 @@ LongRunCovariance EstimateLongRunCovariance(
 namespace {
 
 // The common tail of both models: the influence of every frame on
-// (tip, post) through `to_pivot` (6 x p), the long-run covariance, and the
-// summaries.
+// (tip, post) (6 x K), the long-run covariance, and the summaries.
 CorrelatedPivotUncertainty Summarise(
-    const Eigen::MatrixXd& influence, const Eigen::MatrixXd& to_pivot,
-    double leverage, const std::function<double(double, int)>& kept_share,
+    const Eigen::MatrixXd& pivot_influence, double leverage,
+    const std::function<double(double, int)>& kept_share,
     const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
-  const Eigen::MatrixXd pivot_influence = to_pivot * influence;
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
   // correlate the tip's influence far longer than the post's, which the
@@ -281,7 +284,7 @@ CorrelatedPivotUncertainty Summarise(
   result.tip_bandwidth_frames = tip_lrc.bandwidth;
   result.tip_degrees_of_freedom = tip_lrc.degrees_of_freedom;
   result.tip_quantile_95 = Hotelling3Quantile95(tip_lrc.degrees_of_freedom);
-  const int num_frames = static_cast<int>(influence.cols());
+  const int num_frames = static_cast<int>(pivot_influence.cols());
   const double trace = lrc.covariance.bottomRightCorner<3, 3>().trace();
   const double trace_iid = lrc.covariance_iid.bottomRightCorner<3, 3>().trace();
   result.effective_frames =
@@ -316,26 +319,41 @@ CorrelatedPivotUncertainty Summarise(
   return result;
 }
 
-// tr X(m) (header) over the rows of `t` (T H^-1, r x p): with b_k = t H_k L
-// (H^-1 = L L^T), sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T by moving sums
-// of the b_k as in BartlettSum, in one pass over the frames (O(m) of them
-// kept, not K).
+// FrameTerms (pivot_sandwich_internal.h) of a model with P parameters
+// known at compile time: the pose model's per-frame work in fixed-size
+// matrices.
+template <int P>
+struct SizedFrameTerms {
+  Eigen::Matrix<double, P, P> irls, exact;
+  Eigen::Matrix<double, P, 1> score;
+};
+
+// tr X(m) (header) over the rows of the t_j = (to_pivot_j H_j^-1) given
+// (rows x p each, one per stacked model): with b_k = [t_j H_kj L_j]_j
+// (H_j^-1 = L_j L_j^T), sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T by moving
+// sums of the b_k as in BartlettSum, in one pass over the frames (O(m) of
+// them kept, not K).
+template <typename Terms, int M, typename FrameTermsFn>
 double BartlettLeverage(int num_frames, const FrameTermsFn& frame_terms,
-                        const Eigen::MatrixXd& t, const Eigen::MatrixXd& root,
-                        double m) {
+                        const std::array<Eigen::MatrixXd, M>& t,
+                        const std::array<Eigen::MatrixXd, M>& root, double m) {
   const int whole = static_cast<int>(std::floor(m));
   const double fraction = m - whole;
   const int widths[2] = {whole, whole + 1};
+  const int rows = static_cast<int>(t[0].rows());
+  const int p = static_cast<int>(t[0].cols());
   std::vector<Eigen::MatrixXd> ring(whole + 1);
-  Eigen::MatrixXd window[2] = {Eigen::MatrixXd::Zero(t.rows(), t.cols()),
-                               Eigen::MatrixXd::Zero(t.rows(), t.cols())};
+  Eigen::MatrixXd window[2] = {Eigen::MatrixXd::Zero(rows, M * p),
+                               Eigen::MatrixXd::Zero(rows, M * p)};
   double scatter[2] = {0.0, 0.0};
-  FrameTerms terms;
-  Eigen::MatrixXd b;
+  std::array<Terms, M> terms;
+  Eigen::MatrixXd b(rows, M * p);
   for (int k = 0; k < num_frames + whole; ++k) {
     if (k < num_frames) {
-      frame_terms(k, &terms);
-      b = t * terms.exact * root;
+      frame_terms(k, terms.data());
+      for (int j = 0; j < M; ++j) {
+        b.middleCols(j * p, p) = t[j] * terms[j].exact * root[j];
+      }
     }
     for (int i = 0; i < 2; ++i) {
       // Window k holds frames [k - w + 1, k], k = 0 .. K + w - 2.
@@ -358,39 +376,91 @@ double BartlettLeverage(int num_frames, const FrameTermsFn& frame_terms,
 // trace through `to_pivot` (1 / K when every frame weighs the same). The
 // terms are computed twice rather than kept: one p x p matrix per frame was
 // most of the memory at 10^6 frames.
+// M models fitted to the same frames stack their estimating equations, so
+// that H is block diagonal: `frame_terms(k, terms)` fills terms[0 .. M-1]
+// (Terms: FrameTerms or SizedFrameTerms<P>, the per-frame work in its P x P
+// matrices), and the summary is of sum_m to_pivot[m] theta_m (6 x p each;
+// M = 2: the difference of two fits).
+template <typename Terms, int M, typename FrameTermsFn>
 CorrelatedPivotUncertainty Sandwich(
     int num_frames, int p, const FrameTermsFn& frame_terms,
-    const Eigen::MatrixXd& to_pivot, const PivotEstimate& estimate,
-    const CorrelatedCovarianceOptions& options) {
-  Eigen::MatrixXd exact = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd irls = Eigen::MatrixXd::Zero(p, p);
-  Eigen::MatrixXd scores(p, num_frames);
-  FrameTerms terms;
-  for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    exact += terms.exact;
-    irls += terms.irls;
-    scores.col(k) = terms.score;
+    const std::array<Eigen::MatrixXd, M>& to_pivot,
+    const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
+  using Square = decltype(Terms::exact);
+  constexpr int P = Square::RowsAtCompileTime;
+  std::array<Square, M> exact_sum, irls_sum;
+  std::array<Eigen::MatrixXd, M> scores;
+  for (int m = 0; m < M; ++m) {
+    exact_sum[m] = Square::Zero(p, p);
+    irls_sum[m] = Square::Zero(p, p);
+    scores[m].resize(p, num_frames);
   }
-  const bool exact_definite =
-      Eigen::LLT<Eigen::MatrixXd>(exact).info() == Eigen::Success;
-  const Eigen::MatrixXd h_inverse = (exact_definite ? exact : irls).inverse();
-  const Eigen::MatrixXd t = to_pivot * h_inverse;  // 6 x p
+  std::array<Terms, M> terms;
+  for (int k = 0; k < num_frames; ++k) {
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      exact_sum[m] += terms[m].exact;
+      irls_sum[m] += terms[m].irls;
+      scores[m].col(k) = terms[m].score;
+    }
+  }
+  bool exact_definite = true;
+  for (int m = 0; m < M; ++m) {
+    exact_definite =
+        exact_definite &&
+        Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(exact_sum[m])).info() ==
+            Eigen::Success;
+  }
+  // tr(t H_k H^-1 H_k t^T) = sum (H_k H^-1) o (T H_k), T = t^T t, for
+  // symmetric H_k: two products a frame instead of four.
+  std::array<Eigen::MatrixXd, M> h_inverse;
+  std::array<Square, M> h_inverse_p, t_t;
+  double reference = 0.0;
+  for (int m = 0; m < M; ++m) {
+    const Eigen::MatrixXd h = exact_definite ? exact_sum[m] : irls_sum[m];
+    h_inverse[m] = h.inverse();
+    const Eigen::MatrixXd t = to_pivot[m] * h_inverse[m];  // 6 x p
+    h_inverse_p[m] = h_inverse[m];
+    t_t[m] = t.transpose() * t;
+    reference += (t * to_pivot[m].transpose()).trace();
+  }
   double shortfall = 0.0;
   for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, &terms);
-    shortfall +=
-        (t * terms.exact * h_inverse * terms.exact * t.transpose()).trace();
+    frame_terms(k, terms.data());
+    for (int m = 0; m < M; ++m) {
+      const Square& e = terms[m].exact;
+      shortfall += (e * h_inverse_p[m]).cwiseProduct(t_t[m] * e).sum();
+    }
   }
-  const Eigen::MatrixXd reference = t * to_pivot.transpose();
-  const double leverage = shortfall / reference.trace();
-  const Eigen::MatrixXd root = Eigen::LLT<Eigen::MatrixXd>(h_inverse).matrixL();
-  const auto kept_share = [&](double m, int first_rows) {
-    return 1.0 - BartlettLeverage(num_frames, frame_terms,
-                                  t.topRows(first_rows), root, m) /
-                     reference.topLeftCorner(first_rows, first_rows).trace();
+  // Frame by frame, without K-column temporaries.
+  Eigen::MatrixXd pivot_influence(6, num_frames);
+  for (int k = 0; k < num_frames; ++k) {
+    for (int m = 0; m < M; ++m) {
+      const Eigen::Matrix<double, P, 1> influence =
+          h_inverse_p[m] * scores[m].col(k);
+      if (m == 0) {
+        pivot_influence.col(k) = to_pivot[m] * influence;
+      } else {
+        pivot_influence.col(k) += to_pivot[m] * influence;
+      }
+    }
+  }
+  std::array<Eigen::MatrixXd, M> root;
+  Eigen::MatrixXd pivot_reference = Eigen::MatrixXd::Zero(6, 6);
+  for (int m = 0; m < M; ++m) {
+    root[m] = Eigen::LLT<Eigen::MatrixXd>(h_inverse[m]).matrixL();
+    pivot_reference += to_pivot[m] * h_inverse[m] * to_pivot[m].transpose();
+  }
+  const auto kept_share = [&](double bandwidth, int rows) {
+    std::array<Eigen::MatrixXd, M> t;
+    for (int m = 0; m < M; ++m) {
+      t[m] = (to_pivot[m] * h_inverse[m]).topRows(rows);
+    }
+    return 1.0 - BartlettLeverage<Terms, M>(num_frames, frame_terms, t, root,
+                                            bandwidth) /
+                     pivot_reference.topLeftCorner(rows, rows).trace();
   };
-  return Summarise(h_inverse * scores, to_pivot, leverage, kept_share, estimate,
+  return Summarise(pivot_influence, shortfall / reference, kept_share, estimate,
                    options);
 }
 
@@ -403,16 +473,22 @@ std::pair<double, double> LossDerivatives(const ceres::LossFunction* loss,
   return {rho[1], rho[2]};
 }
 
+std::pair<double, double> LossDerivatives(const LossSlope& loss, double s) {
+  double slope, curvature;
+  loss.Evaluate(s, &slope, &curvature);
+  return {slope, curvature};
+}
+
 // Frame k's terms of the pose model at `estimate`'s solution with the loss it
 // was fitted with: e_k = R_k tip + p_k - post, J_k = [R_k  -I], whitened by
 // S R_k^T for the weighted model. Refers to poses and estimate.
-FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
-                                 const PivotEstimate& estimate,
-                                 const LossOptions& loss) {
-  const std::shared_ptr<ceres::LossFunction> rho = MakeLoss(loss);
-  const bool least_squares =
-      dynamic_cast<const ceres::TrivialLoss*>(rho.get()) != nullptr;
-  return [&poses, &estimate, rho, least_squares](int k, FrameTerms* terms) {
+auto PoseModelFrameTerms(const std::vector<Rigid3>& poses,
+                         const PivotEstimate& estimate,
+                         const LossOptions& loss) {
+  const auto rho = std::make_shared<const LossSlope>(loss);
+  const bool least_squares = loss.type == LossType::kTrivial;
+  return [&poses, &estimate, rho, least_squares](int k,
+                                                 SizedFrameTerms<6>* terms) {
     const Vec3& tip = estimate.pivot.tip;
     const Vec3& post = estimate.pivot.post;
     const std::vector<int>& rejected = estimate.rejected_frames;
@@ -426,7 +502,7 @@ FrameTermsFn PoseModelFrameTerms(const std::vector<Rigid3>& poses,
       e = whitening * e;
       j = whitening * j;
     }
-    auto [d1, d2] = LossDerivatives(rho.get(), e.squaredNorm());
+    auto [d1, d2] = LossDerivatives(*rho, e.squaredNorm());
     if (least_squares &&
         std::binary_search(rejected.begin(), rejected.end(), k)) {
       d1 = d2 = 0.0;  // a method without a loss left this frame out
@@ -477,8 +553,9 @@ CorrelatedPivotUncertainty PoseModelCorrelatedUncertainty(
     const LossOptions& loss, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  return Sandwich(num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
-                  Eigen::MatrixXd::Identity(6, 6), estimate, options);
+  return Sandwich<SizedFrameTerms<6>, 1>(
+      num_frames, 6, PoseModelFrameTerms(poses, estimate, loss),
+      {Eigen::MatrixXd::Identity(6, 6)}, estimate, options);
 }
 
 CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
@@ -487,27 +564,17 @@ CorrelatedPivotUncertainty PoseModelDifferenceUncertainty(
     const LossOptions& loss_b, const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(poses.size());
   CHECK_GE(num_frames, 3);
-  const FrameTermsFn terms_a = PoseModelFrameTerms(poses, a, loss_a);
-  const FrameTermsFn terms_b = PoseModelFrameTerms(poses, b, loss_b);
-  FrameTerms part_a, part_b;
-  const auto stacked = [&](int k, FrameTerms* terms) {
-    terms_a(k, &part_a);
-    terms_b(k, &part_b);
-    terms->irls = Eigen::MatrixXd::Zero(12, 12);
-    terms->exact = Eigen::MatrixXd::Zero(12, 12);
-    terms->irls.topLeftCorner<6, 6>() = part_a.irls;
-    terms->irls.bottomRightCorner<6, 6>() = part_b.irls;
-    terms->exact.topLeftCorner<6, 6>() = part_a.exact;
-    terms->exact.bottomRightCorner<6, 6>() = part_b.exact;
-    terms->score.resize(12);
-    terms->score << part_a.score, part_b.score;
+  const auto terms_a = PoseModelFrameTerms(poses, a, loss_a);
+  const auto terms_b = PoseModelFrameTerms(poses, b, loss_b);
+  const auto stacked = [&](int k, SizedFrameTerms<6>* terms) {
+    terms_a(k, &terms[0]);
+    terms_b(k, &terms[1]);
   };
-  Eigen::MatrixXd to_difference(6, 12);
-  to_difference << Eigen::MatrixXd::Identity(6, 6),
-      -Eigen::MatrixXd::Identity(6, 6);
   // No floor: the independent-noise covariance of a difference is not known.
-  return Sandwich(num_frames, 12, stacked, to_difference, PivotEstimate{},
-                  options);
+  return Sandwich<SizedFrameTerms<6>, 2>(
+      num_frames, 6, stacked,
+      {Eigen::MatrixXd::Identity(6, 6), -Eigen::MatrixXd::Identity(6, 6)},
+      PivotEstimate{}, options);
 }
 
 CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
@@ -533,7 +600,8 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
     to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
   }
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
-  return Sandwich(num_frames, p, frame_terms, to_pivot, estimate, options);
+  return Sandwich<FrameTerms, 1>(num_frames, p, frame_terms, {to_pivot},
+                                 estimate, options);
 }
 
 }  // namespace ciscal

@@ -58,16 +58,23 @@ double FisherCdf(double f, double d1, double d2) {
 }
 
 // The pooled autocorrelation of the rows `components` at lags 1, 2, ...
-// up to and including the first one below 2 / sqrt(K) (the noise level of
-// a sample autocorrelation); element 0 is lag 1.
+// up to and including the first one below its noise level (the header's:
+// 2 / sqrt(K) for one row, less for rows that vary independently); element
+// 0 is lag 1.
 std::vector<double> PooledAutocorrelation(const Eigen::MatrixXd& series,
                                           const std::vector<int>& components) {
   const int num_frames = static_cast<int>(series.cols());
-  double lag0 = 0.0;
-  for (int a : components) lag0 += series.row(a).squaredNorm();
+  double lag0 = 0.0, lag0_squared = 0.0;
+  for (int a : components) {
+    lag0 += series.row(a).squaredNorm();
+    for (int b : components) {
+      lag0_squared += std::pow(series.row(a).dot(series.row(b)), 2);
+    }
+  }
   std::vector<double> acf;
   if (lag0 <= 0.0) return acf;
-  const double threshold = 2.0 / std::sqrt(static_cast<double>(num_frames));
+  const double threshold = 2.0 * std::sqrt(lag0_squared) / lag0 /
+                           std::sqrt(static_cast<double>(num_frames));
   for (int l = 1; l < num_frames; ++l) {
     double sum = 0.0;
     for (int a : components) {
@@ -203,7 +210,8 @@ PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
 LongRunCovariance EstimateLongRunCovariance(
     const Eigen::MatrixXd& influence, double leverage,
     const std::vector<int>& components,
-    const CorrelatedCovarianceOptions& options) {
+    const CorrelatedCovarianceOptions& options,
+    const std::function<double(double)>& kept_share) {
   const int p = static_cast<int>(influence.rows());
   const int num_frames = static_cast<int>(influence.cols());
   CHECK_GE(num_frames, 2) << "a long-run covariance needs two frames or more";
@@ -233,7 +241,9 @@ LongRunCovariance EstimateLongRunCovariance(
   const Eigen::MatrixXd sum = BartlettSum(influence, m);
   const double b = std::min(1.0, m * leverage);
   const double lag0_b = std::min(1.0, leverage);
-  result.covariance = sum / ((1.0 - b + b * b / 3.0) * recovery);
+  const double kept =
+      kept_share ? std::max(1.0 / 3.0, kept_share(m)) : 1.0 - b + b * b / 3.0;
+  result.covariance = sum / (kept * recovery);
   result.covariance_iid = gamma0 / (1.0 - lag0_b + lag0_b * lag0_b / 3.0);
   result.degrees_of_freedom =
       std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / m));
@@ -246,6 +256,7 @@ namespace {
 // (tip, post) (6 x K), the long-run covariance, and the summaries.
 CorrelatedPivotUncertainty Summarise(
     const Eigen::MatrixXd& pivot_influence, double leverage,
+    const std::function<double(double, int)>& kept_share,
     const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
@@ -254,9 +265,11 @@ CorrelatedPivotUncertainty Summarise(
   // small long-correlated part of it hides in its lag-1 autocorrelation yet
   // dominates its long-run variance.
   const LongRunCovariance lrc =
-      EstimateLongRunCovariance(pivot_influence, leverage, {}, options);
+      EstimateLongRunCovariance(pivot_influence, leverage, {}, options,
+                                [&](double m) { return kept_share(m, 6); });
   const LongRunCovariance own_tip = EstimateLongRunCovariance(
-      pivot_influence.topRows(3), leverage, {}, options);
+      pivot_influence.topRows(3), leverage, {}, options,
+      [&](double m) { return kept_share(m, 3); });
   const bool tip_longer = own_tip.bandwidth > lrc.bandwidth;
   const LongRunCovariance& tip_lrc = tip_longer ? own_tip : lrc;
   CorrelatedPivotUncertainty result;
@@ -314,6 +327,45 @@ struct SizedFrameTerms {
   Eigen::Matrix<double, P, P> irls, exact;
   Eigen::Matrix<double, P, 1> score;
 };
+
+// tr X(m) (header) over the rows of the t_j = (to_pivot_j H_j^-1) given
+// (rows x p each, one per stacked model): with b_k = [t_j H_kj L_j]_j
+// (H_j^-1 = L_j L_j^T), sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T by moving
+// sums of the b_k as in BartlettSum, in one pass over the frames (O(m) of
+// them kept, not K).
+template <typename Terms, int M, typename FrameTermsFn>
+double BartlettLeverage(int num_frames, const FrameTermsFn& frame_terms,
+                        const std::array<Eigen::MatrixXd, M>& t,
+                        const std::array<Eigen::MatrixXd, M>& root, double m) {
+  const int whole = static_cast<int>(std::floor(m));
+  const double fraction = m - whole;
+  const int widths[2] = {whole, whole + 1};
+  const int rows = static_cast<int>(t[0].rows());
+  const int p = static_cast<int>(t[0].cols());
+  std::vector<Eigen::MatrixXd> ring(whole + 1);
+  Eigen::MatrixXd window[2] = {Eigen::MatrixXd::Zero(rows, M * p),
+                               Eigen::MatrixXd::Zero(rows, M * p)};
+  double scatter[2] = {0.0, 0.0};
+  std::array<Terms, M> terms;
+  Eigen::MatrixXd b(rows, M * p);
+  for (int k = 0; k < num_frames + whole; ++k) {
+    if (k < num_frames) {
+      frame_terms(k, terms.data());
+      for (int j = 0; j < M; ++j) {
+        b.middleCols(j * p, p) = t[j] * terms[j].exact * root[j];
+      }
+    }
+    for (int i = 0; i < 2; ++i) {
+      // Window k holds frames [k - w + 1, k], k = 0 .. K + w - 2.
+      if (k > num_frames + widths[i] - 2) continue;
+      if (k < num_frames) window[i] += b;
+      if (k >= widths[i]) window[i] -= ring[(k - widths[i]) % (whole + 1)];
+      scatter[i] += window[i].squaredNorm();
+    }
+    if (k < num_frames) ring[k % (whole + 1)] = b;
+  }
+  return ((1.0 - fraction) * scatter[0] + fraction * scatter[1]) / m;
+}
 
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
@@ -393,7 +445,23 @@ CorrelatedPivotUncertainty Sandwich(
       }
     }
   }
-  return Summarise(pivot_influence, shortfall / reference, estimate, options);
+  std::array<Eigen::MatrixXd, M> root;
+  Eigen::MatrixXd pivot_reference = Eigen::MatrixXd::Zero(6, 6);
+  for (int m = 0; m < M; ++m) {
+    root[m] = Eigen::LLT<Eigen::MatrixXd>(h_inverse[m]).matrixL();
+    pivot_reference += to_pivot[m] * h_inverse[m] * to_pivot[m].transpose();
+  }
+  const auto kept_share = [&](double bandwidth, int rows) {
+    std::array<Eigen::MatrixXd, M> t;
+    for (int m = 0; m < M; ++m) {
+      t[m] = (to_pivot[m] * h_inverse[m]).topRows(rows);
+    }
+    return 1.0 - BartlettLeverage<Terms, M>(num_frames, frame_terms, t, root,
+                                            bandwidth) /
+                     pivot_reference.topLeftCorner(rows, rows).trace();
+  };
+  return Summarise(pivot_influence, shortfall / reference, kept_share, estimate,
+                   options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).

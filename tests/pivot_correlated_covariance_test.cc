@@ -100,6 +100,57 @@ TEST(BartlettSum, EqualsTheLagByLagSum) {
   }
 }
 
+// The small-sample correction alone (the header's tr X(M)): with
+// independent translation noise the pose model is linear, so the corrected
+// Bartlett sum at a fixed bandwidth is unbiased for sigma^2 H^-1 whatever
+// the frames' information. Here the tool sweeps a cone six times within the
+// bandwidth (M = 90 of 300 frames), where 1 - b + b^2 / 3 with b = M lev
+// would overstate it 1.76-fold (0.97 with tr X(M); seed 23).
+TEST(PoseModelCorrelatedUncertainty, CorrectionIsUnbiasedAtAFixedBandwidth) {
+  constexpr int kTrials = 300, kFrames = 300;
+  constexpr double kSigma = 0.5;
+  const Vec3 tip(10.0, -5.0, -150.0), post(20.0, 30.0, -900.0);
+  std::vector<Rigid3> truth;
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int k = 0; k < kFrames; ++k) {
+    const double phase = 2.0 * M_PI * k / 15.0;
+    const Eigen::Matrix3d rotation =
+        (Eigen::AngleAxisd(0.5 * std::cos(phase), Vec3::UnitX()) *
+         Eigen::AngleAxisd(0.5 * std::sin(phase), Vec3::UnitY()))
+            .toRotationMatrix();
+    truth.push_back(MakeRigid(rotation, post - rotation * tip));
+    Eigen::Matrix<double, 3, 6> j;
+    j << rotation, -Eigen::Matrix3d::Identity();
+    information += j.transpose() * j;
+  }
+  const Eigen::Matrix<double, 6, 6> expected =
+      kSigma * kSigma * information.inverse();
+  CorrelatedCovarianceOptions options;
+  options.bandwidth = 89;
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> normal(0.0, kSigma);
+  double tip_trace = 0.0, post_trace = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    std::vector<Rigid3> poses = truth;
+    for (Rigid3& pose : poses) {
+      for (int a = 0; a < 3; ++a) pose.translation()(a) += normal(rng);
+    }
+    PivotEstimate estimate;  // no independent-noise floor
+    estimate.pivot = SolvePivotAlgebraic(poses);
+    const CorrelatedPivotUncertainty hac =
+        PoseModelCorrelatedUncertainty(poses, estimate, LossOptions{}, options);
+    ASSERT_EQ(hac.bandwidth_frames, 89);
+    tip_trace += hac.covariance.topLeftCorner<3, 3>().trace();
+    post_trace += hac.covariance.bottomRightCorner<3, 3>().trace();
+  }
+  const double tip_ratio =
+      tip_trace / kTrials / expected.topLeftCorner<3, 3>().trace();
+  const double post_ratio =
+      post_trace / kTrials / expected.bottomRightCorner<3, 3>().trace();
+  EXPECT_NEAR(tip_ratio, 1.0, 0.12);
+  EXPECT_NEAR(post_ratio, 1.0, 0.12);
+}
+
 // Independent marker noise, 40 frames, the closed form: the HAC region
 // covers the true post about as often as the independent one, 90-98%.
 TEST(PoseModelCorrelatedUncertainty, CoversUnderIndependentNoise) {

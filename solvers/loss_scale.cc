@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -53,6 +54,16 @@ double RegularizedGammaP(double a, double x) {
 double ChiSquareQuantile(double p, double dof) {
   CHECK(p > 0.0 && p < 1.0) << p;
   CHECK_GE(dof, 1.0);
+  // A noise estimate asks for the same few quantiles at every iteration of
+  // every refit: the last ones are remembered, per thread.
+  struct Recent {
+    double p = 0.0, dof = 0.0, quantile = 0.0;
+  };
+  thread_local std::array<Recent, 8> recent;
+  thread_local size_t next = 0;
+  for (const Recent& r : recent) {
+    if (r.p == p && r.dof == dof) return r.quantile;
+  }
   // The CDF is increasing: bracket the quantile, then bisect.
   double low = 0.0;
   double high = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
@@ -61,7 +72,10 @@ double ChiSquareQuantile(double p, double dof) {
     const double mid = 0.5 * (low + high);
     (RegularizedGammaP(0.5 * dof, 0.5 * mid) < p ? low : high) = mid;
   }
-  return 0.5 * (low + high);
+  const double quantile = 0.5 * (low + high);
+  recent[next] = {p, dof, quantile};
+  next = (next + 1) % recent.size();
+  return quantile;
 }
 
 double NoiseScale::Radius(double quantile) const {

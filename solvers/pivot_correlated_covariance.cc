@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "ciscal/solvers/loss_slope.h"
@@ -207,56 +208,93 @@ PointUncertainty MakePointUncertaintyAt(const Eigen::Matrix3d& covariance,
   return result;
 }
 
-LongRunCovariance EstimateLongRunCovariance(
-    const Eigen::MatrixXd& influence, double leverage,
-    const std::vector<int>& components,
-    const CorrelatedCovarianceOptions& options,
-    const std::function<double(double)>& kept_share) {
-  const int p = static_cast<int>(influence.rows());
+namespace {
+
+// The data's Bartlett bandwidth M and the share of the long-run variance
+// the kernel recovers at it (header).
+struct BandwidthChoice {
+  double m = 1.0;
+  int lags = 0;
+  double recovery = 1.0;
+  double lag1_autocorrelation = 0.0;
+};
+
+BandwidthChoice ChooseBandwidth(const Eigen::MatrixXd& influence,
+                                const std::vector<int>& components,
+                                const CorrelatedCovarianceOptions& options) {
   const int num_frames = static_cast<int>(influence.cols());
   CHECK_GE(num_frames, 2) << "a long-run covariance needs two frames or more";
   std::vector<int> rows = components;
   if (rows.empty()) {
-    for (int a = 0; a < p; ++a) rows.push_back(a);
+    for (int a = 0; a < influence.rows(); ++a) rows.push_back(a);
   }
-  LongRunCovariance result;
+  BandwidthChoice choice;
   const std::vector<double> acf = PooledAutocorrelation(influence, rows);
-  result.lag1_autocorrelation = acf.empty() ? 0.0 : acf[0];
+  choice.lag1_autocorrelation = acf.empty() ? 0.0 : acf[0];
   const Decay decay = FitDecay(acf, options.max_autocorrelation);
   const double build_up = BuildUpTime(decay);
-  const double m =
-      options.bandwidth >= 0
-          ? options.bandwidth + 1.0
-          : std::clamp(
-                options.bandwidth_factor * 1.1447 *
-                    std::cbrt(build_up * build_up * num_frames),
-                1.0,
-                std::max(1.0, options.max_bandwidth_fraction * num_frames));
-  result.bandwidth =
-      std::min(num_frames - 1, static_cast<int>(std::ceil(m)) - 1);
-  const double recovery = std::max(1.0 / options.max_truncation_correction,
-                                   BartlettRecovery(decay, m));
+  choice.m = options.bandwidth >= 0
+                 ? options.bandwidth + 1.0
+                 : std::clamp(options.bandwidth_factor * 1.1447 *
+                                  std::cbrt(build_up * build_up * num_frames),
+                              1.0,
+                              std::max(1.0, options.max_bandwidth_fraction *
+                                                num_frames));
+  choice.lags =
+      std::min(num_frames - 1, static_cast<int>(std::ceil(choice.m)) - 1);
+  choice.recovery = std::max(1.0 / options.max_truncation_correction,
+                             BartlettRecovery(decay, choice.m));
+  return choice;
+}
 
+// `kept`: the share of the truth the Bartlett sum keeps under independent
+// errors (header), at least 1/3.
+LongRunCovariance FinishLongRunCovariance(const Eigen::MatrixXd& influence,
+                                          const BandwidthChoice& choice,
+                                          double leverage, double kept) {
+  const int num_frames = static_cast<int>(influence.cols());
+  LongRunCovariance result;
+  result.bandwidth = choice.lags;
+  result.lag1_autocorrelation = choice.lag1_autocorrelation;
   const Eigen::MatrixXd gamma0 = influence * influence.transpose();
-  const Eigen::MatrixXd sum = BartlettSum(influence, m);
-  const double b = std::min(1.0, m * leverage);
+  const Eigen::MatrixXd sum = BartlettSum(influence, choice.m);
   const double lag0_b = std::min(1.0, leverage);
-  const double kept =
-      kept_share ? std::max(1.0 / 3.0, kept_share(m)) : 1.0 - b + b * b / 3.0;
-  result.covariance = sum / (kept * recovery);
+  result.covariance = sum / (std::max(1.0 / 3.0, kept) * choice.recovery);
   result.covariance_iid = gamma0 / (1.0 - lag0_b + lag0_b * lag0_b / 3.0);
   result.degrees_of_freedom =
-      std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / m));
+      std::max(3.0, std::min(num_frames - 2.0, 1.5 * num_frames / choice.m));
   return result;
+}
+
+}  // namespace
+
+LongRunCovariance EstimateLongRunCovariance(
+    const Eigen::MatrixXd& influence, double leverage,
+    const std::vector<int>& components,
+    const CorrelatedCovarianceOptions& options) {
+  const BandwidthChoice choice =
+      ChooseBandwidth(influence, components, options);
+  const double b = std::min(1.0, choice.m * leverage);
+  return FinishLongRunCovariance(influence, choice, leverage,
+                                 1.0 - b + b * b / 3.0);
 }
 
 namespace {
 
+// What a sandwich supplies once the bandwidths are chosen: the lag-0
+// leverage and the shares kept (header) at the bandwidth of every
+// component and at the tip's own.
+struct SmallSampleShares {
+  double leverage = 0.0;
+  double kept = 1.0;
+  double tip_kept = 1.0;
+};
+using SharesFn = std::function<SmallSampleShares(double m, double tip_m)>;
+
 // The common tail of both models: the influence of every frame on
 // (tip, post) (6 x K), the long-run covariance, and the summaries.
 CorrelatedPivotUncertainty Summarise(
-    const Eigen::MatrixXd& pivot_influence, double leverage,
-    const std::function<double(double, int)>& kept_share,
+    const Eigen::MatrixXd& pivot_influence, const SharesFn& shares,
     const PivotEstimate& estimate, const CorrelatedCovarianceOptions& options) {
   // The bandwidth from every component; the tip's block takes the longer of
   // that and its own (orientation error, through the tip's lever, can
@@ -264,12 +302,14 @@ CorrelatedPivotUncertainty Summarise(
   // weighted pose model takes from the positions). Not the post's own: a
   // small long-correlated part of it hides in its lag-1 autocorrelation yet
   // dominates its long-run variance.
+  const Eigen::MatrixXd tip_influence = pivot_influence.topRows(3);
+  const BandwidthChoice all = ChooseBandwidth(pivot_influence, {}, options);
+  const BandwidthChoice tip = ChooseBandwidth(tip_influence, {}, options);
+  const SmallSampleShares kept = shares(all.m, tip.m);
   const LongRunCovariance lrc =
-      EstimateLongRunCovariance(pivot_influence, leverage, {}, options,
-                                [&](double m) { return kept_share(m, 6); });
-  const LongRunCovariance own_tip = EstimateLongRunCovariance(
-      pivot_influence.topRows(3), leverage, {}, options,
-      [&](double m) { return kept_share(m, 3); });
+      FinishLongRunCovariance(pivot_influence, all, kept.leverage, kept.kept);
+  const LongRunCovariance own_tip =
+      FinishLongRunCovariance(tip_influence, tip, kept.leverage, kept.tip_kept);
   const bool tip_longer = own_tip.bandwidth > lrc.bandwidth;
   const LongRunCovariance& tip_lrc = tip_longer ? own_tip : lrc;
   CorrelatedPivotUncertainty result;
@@ -328,44 +368,70 @@ struct SizedFrameTerms {
   Eigen::Matrix<double, P, 1> score;
 };
 
-// tr X(m) (header) over the rows of the t_j = (to_pivot_j H_j^-1) given
-// (rows x p each, one per stacked model): with b_k = [t_j H_kj L_j]_j
-// (H_j^-1 = L_j L_j^T), sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T by moving
-// sums of the b_k as in BartlettSum, in one pass over the frames (O(m) of
-// them kept, not K).
-template <typename Terms, int M, typename FrameTermsFn>
-double BartlettLeverage(int num_frames, const FrameTermsFn& frame_terms,
-                        const std::array<Eigen::MatrixXd, M>& t,
-                        const std::array<Eigen::MatrixXd, M>& root, double m) {
-  const int whole = static_cast<int>(std::floor(m));
-  const double fraction = m - whole;
-  const int widths[2] = {whole, whole + 1};
-  const int rows = static_cast<int>(t[0].rows());
-  const int p = static_cast<int>(t[0].cols());
-  std::vector<Eigen::MatrixXd> ring(whole + 1);
-  Eigen::MatrixXd window[2] = {Eigen::MatrixXd::Zero(rows, M * p),
-                               Eigen::MatrixXd::Zero(rows, M * p)};
-  double scatter[2] = {0.0, 0.0};
-  std::array<Terms, M> terms;
-  Eigen::MatrixXd b(rows, M * p);
-  for (int k = 0; k < num_frames + whole; ++k) {
-    if (k < num_frames) {
-      frame_terms(k, terms.data());
-      for (int j = 0; j < M; ++j) {
-        b.middleCols(j * p, p) = t[j] * terms[j].exact * root[j];
+// tr X(m) (header) for two (m, rows) pairs at once, fed in time order the
+// b_k = [t_j H_kj L_j]_j (t_j = to_pivot_j H_j^-1, H_j^-1 = L_j L_j^T, one
+// block per stacked model): sum_{k,l} (1 - |k - l| / m)_+ tr b_k b_l^T over
+// the first `rows` rows, by moving sums of floor(m) and floor(m) + 1 of the
+// b_k as in BartlettSum. One pass over the frames, keeping O(m) of them.
+template <typename Wide>
+class BartlettTraces {
+ public:
+  BartlettTraces(int num_frames, const std::array<double, 2>& m,
+                 const std::array<int, 2>& rows, const Wide& zero)
+      : num_frames_(num_frames), m_(m), rows_(rows) {
+    int longest = 0;
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        widths_[2 * i + j] = static_cast<int>(std::floor(m[i])) + j;
+        window_[2 * i + j] = zero;
+        longest = std::max(longest, widths_[2 * i + j]);
       }
     }
-    for (int i = 0; i < 2; ++i) {
-      // Window k holds frames [k - w + 1, k], k = 0 .. K + w - 2.
-      if (k > num_frames + widths[i] - 2) continue;
-      if (k < num_frames) window[i] += b;
-      if (k >= widths[i]) window[i] -= ring[(k - widths[i]) % (whole + 1)];
-      scatter[i] += window[i].squaredNorm();
-    }
-    if (k < num_frames) ring[k % (whole + 1)] = b;
+    ring_.assign(longest, zero);
   }
-  return ((1.0 - fraction) * scatter[0] + fraction * scatter[1]) / m;
-}
+
+  // Frame k's b_k, k = 0, 1, ...
+  void Add(const Wide& b) {
+    Step(&b);
+    ring_[k_ % ring_.size()] = b;
+    ++k_;
+  }
+
+  // The traces, once every frame was added.
+  std::array<double, 2> Finish() {
+    const int longest = static_cast<int>(ring_.size());
+    for (; k_ < num_frames_ + longest - 1; ++k_) Step(nullptr);
+    std::array<double, 2> traces;
+    for (int i = 0; i < 2; ++i) {
+      const double fraction = m_[i] - widths_[2 * i];
+      traces[i] = ((1.0 - fraction) * scatter_[2 * i] +
+                   fraction * scatter_[2 * i + 1]) /
+                  m_[i];
+    }
+    return traces;
+  }
+
+ private:
+  // Window k of width w holds frames [k - w + 1, k], k = 0 .. K + w - 2.
+  void Step(const Wide* b) {
+    for (int i = 0; i < 4; ++i) {
+      const int w = widths_[i];
+      if (k_ > num_frames_ + w - 2) continue;
+      if (b != nullptr) window_[i] += *b;
+      if (k_ >= w) window_[i] -= ring_[(k_ - w) % ring_.size()];
+      scatter_[i] += window_[i].topRows(rows_[i / 2]).squaredNorm();
+    }
+  }
+
+  const int num_frames_;
+  const std::array<double, 2> m_;
+  const std::array<int, 2> rows_;
+  std::array<int, 4> widths_;
+  std::array<Wide, 4> window_;
+  std::array<double, 4> scatter_ = {0.0, 0.0, 0.0, 0.0};
+  std::vector<Wide> ring_;
+  int k_ = 0;
+};
 
 // H^-1 and the influences H^-1 s_k, with the information H = sum_k H_k (or,
 // when the exact Hessian of a redescending loss is not positive definite,
@@ -411,26 +477,18 @@ CorrelatedPivotUncertainty Sandwich(
         Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(exact_sum[m])).info() ==
             Eigen::Success;
   }
-  // tr(t H_k H^-1 H_k t^T) = sum (H_k H^-1) o (T H_k), T = t^T t, for
-  // symmetric H_k: two products a frame instead of four.
   std::array<Eigen::MatrixXd, M> h_inverse;
-  std::array<Square, M> h_inverse_p, t_t;
-  double reference = 0.0;
+  std::array<Square, M> h_inverse_p, root;
+  std::array<Eigen::Matrix<double, 6, P>, M> t;  // to_pivot H^-1
+  Eigen::Matrix<double, 6, 6> pivot_reference =
+      Eigen::Matrix<double, 6, 6>::Zero();
   for (int m = 0; m < M; ++m) {
     const Eigen::MatrixXd h = exact_definite ? exact_sum[m] : irls_sum[m];
     h_inverse[m] = h.inverse();
-    const Eigen::MatrixXd t = to_pivot[m] * h_inverse[m];  // 6 x p
     h_inverse_p[m] = h_inverse[m];
-    t_t[m] = t.transpose() * t;
-    reference += (t * to_pivot[m].transpose()).trace();
-  }
-  double shortfall = 0.0;
-  for (int k = 0; k < num_frames; ++k) {
-    frame_terms(k, terms.data());
-    for (int m = 0; m < M; ++m) {
-      const Square& e = terms[m].exact;
-      shortfall += (e * h_inverse_p[m]).cwiseProduct(t_t[m] * e).sum();
-    }
+    t[m] = to_pivot[m] * h_inverse[m];
+    root[m] = Eigen::LLT<Eigen::MatrixXd>(h_inverse[m]).matrixL();
+    pivot_reference += t[m] * to_pivot[m].transpose();
   }
   // Frame by frame, without K-column temporaries.
   Eigen::MatrixXd pivot_influence(6, num_frames);
@@ -445,23 +503,31 @@ CorrelatedPivotUncertainty Sandwich(
       }
     }
   }
-  std::array<Eigen::MatrixXd, M> root;
-  Eigen::MatrixXd pivot_reference = Eigen::MatrixXd::Zero(6, 6);
-  for (int m = 0; m < M; ++m) {
-    root[m] = Eigen::LLT<Eigen::MatrixXd>(h_inverse[m]).matrixL();
-    pivot_reference += to_pivot[m] * h_inverse[m] * to_pivot[m].transpose();
-  }
-  const auto kept_share = [&](double bandwidth, int rows) {
-    std::array<Eigen::MatrixXd, M> t;
-    for (int m = 0; m < M; ++m) {
-      t[m] = (to_pivot[m] * h_inverse[m]).topRows(rows);
+  using Wide = Eigen::Matrix<double, 6, P == Eigen::Dynamic ? P : M * P>;
+  // The frames' second pass: the lag-0 shortfall and both Bartlett traces.
+  const auto shares = [&](double all_m, double tip_m) {
+    BartlettTraces<Wide> traces(num_frames, {all_m, tip_m}, {6, 3},
+                                Wide::Zero(6, M * p));
+    double shortfall = 0.0;
+    Wide b(6, M * p);
+    for (int k = 0; k < num_frames; ++k) {
+      frame_terms(k, terms.data());
+      for (int m = 0; m < M; ++m) {
+        b.middleCols(m * p, p) = t[m] * terms[m].exact * root[m];
+      }
+      // tr t H_k H^-1 H_k t^T, summed over the stacked models.
+      shortfall += b.squaredNorm();
+      traces.Add(b);
     }
-    return 1.0 - BartlettLeverage<Terms, M>(num_frames, frame_terms, t, root,
-                                            bandwidth) /
-                     pivot_reference.topLeftCorner(rows, rows).trace();
+    const std::array<double, 2> trace = traces.Finish();
+    SmallSampleShares result;
+    result.leverage = shortfall / pivot_reference.trace();
+    result.kept = 1.0 - trace[0] / pivot_reference.trace();
+    result.tip_kept =
+        1.0 - trace[1] / pivot_reference.topLeftCorner<3, 3>().trace();
+    return result;
   };
-  return Summarise(pivot_influence, shortfall / reference, kept_share, estimate,
-                   options);
+  return Summarise(pivot_influence, shares, estimate, options);
 }
 
 // rho'(s) and rho''(s) of the loss (rho'(0) = 1 for every loss here).

@@ -2,7 +2,6 @@
 #define CISCAL_SOLVERS_PIVOT_CORRELATED_COVARIANCE_H_
 
 #include <Eigen/Core>
-#include <functional>
 #include <vector>
 
 #include "ciscal/core/point_cloud.h"
@@ -97,15 +96,13 @@ struct LongRunCovariance {
 // `influence` is p x K (column k = psi_k, frames in time order); `leverage`
 // the mean leverage lev above (1 / K when every frame weighs the same).
 // `components` selects the rows the bandwidth is chosen from (all when
-// empty). `kept_share(M)`, when given, is the share of the truth the
-// Bartlett sum keeps under independent errors (1 - tr X(M) / tr T H^-1 T^T
-// above; at least 1/3); without it 1 - b + b^2 / 3, b = min(1, M lev).
+// empty). Without the frames' information at hand the correction's share
+// is 1 - b + b^2 / 3, b = min(1, M lev); the pivot models below use tr X(M).
 // CHECKs K >= 2.
 LongRunCovariance EstimateLongRunCovariance(
     const Eigen::MatrixXd& influence, double leverage,
     const std::vector<int>& components = {},
-    const CorrelatedCovarianceOptions& options = {},
-    const std::function<double(double)>& kept_share = {});
+    const CorrelatedCovarianceOptions& options = {});
 
 // The Bartlett kernel's sum sum_{|l| < m} (1 - |l| / m) Gamma_l of the
 // columns of x (p x K), Gamma_l = sum_k x_{k+l} x_k^T, by moving sums in

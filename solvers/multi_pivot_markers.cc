@@ -59,38 +59,6 @@ FrameTermsFn MarkerTerms(const MarkerProblem& m, const JointPostsFit& fit,
   };
 }
 
-// d tip_tool / d(h_1..h_n) (3 x 3n) for tip_tool = mbar - R hbar, R and
-// the centroids those of the registration of h_j = g_j - tip onto the tool
-// frame's markers (rotation `r`): with a_j = R (h_j - hbar), the
-// registration turns by w = -A^-1 sum_j a_j x (R (dh_j - dhbar)), A =
-// sum_j (|a_j|^2 I - a_j a_j^T), and tip_tool moves by (R hbar) x w -
-// R dhbar. A rotation of the gauge, dh_j = phi x h_j, moves it by 0.
-Eigen::MatrixXd TipInToolFrameJacobian(const PointCloud& geometry,
-                                       const Vec3& tip,
-                                       const Eigen::Matrix3d& r) {
-  const int n = geometry.size();
-  const Vec3 hbar = geometry.points().rowwise().mean() - tip;
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-  std::vector<Vec3> arms(n);
-  for (int j = 0; j < n; ++j) {
-    arms[j] = r * (geometry.point(j) - tip - hbar);
-    a += arms[j].squaredNorm() * Eigen::Matrix3d::Identity() -
-         arms[j] * arms[j].transpose();
-  }
-  const Eigen::Matrix3d a_inverse = a.inverse();
-  const Eigen::Matrix3d lever = Skew(r * hbar);  // (R hbar) x
-  Eigen::MatrixXd jacobian(3, 3 * n);
-  for (int j = 0; j < n; ++j) {
-    // d w / d dh_j: the a_j x (R dh_j) term less the centroid's share.
-    Eigen::Matrix3d dw = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < n; ++i) {
-      dw -= a_inverse * Skew(arms[i]) * r * ((i == j) - 1.0 / n);
-    }
-    jacobian.middleCols<3>(3 * j) = lever * dw - r / n;
-  }
-  return jacobian;
-}
-
 }  // namespace
 
 MultiPivotEstimate SolveMultiPivotMarkers(const std::vector<PointCloud>& frames,

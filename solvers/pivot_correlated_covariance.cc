@@ -12,6 +12,7 @@
 
 #include "ciscal/solvers/loss_slope.h"
 #include "ciscal/solvers/pivot_sandwich_internal.h"
+#include "ciscal/solvers/tool_frame.h"
 
 namespace ciscal {
 namespace {
@@ -661,10 +662,10 @@ CorrelatedPivotUncertainty MarkerModelCorrelatedUncertainty(
                           estimate.geometry, tip, post, rho.get(), k > 0,
                           terms);
   };
+  // The tip relative to the markers (tool_frame.h), free of the gauge.
   Eigen::MatrixXd to_pivot = Eigen::MatrixXd::Zero(6, p);
-  for (int j = 0; j < n; ++j) {
-    to_pivot.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
-  }
+  to_pivot.topLeftCorner(3, 3 * n) = TipInToolFrameJacobian(
+      estimate.geometry, tip, Eigen::Matrix3d::Identity());
   to_pivot.block<3, 3>(3, 3 * n) = Eigen::Matrix3d::Identity();
   return Sandwich<FrameTerms, 1>(num_frames, p, frame_terms, {to_pivot},
                                  estimate, options);

@@ -14,6 +14,7 @@
 #include "ciscal/solvers/pivot_error_terms.h"
 #include "ciscal/solvers/refine_epilogue.h"
 #include "ciscal/solvers/schur_covariance.h"
+#include "ciscal/solvers/tool_frame.h"
 
 namespace ciscal {
 namespace {
@@ -147,8 +148,8 @@ void JointEpilogue(const std::vector<PointCloud>& frames,
 }
 
 // Stage 4: the covariances of tip and post from ceres::Covariance over h_j
-// and post. tip = -mean_j h_j, so Cov(tip) = J Cov(h) J^T with
-// J = -[I .. I] / n. (A Schur-complement covariance can replace this stage.)
+// and post: Cov(tip) = J Cov(h) J^T, J the tip's Jacobian relative to the
+// markers (tip = -mean_j h_j in the gauge's axes, less the gauge's turn).
 void JointCovariance(const RefineOptions& options, const JointParameters& p,
                      ceres::Problem* problem, PivotEstimate* estimate) {
   const int n = static_cast<int>(p.relative.size());
@@ -163,10 +164,10 @@ void JointCovariance(const RefineOptions& options, const JointParameters& p,
     return;
   }
   covariance *= estimate->noise_sigma_mm * estimate->noise_sigma_mm;
+  // The tip relative to the markers (tool_frame.h), free of the gauge.
   Eigen::MatrixXd tip_jacobian = Eigen::MatrixXd::Zero(3, 3 * n + 3);
-  for (int j = 0; j < n; ++j) {
-    tip_jacobian.block<3, 3>(0, 3 * j) = -Eigen::Matrix3d::Identity() / n;
-  }
+  tip_jacobian.leftCols(3 * n) = TipInToolFrameJacobian(
+      estimate->geometry, estimate->pivot.tip, Eigen::Matrix3d::Identity());
   estimate->tip = MakePointUncertainty(tip_jacobian * covariance *
                                        tip_jacobian.transpose());
   estimate->post = MakePointUncertainty(covariance.bottomRightCorner<3, 3>());

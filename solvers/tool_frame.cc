@@ -1,6 +1,7 @@
 #include "ciscal/solvers/tool_frame.h"
 
 #include "ciscal/core/error.h"
+#include "ciscal/solvers/pivot_sandwich_internal.h"
 #include "ciscal/solvers/registration.h"
 
 namespace ciscal {
@@ -41,6 +42,35 @@ void MoveTipToToolFrame(const std::vector<Rigid3>& poses,
     estimate->tip =
         MakePointUncertainty(r * estimate->tip.covariance * r.transpose());
   }
+}
+
+// With a_j = R (h_j - hbar), the registration turns by w = -A^-1 sum_j
+// a_j x (R (dh_j - dhbar)), A = sum_j (|a_j|^2 I - a_j a_j^T), and tip_tool
+// moves by (R hbar) x w - R dhbar.
+Eigen::MatrixXd TipInToolFrameJacobian(const PointCloud& geometry,
+                                       const Vec3& tip,
+                                       const Eigen::Matrix3d& r) {
+  const int n = geometry.size();
+  const Vec3 hbar = geometry.points().rowwise().mean() - tip;
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  std::vector<Vec3> arms(n);
+  for (int j = 0; j < n; ++j) {
+    arms[j] = r * (geometry.point(j) - tip - hbar);
+    a += arms[j].squaredNorm() * Eigen::Matrix3d::Identity() -
+         arms[j] * arms[j].transpose();
+  }
+  const Eigen::Matrix3d a_inverse = a.inverse();
+  const Eigen::Matrix3d lever = Skew(r * hbar);  // (R hbar) x
+  Eigen::MatrixXd jacobian(3, 3 * n);
+  for (int j = 0; j < n; ++j) {
+    // d w / d dh_j: the a_j x (R dh_j) term less the centroid's share.
+    Eigen::Matrix3d dw = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < n; ++i) {
+      dw -= a_inverse * Skew(arms[i]) * r * ((i == j) - 1.0 / n);
+    }
+    jacobian.middleCols<3>(3 * j) = lever * dw - r / n;
+  }
+  return jacobian;
 }
 
 }  // namespace ciscal

@@ -1,6 +1,7 @@
 #ifndef CISCAL_SOLVERS_TOOL_FRAME_H_
 #define CISCAL_SOLVERS_TOOL_FRAME_H_
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "ciscal/core/point_cloud.h"
@@ -34,6 +35,20 @@ Rigid3 ModelToToolFrame(const PointCloud& geometry,
 void MoveTipToToolFrame(const std::vector<Rigid3>& poses,
                         const std::vector<PointCloud>& markers,
                         PivotEstimate* estimate);
+
+// d tip_tool / d(h_1..h_n) (3 x 3n) of the marker model's tip in a tool
+// frame defined by the markers themselves: tip_tool = mbar - R hbar, R and
+// the centroids those of the registration of h_j = g_j - tip (the model's
+// parameters) onto the tool frame's markers, whose rotation from the model's
+// frame is `r`. A rotation of the model's gauge (its first frame's axes),
+// dh_j = phi x h_j, moves tip_tool by 0: the tip's covariance through this
+// Jacobian is that of the tip relative to the markers, which is what a user
+// of the calibration applies, not of the tip in axes fixed by one frame's
+// noisy rotation. With r = I and the model's own geometry as the tool
+// frame's markers, it is the model's tip, gauge-free.
+Eigen::MatrixXd TipInToolFrameJacobian(const PointCloud& geometry,
+                                       const Vec3& tip,
+                                       const Eigen::Matrix3d& r);
 
 }  // namespace ciscal
 

@@ -234,10 +234,15 @@ TEST(PoseModelCorrelatedUncertainty, DoesNotShrinkWhenFramesAreDownWeighted) {
 }
 
 // The joint marker model on the course-like setting (12 frames, 6
-// markers, 0.5 mm): the profiled sandwich covers 90-98%.
+// markers, 0.5 mm): the profiled sandwich covers 90-98%, the post and the
+// tip. The tip is compared relative to the markers: the fitted geometry
+// registered onto the true one carries the fitted tip to the true tool
+// frame. Its covariance taken in the model's axes (its first frame's,
+// tip = -mean h_j) held the first frame's rotation error instead and
+// covered 79% (sandwich) and 81% (independent-noise) of the trials.
 TEST(MarkerModelCorrelatedUncertainty, CoversUnderIndependentNoise) {
   constexpr int kTrials = 300;
-  int covered = 0;
+  int covered = 0, tip_covered = 0, tip_covered_iid = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng(8000 + trial);
     PivotScenario scenario;
@@ -250,9 +255,20 @@ TEST(MarkerModelCorrelatedUncertainty, CoversUnderIndependentNoise) {
     const CorrelatedPivotUncertainty hac =
         MarkerModelCorrelatedUncertainty(rec.frames, joint, LossOptions{});
     covered += Covers(hac.post, hac.quantile_95, joint.pivot.post - rec.post);
+    const Rigid3 to_truth =
+        Register(RegistrationMethod::kHorn, joint.geometry, rec.geometry);
+    const Eigen::Matrix3d r = to_truth.linear();
+    const Vec3 tip_error =
+        r.transpose() * (to_truth * joint.pivot.tip - rec.tip);
+    tip_covered += Covers(hac.tip, hac.tip_quantile_95, tip_error);
+    tip_covered_iid += Covers(joint.tip, kChiSquare3Dof95, tip_error);
   }
   EXPECT_GE(covered, 0.90 * kTrials);
   EXPECT_LE(covered, 0.98 * kTrials);
+  EXPECT_GE(tip_covered, 0.90 * kTrials);
+  EXPECT_LE(tip_covered, 0.98 * kTrials);
+  EXPECT_GE(tip_covered_iid, 0.90 * kTrials);
+  EXPECT_LE(tip_covered_iid, 0.98 * kTrials);
 }
 
 // Repeated sessions of one tool, a new smooth tracker error field each

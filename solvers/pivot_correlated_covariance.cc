@@ -441,8 +441,9 @@ class BartlettTraces {
 // independent, equal-variance errors. Its expectation is
 // H^-1 (H - sum_k H_k H^-1 H_k) H^-1 against the truth H^-1, compared in
 // trace through `to_pivot` (1 / K when every frame weighs the same). The
-// terms are computed twice rather than kept: one p x p matrix per frame was
-// most of the memory at 10^6 frames.
+// terms are computed twice rather than kept (one p x p matrix per frame was
+// most of the memory at 10^6 frames): the second pass, once the bandwidths
+// are chosen, gives the shortfall and both Bartlett traces.
 // M models fitted to the same frames stack their estimating equations, so
 // that H is block diagonal: `frame_terms(k, terms)` fills terms[0 .. M-1]
 // (Terms: FrameTerms or SizedFrameTerms<P>, the per-frame work in its P x P

@@ -122,6 +122,57 @@ Decay FitDecay(const std::vector<double>& acf, double max_autocorrelation) {
   return decay;
 }
 
+// A slow component too small at lag 1 to stand above the white part's
+// noise can still dominate the long-run variance (the orientation error
+// seen through the tip, beside marker noise). Summed over L lags its
+// autocorrelation stands above that sum's noise (sqrt(L) times one lag's:
+// the lags' estimates are about independent under white noise) sooner.
+// Tested at L = 2, 4, ... up to kMaxBlockLags / 2, at 3 noise levels since
+// several L are tried; the decay is fitted from the sums of the first block
+// and the next, S2 / S1 = phi^L. c = 0 when no block stands out.
+constexpr int kMaxBlockLags = 64;
+
+Decay BlockDecay(const Eigen::MatrixXd& series, const std::vector<int>& rows,
+                 double max_autocorrelation) {
+  const int num_frames = static_cast<int>(series.cols());
+  // Frames down the columns: each lag's products are contiguous.
+  Eigen::MatrixXd x(num_frames, rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    x.col(i) = series.row(rows[i]).transpose();
+  }
+  const Eigen::MatrixXd gram = x.transpose() * x;
+  const double lag0 = gram.trace();
+  Decay decay;
+  const int max_lag = std::min(kMaxBlockLags, num_frames / 2);
+  if (lag0 <= 0.0 || max_lag < 4) return decay;
+  const double sigma =
+      gram.norm() / lag0 / std::sqrt(static_cast<double>(num_frames));
+  std::vector<double> acf(1, 1.0);
+  for (int width = 2; 2 * width <= max_lag; width *= 2) {
+    while (static_cast<int>(acf.size()) <= 2 * width) {
+      const int l = static_cast<int>(acf.size());
+      double sum = 0.0;
+      for (int i = 0; i < x.cols(); ++i) {
+        sum += x.col(i).tail(num_frames - l).dot(x.col(i).head(num_frames - l));
+      }
+      acf.push_back(sum / lag0);
+    }
+    double first = 0.0, second = 0.0;
+    for (int l = 1; l <= width; ++l) {
+      first += acf[l];
+      second += acf[width + l];
+    }
+    if (first <= 3.0 * sigma * std::sqrt(static_cast<double>(width))) continue;
+    const double ratio =
+        std::clamp(second / first, 1e-3, std::pow(max_autocorrelation, width));
+    decay.phi = std::pow(ratio, 1.0 / width);
+    decay.c = std::clamp(
+        first * (1.0 - decay.phi) / (decay.phi * (1.0 - ratio)), 0.0, 1.0);
+    return decay;
+  }
+  return decay;
+}
+
 // sum_l |l| gamma_l / sum_l gamma_l under the decay model: the time scale
 // over which the long-run variance builds up (1 / (1 - rho) for AR(1)).
 double BuildUpTime(const Decay& d) {
@@ -220,9 +271,12 @@ struct BandwidthChoice {
   double lag1_autocorrelation = 0.0;
 };
 
+// With `block_test`, BlockDecay's fit replaces the lag-by-lag one when it
+// builds up longer.
 BandwidthChoice ChooseBandwidth(const Eigen::MatrixXd& influence,
                                 const std::vector<int>& components,
-                                const CorrelatedCovarianceOptions& options) {
+                                const CorrelatedCovarianceOptions& options,
+                                bool block_test = false) {
   const int num_frames = static_cast<int>(influence.cols());
   CHECK_GE(num_frames, 2) << "a long-run covariance needs two frames or more";
   std::vector<int> rows = components;
@@ -232,7 +286,12 @@ BandwidthChoice ChooseBandwidth(const Eigen::MatrixXd& influence,
   BandwidthChoice choice;
   const std::vector<double> acf = PooledAutocorrelation(influence, rows);
   choice.lag1_autocorrelation = acf.empty() ? 0.0 : acf[0];
-  const Decay decay = FitDecay(acf, options.max_autocorrelation);
+  Decay decay = FitDecay(acf, options.max_autocorrelation);
+  if (block_test) {
+    const Decay block =
+        BlockDecay(influence, rows, options.max_autocorrelation);
+    if (BuildUpTime(block) > BuildUpTime(decay)) decay = block;
+  }
   const double build_up = BuildUpTime(decay);
   choice.m = options.bandwidth >= 0
                  ? options.bandwidth + 1.0
@@ -302,10 +361,14 @@ CorrelatedPivotUncertainty Summarise(
   // correlate the tip's influence far longer than the post's, which the
   // weighted pose model takes from the positions). Not the post's own: a
   // small long-correlated part of it hides in its lag-1 autocorrelation yet
-  // dominates its long-run variance.
+  // dominates its long-run variance. The tip's own choice also tests blocks
+  // of lags (BlockDecay): behind marker noise its orientation error can hide
+  // at lag 1 too (issue 11's real_like: trials at tip bandwidth 0 covered
+  // 28%). Not the post's: there it pushed `correlated` above 98%.
   const Eigen::MatrixXd tip_influence = pivot_influence.topRows(3);
   const BandwidthChoice all = ChooseBandwidth(pivot_influence, {}, options);
-  const BandwidthChoice tip = ChooseBandwidth(tip_influence, {}, options);
+  const BandwidthChoice tip =
+      ChooseBandwidth(tip_influence, {}, options, /*block_test=*/true);
   const SmallSampleShares kept = shares(all.m, tip.m);
   const LongRunCovariance lrc =
       FinishLongRunCovariance(pivot_influence, all, kept.leverage, kept.kept);

@@ -39,7 +39,10 @@ namespace ciscal {
 // AR(1) innovation variance; rho_a from the lags whose pooled
 // autocorrelation stands above its noise level 2 sqrt(tr G_0^2) / (tr G_0
 // sqrt(K)), G_0 the lag-0 scatter of the pooled rows: Bartlett's (1946)
-// standard error of a sample autocorrelation, for a white vector series),
+// standard error of a sample autocorrelation, for a white vector series;
+// for the tip's own bandwidth also from blocks of L lags whose summed
+// autocorrelation stands 3 noise levels, 3 sqrt(L) of one lag's, above
+// zero, rho from two consecutive blocks, whichever builds up longer),
 // and c the small-sample correction. The psi_k are computed at the estimate
 // and sum to zero, so under independent errors (Var s_k proportional to
 // H_k) the estimator's expectation falls short of the truth T H^-1 T^T (T

@@ -15,8 +15,10 @@
 #include "ciscal/sim/synthetic_realistic.h"
 #include "ciscal/solvers/pivot_algebraic.h"
 #include "ciscal/solvers/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/pivot_honest_uncertainty.h"
 #include "ciscal/solvers/pivot_joint.h"
 #include "ciscal/solvers/pivot_pose_refine.h"
+#include "ciscal/solvers/pivot_robust.h"
 #include "ciscal/solvers/probe_poses.h"
 #include "ciscal/solvers/registration.h"
 #include "ciscal/solvers/split_consistency.h"
@@ -206,6 +208,42 @@ TEST(PoseModelCorrelatedUncertainty, CoversUnderCorrelatedOrientationError) {
   EXPECT_LT(neff_sum / kTrials, 100.0);  // of 300 frames
 }
 
+// The robust default on issue 11's real_like recordings (slipped segments,
+// a transit, a static tail, AR(1) orientation error through a 400 mm tip):
+// the honest regions of tip and post cover 90-98%. On these seeded trials
+// (TrialRng(11, i), as bench/scenarios --seed=11 draws them) the tip's
+// bandwidth chosen lag by lag alone covered 86.3%: in a tenth of the
+// trials the orientation error hid below the marker noise at lag 1.
+TEST(PoseModelCorrelatedUncertainty, TipCoversRealLikeRecordings) {
+  constexpr int kTrials = 300;
+  RealisticPivotScenario scenario;
+  scenario.orientation_error_deg = 0.1;
+  scenario.slipped_fraction = 0.2;
+  scenario.transit_frames = 20;
+  scenario.static_tail_frames = 60;
+  int tip_covered = 0, post_covered = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Rng rng = TrialRng(11, trial);
+    const PivotRecording rec =
+        GenerateRealisticPivotRecording(scenario, &rng).recording;
+    const std::vector<Rigid3> poses = TrackerPoses(rec);
+    const RobustPivotEstimate robust = EstimatePivotRobustFromPoses(poses, {});
+    PivotEstimate estimate = robust.estimate;
+    estimate.poses = poses;
+    const HonestUncertainty honest =
+        EstimateHonestUncertainty(estimate, false, {}, robust.loss, {});
+    const CorrelatedPivotUncertainty& total = honest.total;
+    tip_covered +=
+        Covers(total.tip, total.tip_quantile_95, estimate.pivot.tip - rec.tip);
+    post_covered +=
+        Covers(total.post, total.quantile_95, estimate.pivot.post - rec.post);
+  }
+  EXPECT_GE(tip_covered, 0.90 * kTrials);
+  EXPECT_LE(tip_covered, 0.98 * kTrials);
+  EXPECT_GE(post_covered, 0.90 * kTrials);
+  EXPECT_LE(post_covered, 0.98 * kTrials);
+}
+
 // A robust loss whose scale is far below the residuals down-weights every
 // frame; the iid covariance then shrinks, the HAC one must not.
 TEST(PoseModelCorrelatedUncertainty, DoesNotShrinkWhenFramesAreDownWeighted) {
@@ -306,7 +344,10 @@ TEST(TrackerErrorCovariance, TotalRegionCoversTheTipOverSessions) {
   }
   EXPECT_GE(covered_total, 0.90 * kSessions);
   EXPECT_LE(covered_total, 0.98 * kSessions);
-  EXPECT_LT(covered_within, 0.8 * kSessions);
+  // Well short of 90%: the field's error, swept slowly through, partly
+  // shows as time correlation (80.5% since the tip's bandwidth also tests
+  // blocks of lags; 0.8 before).
+  EXPECT_LT(covered_within, 0.85 * kSessions);
   EXPECT_NEAR(observed / predicted, 1.0, 0.3);
 }
 

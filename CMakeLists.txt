@@ -60,20 +60,12 @@ if(CISCAL_BUILD_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# The installed layers, included as "ciscal/<layer>/x.h" (core/CMakeLists.txt).
-set(ciscal_layers core sim solvers pa1 pa2 live)
-file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/ciscal)
+# The library's layers live under ciscal/<layer>/ and are included as
+# "ciscal/<layer>/x.h" from the source root, in the tree as once installed.
+set(ciscal_layers core sim solvers pa1 pa2 live calib)
 foreach(layer ${ciscal_layers})
-  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer}
-       ${PROJECT_BINARY_DIR}/include/ciscal/${layer} SYMBOLIC)
+  add_subdirectory(ciscal/${layer})
 endforeach()
-
-add_subdirectory(core)
-add_subdirectory(sim)
-add_subdirectory(solvers)
-add_subdirectory(pa1)
-add_subdirectory(pa2)
-add_subdirectory(live)
 # The tests run the apps, so they bring them in; the harness's tests are
 # built only with CISCAL_BUILD_BENCH (the sanitizer build leaves both out).
 if(CISCAL_BUILD_APPS OR CISCAL_BUILD_TESTS OR CISCAL_BUILD_BENCH)
@@ -94,13 +86,13 @@ endif()
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
 install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1 ciscal_pa2
-                ciscal_live
+                ciscal_live ciscal_calib
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY ${ciscal_layers}
+install(DIRECTORY ciscal/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ciscal
         FILES_MATCHING PATTERN "*.h"
         PATTERN "*_internal.h" EXCLUDE)

@@ -8,12 +8,12 @@ target_compile_definitions(ciscal_app_main PRIVATE
   CISCAL_VERSION="${PROJECT_VERSION}"
   CISCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Flags and reports shared by the pivot calibration apps, and their
-# --output writers (issue 12).
-add_library(ciscal_pivot_cli STATIC pivot_input.cc pivot_report.cc
-            pivot_export.cc)
-target_link_libraries(ciscal_pivot_cli
-  PUBLIC ciscal_app_main ciscal_pa1
+# The flags the pivot calibration programs share (apps/pivot_flags.h): a
+# static library, so that each program links the groups it uses only.
+add_library(ciscal_pivot_flags STATIC calibration_flags.cc method_flags.cc
+            recording_flags.cc output_flags.cc)
+target_link_libraries(ciscal_pivot_flags
+  PUBLIC ciscal_app_main ciscal_calib
   PRIVATE ciscal_warnings)
 
 foreach(app pa1_app synth_app synth_poses_app)
@@ -25,17 +25,13 @@ endforeach()
 target_link_libraries(synth_app PRIVATE ciscal_sim)
 target_link_libraries(synth_poses_app PRIVATE ciscal_sim)
 
-# Spin calibration (issue 13 part 3): pivot_app --spin.
-target_sources(ciscal_pivot_cli PRIVATE pivot_spin.cc)
-
 foreach(app pivot_app compare_app)
   add_executable(${app} ${app}.cc)
-  target_link_libraries(${app} PRIVATE ciscal_pivot_cli ciscal_warnings)
+  target_link_libraries(${app} PRIVATE ciscal_pivot_flags ciscal_warnings)
   install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 
-
-# PA2 (issue 14): pa2_app, and compare_app takes PA2 sets too.
+# pa2_app, and compare_app takes PA2 sets too.
 add_library(ciscal_pa2_cli STATIC pa2_compare.cc pa2_report.cc)
 target_link_libraries(ciscal_pa2_cli
   PUBLIC ciscal_app_main ciscal_pa2
@@ -43,11 +39,11 @@ target_link_libraries(ciscal_pa2_cli
 target_link_libraries(compare_app PRIVATE ciscal_pa2_cli)
 
 add_executable(pa2_app pa2_app.cc)
-target_link_libraries(pa2_app PRIVATE ciscal_pivot_cli ciscal_pa2_cli
+target_link_libraries(pa2_app PRIVATE ciscal_pivot_flags ciscal_pa2_cli
                       ciscal_warnings)
 install(TARGETS pa2_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# Live calibration over OpenIGTLink (issue 16): pivot_live and its replay
+# Live calibration over OpenIGTLink: pivot_live and its replay
 # server igtl_replay, built only when the OpenIGTLink library is installed
 # (Debian: libopenigtlink-dev).
 find_package(OpenIGTLink QUIET)
@@ -67,7 +63,7 @@ if(OpenIGTLink_FOUND)
     PUBLIC ciscal_core ciscal_openigtlink
     PRIVATE ciscal_warnings)
   add_executable(pivot_live pivot_live.cc)
-  target_link_libraries(pivot_live PRIVATE ciscal_pivot_cli ciscal_live
+  target_link_libraries(pivot_live PRIVATE ciscal_pivot_flags ciscal_live
                         ciscal_igtl_cli ciscal_warnings)
   add_executable(igtl_replay igtl_replay.cc)
   target_link_libraries(igtl_replay PRIVATE ciscal_app_main ciscal_igtl_cli
@@ -78,7 +74,7 @@ else()
   message(STATUS "OpenIGTLink not found: pivot_live and igtl_replay are not "
           "built (install libopenigtlink-dev to build them)")
 endif()
-# Point registration (issue 13): register_app.
+# Point registration: register_app.
 add_executable(register_app register_app.cc)
 target_link_libraries(register_app PRIVATE ciscal_app_main ciscal_solvers
                       ciscal_warnings)
@@ -86,5 +82,3 @@ install(TARGETS register_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(synth_landmarks_app synth_landmarks_app.cc)
 target_link_libraries(synth_landmarks_app PRIVATE ciscal_app_main ciscal_sim
                       ciscal_warnings)
-# Multi-pivot recordings (issue 13 part 1): pivot_app --pivots' report.
-target_sources(ciscal_pivot_cli PRIVATE digitization_report.cc)

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <iostream>
 
@@ -108,6 +109,11 @@ void CheckFlagRange(const std::string& name, double value, double lo,
   if (value >= lo && value <= hi) return;
   throw InputError(StringPrintf("--%s must be between %.10g and %.10g, got %g",
                                 name.c_str(), lo, hi, value));
+}
+
+const char* HelpText(const std::string& text) {
+  static std::deque<std::string>* texts = new std::deque<std::string>;
+  return texts->emplace_back(text).c_str();
 }
 
 }  // namespace ciscal

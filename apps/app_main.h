@@ -30,6 +30,10 @@ int RunReportingInputErrors(const std::function<int()>& body);
 void CheckFlagRange(const std::string& name, double value, double lo,
                     double hi);
 
+// `text` kept for the program's life: gflags keeps a flag's help text by
+// pointer, and a help text built from a library table is made at start-up.
+const char* HelpText(const std::string& text);
+
 }  // namespace ciscal
 
 #endif  // CISCAL_APPS_APP_MAIN_H_

@@ -10,14 +10,15 @@
 #include "apps/app_main.h"
 #include "apps/course_report.h"
 #include "apps/pa2_compare.h"
-#include "apps/pivot_input.h"
-#include "apps/pivot_report.h"
+#include "apps/pivot_flags.h"
+#include "ciscal/calib/pivot_report.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/text_reader.h"
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/optim/robust_loss.h"
 
 DEFINE_string(methods, "all",
-              "Comma-separated pivot method ids (solvers/pivot_methods.cc), "
+              "Comma-separated pivot method ids "
+              "(ciscal/solvers/methods/pivot_methods.cc), "
               "or all; methods that need the markers are left out for a "
               "pose recording.");
 DEFINE_string(losses, "trivial,huber,softl1,cauchy,arctan,tolerant,tukey",
@@ -39,7 +40,7 @@ struct Row {
 };
 
 // Runs `method` FLAGS_timing_runs times and keeps the median wall time.
-Row RunMethod(const PivotInput& input, const PivotMethodInfo& method,
+Row RunMethod(const PivotRecording& input, const PivotMethodInfo& method,
               const PivotCalibrationOptions& options) {
   Row row;
   row.name = PivotMethodRowName(method, options);
@@ -47,7 +48,7 @@ Row RunMethod(const PivotInput& input, const PivotMethodInfo& method,
   for (int i = 0; i < FLAGS_timing_runs; ++i) {
     const auto start = std::chrono::steady_clock::now();
     try {
-      row.estimate = EstimatePivotFromInput(input, method, options);
+      row.estimate = EstimatePivotFromRecording(input, method, options);
     } catch (const InputError& error) {
       // One method refusing the data (e.g. a loss that rejects nearly every
       // frame) does not stop the comparison.
@@ -70,7 +71,7 @@ std::string Fixed4(double value) {
   return text;
 }
 
-void PrintTable(const PivotInput& input, const std::vector<Row>& rows) {
+void PrintTable(const PivotRecording& input, const std::vector<Row>& rows) {
   std::printf("\n%s (%s, %zu frames)\n", input.label.c_str(),
               input.source.c_str(),
               input.poses.empty() ? input.frames.size() : input.poses.size());
@@ -112,8 +113,14 @@ int Run(const std::vector<std::string>& args) {
     throw InputError("expected at most one file root (see --help)");
   }
   if (FLAGS_timing_runs < 1) throw InputError("--timing_runs must be >= 1");
-  const PivotCalibrationOptions base = CalibrationOptionsFromFlags();
-  base.Validate();
+  CalibrationOptions calibration = CalibrationOptionsFromFlags();
+  RecordingOptionsFromFlags(&calibration);
+  calibration.Validate();
+  const PivotRecordingSource source = RecordingSourceFromFlags();
+  // The options as the methods take them, the tracker resolved for the
+  // kind of recording.
+  const PivotCalibrationOptions base =
+      MethodOptions(calibration, args.empty() && !source.poses.empty());
   std::vector<const PivotMethodInfo*> methods;
   if (FLAGS_methods == "all") {
     for (const PivotMethodInfo& method : PivotMethods()) {
@@ -136,17 +143,22 @@ int Run(const std::vector<std::string>& args) {
     ComparePa2(args[0], Pa2Variants(pa2, methods, losses));
     return 0;
   }
-  const std::vector<PivotInput> inputs =
-      args.empty()
-          ? std::vector<PivotInput>{PivotInputFromFlags(base.registration)}
-          : PivotInputsFromFileRoot(args[0], base.registration);
+  const std::vector<PivotRecording> inputs =
+      args.empty() ? std::vector<PivotRecording>{ReadPivotRecording(
+                         source, base.registration)}
+                   : ReadPa1PivotRecordings(args[0], base.registration);
+  for (const PivotRecording& recording : inputs) {
+    if (recording.is_pose_recording()) {
+      CheckPoseRecordingQuality(recording.poses, calibration);
+    }
+  }
   std::printf(
       "tip-post: RMS over the frames of |F_k tip - post|; markers: RMS "
       "marker distance of the marker model; post sd: sqrt(trace) of the "
       "post covariance; post r95: its 95%% ellipsoid's largest semi-axis; "
       "rej: frames the method rejected; loss scale %.3g mm\n",
       base.refine.loss.scale_mm);
-  for (const PivotInput& input : inputs) {
+  for (const PivotRecording& input : inputs) {
     std::vector<Row> rows;
     for (const PivotMethodInfo* method : methods) {
       if (!input.poses.empty() && method->needs == PivotInputKind::kMarkers) {

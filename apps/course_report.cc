@@ -15,19 +15,6 @@ bool FileExists(const std::string& path) {
   return stat(path.c_str(), &info) == 0;
 }
 
-void MakeDirectory(const std::string& dir) {
-  struct stat info;
-  if (stat(dir.c_str(), &info) == 0) {
-    if (!S_ISDIR(info.st_mode)) {
-      throw InputError(dir + ": exists and is not a folder");
-    }
-    return;
-  }
-  if (mkdir(dir.c_str(), 0755) != 0) {
-    throw InputError(dir + ": cannot create the output folder");
-  }
-}
-
 void PrintOutput1Comparison(const Output1& ours, const Output1& expected) {
   std::printf("Against %s:\n", "the expected output1");
   std::printf("  EM post       error %.4f mm\n",

@@ -12,9 +12,6 @@ namespace ciscal {
 // Exists at all: an optional file that exists but cannot be read is an error.
 bool FileExists(const std::string& path);
 
-// Creates `dir` unless it is a folder already; InputError otherwise.
-void MakeDirectory(const std::string& dir);
-
 // Prints the errors of `ours` against the course's expected output1: both
 // posts and C_expected (max and RMS).
 void PrintOutput1Comparison(const Output1& ours, const Output1& expected);

@@ -45,7 +45,8 @@ DEFINE_double(tracker_hz, 60.0,
               "by its Frame number (NDI ToolTracker counts tracker frames; "
               "Polaris Spectra runs at 60 Hz).");
 DEFINE_string(pose_format, "auto",
-              "Format of FILE: auto, matrices, plus, csv.");
+              ciscal::HelpText("Format of FILE: " + ciscal::PoseFormatNames() +
+                               " (auto: from the path)."));
 DEFINE_string(transforms, "",
               "PLUS files: the stored transforms to stream, comma-separated "
               "(e.g. StylusToTracker,ReferenceToTracker); empty: the file's "

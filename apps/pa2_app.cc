@@ -10,8 +10,9 @@
 #include "apps/app_main.h"
 #include "apps/course_report.h"
 #include "apps/pa2_report.h"
-#include "apps/pivot_input.h"
+#include "apps/pivot_flags.h"
 #include "ciscal/core/error.h"
+#include "ciscal/core/output_files.h"
 #include "ciscal/core/pa2_io.h"
 #include "ciscal/pa2/pa2_error_budget.h"
 #include "ciscal/pa2/pa2_pipeline.h"
@@ -36,7 +37,7 @@ DEFINE_string(distortion_model, "both",
               "x + d(x), inverted) or both.");
 DEFINE_int32(budget_trials, 200,
              "Monte Carlo trials per error source for the error budget.");
-// --seed (apps/pivot_input.cc) also seeds the error budget's Monte Carlo.
+// --seed (apps/calibration_flags.cc) also seeds the error budget's Monte Carlo.
 DECLARE_uint64(seed);
 
 namespace ciscal {
@@ -49,7 +50,9 @@ int Run(const std::vector<std::string>& args) {
         "(see --help)");
   }
   Pa2Options options;
-  options.calibration = CalibrationOptionsFromFlags();
+  const CalibrationOptions calibration = CalibrationOptionsFromFlags();
+  calibration.Validate();
+  options.calibration = MethodOptions(calibration, /*pose_recording=*/false);
   options.pivot_method = FLAGS_pivot_method;
   if (FLAGS_correct_distortion) {
     options.distortion->max_degree = FLAGS_distortion_max_degree;
@@ -82,7 +85,7 @@ int Run(const std::vector<std::string>& args) {
   const ErrorBudget budget =
       PredictNavigationError(input, options, result, budget_options);
 
-  MakeDirectory(FLAGS_output_dir);
+  CreateFolders(FLAGS_output_dir);
   const std::string out_root = FLAGS_output_dir + "/" + BaseName(root);
   const std::string output1_path = out_root + "-output1.txt";
   const std::string output2_path = out_root + "-output2.txt";

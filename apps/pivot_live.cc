@@ -1,6 +1,7 @@
 // pivot_live: pivot calibration while a tracker server streams the tool's
 // poses over OpenIGTLink, until the honest 95% radius is good enough; the
-// calibration itself is live/live_pivot.h, the protocol apps/igtl_transport.
+// calibration itself is ciscal/live/live_pivot.h, the protocol
+// apps/igtl_transport.
 
 #include <gflags/gflags.h>
 
@@ -13,9 +14,8 @@
 
 #include "apps/app_main.h"
 #include "apps/igtl_transport.h"
-#include "apps/pivot_export.h"
-#include "apps/pivot_input.h"
-#include "apps/pivot_report.h"
+#include "apps/pivot_flags.h"
+#include "ciscal/calib/pivot_report.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/json_util.h"
 #include "ciscal/core/pose_io.h"
@@ -24,29 +24,28 @@
 #include "ciscal/live/live_pivot.h"
 #include "ciscal/live/transform_composer.h"
 
-// apps/pivot_input.cc: --transform is the transform calibrated.
+// apps/recording_flags.cc: --transform is the transform calibrated.
 DECLARE_string(transform);
-DECLARE_string(tracker);
 
 DEFINE_string(igtl, "127.0.0.1:18944",
               "HOST:PORT of the OpenIGTLink server (PLUS Server, Slicer).");
-DEFINE_string(method, "robust",
-              "robust (the robust pose model, pivot_app's default on poses) "
-              "or any method id on poses (solvers/pivot_methods.cc).");
-DEFINE_double(target_r95_mm, 0.5,
+DEFINE_double(target_r95_mm, ciscal::LivePivotOptions().target_r95_mm,
               "Stop when the honest 95% radii of tip and post are below this "
               "(with --min_rotation_deg of rotation); 0: no target.");
 DEFINE_double(max_seconds, 120.0, "Stop after this long.");
 DEFINE_int32(max_frames, 0, "Stop after this many frames (0: no limit).");
 DEFINE_double(timeout_seconds, 10.0,
               "Stop when no message has arrived for this long.");
-DEFINE_bool(gate, true,
-            "Drop still and transit frames (live/live_pivot.h); false keeps "
-            "every frame, as pivot_app reads a recording.");
-DEFINE_int32(max_kept_frames, 16384,
-             "Memory bound: at most this many frames are kept, thinned evenly "
-             "over the stream beyond it (live/live_pivot.h); an hour at 60 Hz "
-             "keeps one frame in 16.");
+DEFINE_bool(gate, ciscal::LivePivotOptions().gate,
+            "Drop still and transit frames (ciscal/live/live_pivot.h) from "
+            "the estimate; by default every frame is kept, as pivot_app "
+            "keeps every frame of a recording, so that the same frames give "
+            "the same answer.");
+DEFINE_int32(
+    max_kept_frames, ciscal::LivePivotOptions().max_kept_frames,
+    "Memory bound: at most this many frames are kept, thinned evenly "
+    "over the stream beyond it (ciscal/live/live_pivot.h); an hour at 60 Hz "
+    "keeps one frame in 16.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(record, "",
               "Write the frames used, with the timestamps they arrived with, "
@@ -61,11 +60,6 @@ namespace {
 
 volatile std::sig_atomic_t g_interrupted = 0;
 void OnInterrupt(int) { g_interrupted = 1; }
-
-const PivotMethodInfo& LiveMethod() {
-  return FindPivotMethod(FLAGS_method == "robust" ? "robust_pose"
-                                                  : FLAGS_method);
-}
 
 // Why collection stopped, as "stopped_because" says it.
 struct Stop {
@@ -101,13 +95,13 @@ int Run(const std::vector<std::string>& args) {
   std::string host;
   int port = 0;
   ParseHostPort(FLAGS_igtl, "--igtl", &host, &port);
-  // A stream of poses is a pose recording: the same tracker default.
-  if (FLAGS_tracker == "auto") {
-    gflags::SetCommandLineOption("tracker", "polaris_spectra");
-  }
+  CalibrationOptions calibration = CalibrationOptionsFromFlags();
+  MethodFromFlags(&calibration);
+  calibration.Validate();
+  // A stream of poses is a pose recording: the same method and tracker.
   LivePivotOptions options;
-  options.method = &LiveMethod();
-  options.calibration = CalibrationOptionsFromFlags();
+  options.method = &CalibrationMethod(calibration, /*pose_recording=*/true);
+  options.calibration = MethodOptions(calibration, /*pose_recording=*/true);
   options.target_r95_mm = FLAGS_target_r95_mm;
   options.gate = FLAGS_gate;
   options.max_kept_frames = FLAGS_max_kept_frames;
@@ -190,7 +184,7 @@ int Run(const std::vector<std::string>& args) {
     if (stop.reason.empty()) check_limits();
   }
 
-  PivotInput input;
+  PivotRecording input;
   input.label = "tool";
   input.source = "igtl://" + host + ":" + std::to_string(port) + " (" +
                  composer.name() + ")";
@@ -225,10 +219,9 @@ int Run(const std::vector<std::string>& args) {
                      std::to_string(status.kept) + " frames of " +
                      composer.name() + "; nothing to calibrate");
   }
-  CheckPoseRecordingQuality(input.poses);
-  const PivotRun run{options.method, options.calibration};
-  const PivotEstimate estimate =
-      EstimatePivotFromInput(input, *run.method, run.options);
+  // The same entry point as pivot_app's on the frames kept.
+  const PivotCalibration run = CalibratePivot(input, calibration);
+  const PivotEstimate& estimate = run.estimate;
   const std::vector<JsonField> extra = {
       {"stopped_because", JsonString(stop.reason)},
       {"stopped_detail", JsonString(stop.detail)},
@@ -239,12 +232,11 @@ int Run(const std::vector<std::string>& args) {
       {"target_r95_mm", JsonNumber(FLAGS_target_r95_mm)},
       {"rotation_about_tool_axes_deg", JsonArray(status.axis_rotation_deg)},
       {"rotation_hint", JsonString(status.hint)}};
-  const std::string json = PivotReportJson(input, run, estimate, extra);
+  const std::string json = PivotReportJson(input, run, extra);
   if (FLAGS_format == "json") {
     std::cout << json;
   } else {
-    std::cout << PivotReportText(input, run, estimate) << "stopped  " << stopped
-              << "\n";
+    std::cout << PivotReportText(input, run) << "stopped  " << stopped << "\n";
   }
   if (!FLAGS_record.empty()) {
     WritePlusSequence(FLAGS_record, kept, composer.name());

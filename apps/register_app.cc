@@ -16,8 +16,8 @@
 #include "ciscal/core/point_list_io.h"
 #include "ciscal/core/string_util.h"
 #include "ciscal/core/text_reader.h"
-#include "ciscal/solvers/landmark_registration.h"
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/optim/robust_loss.h"
+#include "ciscal/solvers/registration/landmark_registration.h"
 
 DEFINE_string(moving, "",
               "Landmarks to move (e.g. digitized with a tracked stylus): CSV "
@@ -43,11 +43,12 @@ DEFINE_double(fle_mm, 0.0,
 DEFINE_string(targets, "",
               "Points (any --moving format) at which to predict the TRE.");
 DEFINE_string(targets_frame, "fixed", "Frame of --targets: fixed or moving.");
-DEFINE_bool(exclude_outliers, false,
-            "Exclude, one at a time, the pair whose leave-one-out residual "
-            "(scaled by its expected size for the geometry) exceeds "
-            "--outlier_factor times the median, while 5 or more pairs "
-            "remain (solvers/registration_leave_one_out.h).");
+DEFINE_bool(
+    exclude_outliers, false,
+    "Exclude, one at a time, the pair whose leave-one-out residual "
+    "(scaled by its expected size for the geometry) exceeds "
+    "--outlier_factor times the median, while 5 or more pairs "
+    "remain (ciscal/solvers/registration/registration_leave_one_out.h).");
 DEFINE_double(outlier_factor, 3.0, "Factor of --exclude_outliers.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(output, "",
@@ -55,8 +56,9 @@ DEFINE_string(output, "",
               "(.txt, .4x4), an ITK/3D Slicer transform (.tfm), a PLUS "
               "<Transform> (.xml) or the JSON report (.json).");
 DEFINE_string(output_format, "",
-              "Format of --output: matrix, itk-tfm, plus-xml or json "
-              "(default: from the extension).");
+              ciscal::HelpText("Format of --output: " +
+                               ciscal::CalibrationFormatNames() +
+                               " (default: from the extension)."));
 DEFINE_string(from_frame, "Moving", "PLUS frame names in --output: From.");
 DEFINE_string(to_frame, "Fixed", "... and To.");
 

@@ -1,7 +1,8 @@
 // synth_poses_app: writes one synthetic pivot recording as tracker software
 // would: 4x4 matrices (a file and a scikit-surgery style folder), a PLUS
 // sequence header and an NDI-style CSV. With --posts=N, a landmark-digitizing
-// session on N posts instead (sim/synthetic_multi_pivot.h), with its truth.
+// session on N posts instead (ciscal/sim/synthetic_multi_pivot.h), with its
+// truth.
 
 #include <gflags/gflags.h>
 
@@ -21,8 +22,8 @@
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
 #include "ciscal/sim/synthetic_spin.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/registration/registration.h"
 
 DEFINE_string(out_dir, "", "Folder to write the recordings into.");
 DEFINE_uint64(seed, 1, "Seed of the random generator (std::mt19937_64).");
@@ -33,15 +34,16 @@ DEFINE_int32(missing, 2,
 DEFINE_double(noise, 0.25, "Marker noise, standard deviation in mm.");
 DEFINE_double(pivot_angle_deg, 30.0,
               "Pivot tilt and spin, uniform in +- this many degrees.");
-DEFINE_int32(posts, 0,
-             "0: one pivot recording (--frames, --pivot_angle_deg); N: a "
-             "landmark-digitizing session pivoting on N posts in turn, with "
-             "transits, still moments and short slips "
-             "(sim/synthetic_multi_pivot.h), its truth in pivot-truth.json, "
-             "the posts in a model frame (turned 30 degrees about z, moved "
-             "by 10, -20, 1500 mm) in pivot-model.csv, their centroid in "
-             "pivot-targets.csv and the measured markers of every frame in "
-             "pivot-empivot.txt (PA1 empivot format).");
+DEFINE_int32(
+    posts, 0,
+    "0: one pivot recording (--frames, --pivot_angle_deg); N: a "
+    "landmark-digitizing session pivoting on N posts in turn, with "
+    "transits, still moments and short slips "
+    "(ciscal/sim/synthetic_multi_pivot.h), its truth in pivot-truth.json, "
+    "the posts in a model frame (turned 30 degrees about z, moved "
+    "by 10, -20, 1500 mm) in pivot-model.csv, their centroid in "
+    "pivot-targets.csv and the measured markers of every frame in "
+    "pivot-empivot.txt (PA1 empivot format).");
 DEFINE_bool(revisit, false, "--posts: the last episode revisits post 0.");
 DEFINE_double(slipped_fraction, 0.0,
               "--posts: share of the pivoting frames slipped, in runs.");
@@ -49,11 +51,12 @@ DEFINE_double(rate_hz, 0.0,
               "--posts: frame rate (0: uniform in 20-60 Hz, drawn).");
 DEFINE_double(orientation_error_deg, 0.1,
               "--posts: AR(1) orientation error of the markers, degrees.");
-DEFINE_int32(spin_frames, 0,
-             "Also write a spin recording of the same tool with this many "
-             "frames (spin-matrices.txt, spin.igs.mha): twisted 180 degrees "
-             "about its shaft and back, the shaft wobbling 0.5 degrees, pose "
-             "noise 0.1 degrees and 0.1 mm (sim/synthetic_spin.h); 0: none.");
+DEFINE_int32(
+    spin_frames, 0,
+    "Also write a spin recording of the same tool with this many "
+    "frames (spin-matrices.txt, spin.igs.mha): twisted 180 degrees "
+    "about its shaft and back, the shaft wobbling 0.5 degrees, pose "
+    "noise 0.1 degrees and 0.1 mm (ciscal/sim/synthetic_spin.h); 0: none.");
 
 namespace ciscal {
 namespace {
@@ -95,7 +98,7 @@ int Run(const std::vector<std::string>& args) {
     scenario.num_frames = FLAGS_frames;
     scenario.noise_sigma_mm = FLAGS_noise;
     scenario.pivot_angle_deg = FLAGS_pivot_angle_deg;
-    const PivotRecording truth = GeneratePivotRecording(scenario, &rng);
+    const SyntheticPivot truth = GeneratePivotRecording(scenario, &rng);
     geometry = truth.geometry;
     frames = truth.frames;
     tip = truth.tip;

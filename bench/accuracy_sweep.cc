@@ -12,7 +12,7 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/core/text_reader.h"
-#include "ciscal/solvers/pivot_crlb.h"
+#include "ciscal/solvers/uncertainty/pivot_crlb.h"
 
 namespace ciscal {
 namespace {
@@ -22,7 +22,7 @@ constexpr char kTrialsHeader[] =
     "tip_error2_mm2,post_crlb_trace_mm2";
 
 // The trace of the post's bound for one recording, from its inlier frames.
-double CrlbTrace(const PivotRecording& recording, const Vec3& sigma) {
+double CrlbTrace(const SyntheticPivot& recording, const Vec3& sigma) {
   if (sigma.minCoeff() <= 0.0) return 0.0;
   std::vector<Rigid3> inliers;
   for (size_t k = 0; k < recording.poses.size(); ++k) {
@@ -42,7 +42,7 @@ std::vector<TrialRecord> RunTrial(const SweepConfig& config, double sigma,
   scenario.noise_sigma_mm = sigma;
   scenario.outlier_fraction = fraction;
   Rng rng = TrialRng(config.base_seed, trial);
-  const PivotRecording recording = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot recording = GeneratePivotRecording(scenario, &rng);
   const double crlb_trace =
       CrlbTrace(recording, CombinedSigma(sigma, scenario.noise));
   std::vector<TrialRecord> records;

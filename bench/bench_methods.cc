@@ -3,16 +3,16 @@
 #include <algorithm>
 
 #include "ciscal/core/error.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/registration/horn_registration.h"
 
 namespace ciscal {
 namespace {
 
-// Every method of the registry (solvers/pivot_methods.h) from Horn's
-// first-frame poses; the Ceres ones with each loss at the registry's fixed
-// bench scale. Covariances are not computed: the harness compares estimates
-// only, and they would triple the time.
+// Every method of the registry (ciscal/solvers/methods/pivot_methods.h) from
+// Horn's first-frame poses; the Ceres ones with each loss at the registry's
+// fixed bench scale. Covariances are not computed: the harness compares
+// estimates only, and they would triple the time.
 std::vector<BenchMethod> MakeMethods() {
   std::vector<BenchMethod> methods;
   for (const PivotMethodInfo& info : PivotMethods()) {

@@ -9,14 +9,14 @@
 #include "ciscal/core/error.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
 
 namespace ciscal {
 namespace {
 
 struct SweepMethod {
   const char* name;
-  const char* pivot;  // id in solvers/pivot_methods.h
+  const char* pivot;  // id in ciscal/solvers/methods/pivot_methods.h
   bool corrected;
 };
 

@@ -8,8 +8,8 @@
 
 #include "bench/parallel_for.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/distortion_fit.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/distortion/distortion_fit.h"
+#include "ciscal/solvers/registration/registration.h"
 
 namespace ciscal {
 

@@ -1,15 +1,16 @@
-// multi_pivot: landmark digitizing (issue 13 part 1). On seeded synthetic
-// multi-pivot recordings (sim/synthetic_multi_pivot.h; trial i draws from
-// TrialRng(seed, i)), the joint tip of every episode
-// (solvers/landmark_digitization.h) against calibrating the tip from one
-// episode with the robust default (the registry's robust_pose on the
-// episode's frames): the episode a user would pick (smallest claimed 95%
+// multi_pivot: landmark digitizing. On seeded synthetic
+// multi-pivot recordings (ciscal/sim/synthetic_multi_pivot.h; trial i draws
+// from TrialRng(seed, i)), the joint tip of every episode
+// (ciscal/solvers/digitization/landmark_digitization.h) against calibrating the
+// tip from one episode with the robust default (the registry's robust_pose on
+// the episode's frames): the episode a user would pick (smallest claimed 95%
 // radius), the one that happens to lie closest to the truth (an oracle no
 // user has), and any episode (RMSE over all of them). Also: how often every
 // episode and post was found, and the 95% coverage of the joint tip and
-// posts. Then the same for the marker model (solvers/multi_pivot_markers.h:
-// the joint tip from the markers) against the single-post robust marker
-// model (robust_markers) on one episode's markers.
+// posts. Then the same for the marker model
+// (ciscal/solvers/digitization/multi_pivot_markers.h: the joint tip from the
+// markers) against the single-post robust marker model (robust_markers) on one
+// episode's markers.
 
 #include <gflags/gflags.h>
 
@@ -25,10 +26,10 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
-#include "ciscal/solvers/landmark_digitization.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/digitization/landmark_digitization.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 
 DEFINE_int32(trials, 200, "Trials per scenario.");
 DEFINE_uint64(seed, 1313, "Base seed; trial i uses TrialRng(seed, i).");

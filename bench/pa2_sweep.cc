@@ -13,7 +13,7 @@
 #include "ciscal/core/string_util.h"
 #include "ciscal/pa2/pa2_error_budget.h"
 #include "ciscal/pa2/pa2_pipeline.h"
-#include "ciscal/solvers/bernstein_distortion.h"
+#include "ciscal/solvers/distortion/bernstein_distortion.h"
 
 namespace ciscal {
 namespace {

@@ -1,5 +1,5 @@
 // Seeded Monte-Carlo comparison of the pivot calibration methods on the
-// simulation of issue 3 (6 markers, 12 frames, +-30 degree pivoting, 0.5 mm
+// simulation (6 markers, 12 frames, +-30 degree pivoting, 0.5 mm
 // marker noise): post RMSE against the truth, 95%-ellipsoid coverage of the
 // post, and the same with 20% of the frames slipped by 5-20 mm.
 //
@@ -16,7 +16,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
 
 DEFINE_int32(trials, 1000, "Monte-Carlo trials per scenario");
 DEFINE_uint64(seed, 1, "base seed; trial i draws from TrialRng(seed, i)");
@@ -48,7 +48,7 @@ void Run(const char* title, double outlier_fraction, const LossOptions& pose,
     PivotScenario scenario;
     scenario.noise_sigma_mm = FLAGS_noise_mm;
     scenario.outlier_fraction = outlier_fraction;
-    const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+    const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
     for (int m = 0; m < 3; ++m) {
       PivotCalibrationOptions options;
       options.refine.loss = m == 2 ? markers : pose;

@@ -1,8 +1,9 @@
 // The honesty of the claimed uncertainty on a real recording without ground
-// truth (issue 11): the recording is split into contiguous parts (halves,
+// truth: the recording is split into contiguous parts (halves,
 // quarters), each part is calibrated alone, and the parts' posts are
-// compared with their own claimed sigmas (solvers/split_consistency.h).
-// About 1 is honest; today's independent-frame sigmas give 5.8-22.
+// compared with their own claimed sigmas
+// (ciscal/solvers/uncertainty/split_consistency.h). About 1 is honest; today's
+// independent-frame sigmas give 5.8-22.
 //
 //   real_recording --poses=../shared/data/real/sksurgery-pivot-1151
 
@@ -20,12 +21,12 @@
 #include "ciscal/core/pose_io.h"
 #include "ciscal/core/string_util.h"
 #include "ciscal/core/text_reader.h"
-#include "ciscal/solvers/pivot_correlated_covariance.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/pivot_types.h"
-#include "ciscal/solvers/split_consistency.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_types.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
+#include "ciscal/solvers/uncertainty/split_consistency.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 
 DEFINE_string(poses, "../shared/data/real/sksurgery-pivot-1151",
               "the pose recording (file or folder)");

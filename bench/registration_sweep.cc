@@ -5,7 +5,7 @@
 #include <ostream>
 
 #include "ciscal/sim/random.h"
-#include "ciscal/solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration/registration_error_theory.h"
 
 namespace ciscal {
 

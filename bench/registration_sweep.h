@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/registration/registration.h"
 
 namespace ciscal {
 

@@ -1,11 +1,11 @@
 // robust_choice: the measurement behind the robust estimator's defaults
-// (solvers/pivot_robust.h): post RMSE of each loss x rejection quantile,
-// for the pose and the marker model, against least squares on the true
-// inliers (the oracle) and scikit-surgery's RANSAC, on seeded synthetic
-// scenarios; with --real, the share of the real recording's frames each
-// choice rejects. Trial i of a scenario draws its recording from
-// TrialRng(seed, i) (sim/random.h) and seeds the consensus and scikit-surgery's
-// RANSAC with seed + i.
+// (ciscal/solvers/estimators/pivot_robust.h): post RMSE of each loss x
+// rejection quantile, for the pose and the marker model, against least squares
+// on the true inliers (the oracle) and scikit-surgery's RANSAC, on seeded
+// synthetic scenarios; with --real, the share of the real recording's frames
+// each choice rejects. Trial i of a scenario draws its recording from
+// TrialRng(seed, i) (ciscal/sim/random.h) and seeds the consensus and
+// scikit-surgery's RANSAC with seed + i.
 
 #include <gflags/gflags.h>
 
@@ -22,12 +22,12 @@
 #include "ciscal/core/text_reader.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/pivot_sksurgery_ransac.h"
-#include "ciscal/solvers/probe_poses.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/estimators/pivot_joint.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/estimators/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/optim/robust_loss.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/registration.h"
 
 DEFINE_int32(trials, 100, "Trials per scenario.");
 DEFINE_uint64(seed, 5000, "Seed of trial 0.");
@@ -59,7 +59,7 @@ struct Scenario {
   double sigma_mm;
 };
 
-std::vector<Rigid3> TrackerPoses(const PivotRecording& rec) {
+std::vector<Rigid3> TrackerPoses(const SyntheticPivot& rec) {
   std::vector<Rigid3> poses;
   for (const PointCloud& frame : rec.frames) {
     poses.push_back(Register(RegistrationMethod::kHorn, rec.geometry, frame));
@@ -92,7 +92,7 @@ void RunScenario(const Scenario& scenario,
     generator.num_frames = scenario.frames;
     generator.outlier_fraction = scenario.outliers;
     generator.noise_sigma_mm = scenario.sigma_mm;
-    const PivotRecording rec = GeneratePivotRecording(generator, &rng);
+    const SyntheticPivot rec = GeneratePivotRecording(generator, &rng);
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     std::vector<Rigid3> inlier_poses;
     std::vector<PointCloud> inlier_frames;

@@ -27,8 +27,8 @@
 #include "ciscal/core/pa1_io.h"
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pose_spread.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/pivot/pose_spread.h"
+#include "ciscal/solvers/registration/registration.h"
 
 DEFINE_uint64(seed, 1, "Seed of the recordings (std::mt19937_64).");
 DEFINE_int32(max_pose_frames, 1000000, "Largest pose recording (10^k).");
@@ -101,7 +101,7 @@ ChildRun RunChild(const std::vector<std::string>& argv,
 
 // A pivot recording of `frames` frames: poses for the pose readers, markers
 // for the joint model.
-PivotRecording Recording(int frames, int markers, double sigma) {
+SyntheticPivot Recording(int frames, int markers, double sigma) {
   Rng rng(FLAGS_seed);
   PivotScenario scenario;
   scenario.num_frames = frames;
@@ -131,7 +131,7 @@ int Run() {
               "cpu s", "cpu us/frame", "max RSS MB", "exit");
 
   for (int frames = 1000; frames <= FLAGS_max_pose_frames; frames *= 10) {
-    const PivotRecording rec = Recording(frames, 6, 0.25);
+    const SyntheticPivot rec = Recording(frames, 6, 0.25);
     // Poses as a tracker reports them: the tool registered onto the noisy
     // markers (the true poses would fit with no residual at all).
     std::vector<Rigid3> measured;
@@ -181,7 +181,7 @@ int Run() {
   }
   std::printf("\n");
   for (int frames = 100; frames <= FLAGS_max_joint_frames; frames *= 10) {
-    const PivotRecording rec = Recording(frames, 6, 0.25);
+    const SyntheticPivot rec = Recording(frames, 6, 0.25);
     EmPivot empivot;
     empivot.frames = rec.frames;
     const std::string path = dir + "/joint-empivot.txt";
@@ -197,7 +197,7 @@ int Run() {
   std::printf("%9s %14s %14s %9s\n", "frames", "all pairs s", "k-d tree s",
               "equal");
   for (int frames = 1000; frames <= FLAGS_max_pose_frames; frames *= 10) {
-    const PivotRecording rec = Recording(frames, 6, 0.25);
+    const SyntheticPivot rec = Recording(frames, 6, 0.25);
     auto start = std::chrono::steady_clock::now();
     const PoseSpread fast = MeasurePoseSpread(rec.poses);
     const double fast_s = Seconds(start);

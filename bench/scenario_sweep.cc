@@ -7,16 +7,16 @@
 
 #include "bench/accuracy_sweep.h"
 #include "ciscal/core/error.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
-#include "ciscal/solvers/pivot_correlated_covariance.h"
-#include "ciscal/solvers/pivot_honest_uncertainty.h"
-#include "ciscal/solvers/pivot_plus_rule.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/pivot_sksurgery_ransac.h"
-#include "ciscal/solvers/pivot_sphere.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tool_frame.h"
+#include "ciscal/solvers/estimators/pivot_plus_rule.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/estimators/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_sphere.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
+#include "ciscal/solvers/uncertainty/pivot_honest_uncertainty.h"
+#include "ciscal/solvers/uncertainty/tool_frame.h"
 
 namespace ciscal {
 namespace {
@@ -48,7 +48,7 @@ bool Inside(const PointUncertainty& u, double quantile, const Vec3& error) {
 // pose model fitted with `loss`.
 Outcome Judge(const Trial& trial, const PivotEstimate& estimate,
               const LossOptions& loss) {
-  const PivotRecording& rec = trial.truth->recording;
+  const SyntheticPivot& rec = trial.truth->recording;
   Outcome out;
   out.post_error = estimate.pivot.post - rec.post;
   out.tip_error = estimate.pivot.tip - rec.tip;
@@ -130,12 +130,12 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
          out.weighting_rejected = robust.estimate.metric_check.rejected;
          return out;
        }},
-      // The joint marker model on the markers (issue 12: what NDI
+      // The joint marker model on the markers (what NDI
       // ToolTracker's per-marker columns allow), its tip mapped into the
       // tool definition's frame, as pivot_app does; no coverage judged.
       {"robust_markers",
        [](const Trial& t) {
-         const PivotRecording& rec = t.truth->recording;
+         const SyntheticPivot& rec = t.truth->recording;
          const PivotEstimate e = EstimatePivotRobust(rec.frames).estimate;
          PivotResult pivot = e.pivot;
          pivot.tip = ModelToToolFrame(e.geometry, rec.geometry) * pivot.tip;

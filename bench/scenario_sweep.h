@@ -7,13 +7,13 @@
 #include <vector>
 
 #include "ciscal/sim/synthetic_realistic.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 
 namespace ciscal {
 
 // Accuracy and honesty of the pivot methods on recordings that look like
-// real ones (sim/synthetic_realistic.h), peers beside ciscal's methods in
-// the same run. The tracker reports poses: its tool definition (the true
+// real ones (ciscal/sim/synthetic_realistic.h), peers beside ciscal's methods
+// in the same run. The tracker reports poses: its tool definition (the true
 // marker geometry) registered onto the measured markers, as NDI's software
 // does, so every method's tip is in the true probe frame.
 struct ScenarioSpec {

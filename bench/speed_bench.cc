@@ -16,14 +16,14 @@
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/probe_poses.h"
-#include "ciscal/solvers/svd_registration.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_joint.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/horn_registration.h"
+#include "ciscal/solvers/registration/svd_registration.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
@@ -102,7 +102,7 @@ BENCHMARK(BM_Svd)->CISCAL_REGISTRATION_SIZES;
 BENCHMARK(BM_EigenUmeyama)->CISCAL_REGISTRATION_SIZES;
 BENCHMARK(BM_SinglePass)->CISCAL_REGISTRATION_SIZES;
 
-PivotRecording Recording(int frames, double sigma) {
+SyntheticPivot Recording(int frames, double sigma) {
   PivotScenario scenario;
   scenario.num_frames = frames;
   scenario.noise_sigma_mm = sigma;
@@ -111,7 +111,7 @@ PivotRecording Recording(int frames, double sigma) {
 }
 
 void BM_PivotAlgebraic(benchmark::State& state) {
-  const PivotRecording rec = Recording(state.range(0), 0.3);
+  const SyntheticPivot rec = Recording(state.range(0), 0.3);
   const std::vector<Rigid3> poses =
       EstimateProbePoses(rec.frames, RegistrationMethod::kHorn).poses;
   for (auto _ : state) benchmark::DoNotOptimize(SolvePivotAlgebraic(poses));
@@ -121,7 +121,7 @@ BENCHMARK(BM_PivotAlgebraic)->Arg(12)->Arg(100)->Arg(1000);
 
 // The joint marker model's Ceres solve alone, from the closed form.
 void BM_PivotJoint(benchmark::State& state) {
-  const PivotRecording rec = Recording(state.range(0), 0.3);
+  const SyntheticPivot rec = Recording(state.range(0), 0.3);
   const ProbePoses probe =
       EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
   const PivotResult initial = SolvePivotAlgebraic(probe.poses);
@@ -143,7 +143,7 @@ BENCHMARK(BM_PivotJoint)
 // per frame, then the algebraic pivot. items/s = trials/s; with 2 threads
 // the figure is the machine's total.
 void BM_ClosedFormTrial(benchmark::State& state) {
-  const PivotRecording rec = Recording(12, 0.3);
+  const SyntheticPivot rec = Recording(12, 0.3);
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         CalibrateMarkerPivot(rec.frames, RegistrationMethod::kHorn));
@@ -155,7 +155,7 @@ BENCHMARK(BM_ClosedFormTrial)->Threads(1)->Threads(2)->UseRealTime();
 // A whole joint-model trial from raw markers: closed form, then the Ceres
 // joint refinement (least squares, no covariance).
 void BM_JointTrial(benchmark::State& state) {
-  const PivotRecording rec = Recording(12, 0.3);
+  const SyntheticPivot rec = Recording(12, 0.3);
   RefineOptions options;
   options.compute_covariance = false;
   for (auto _ : state) {
@@ -185,7 +185,7 @@ void BM_Pa1PipelineWithFiles(benchmark::State& state) {
 }
 BENCHMARK(BM_Pa1PipelineWithFiles);
 
-// The shared real recording (1151 NDI poses, issue 11): the closed form and
+// The shared real recording (1151 NDI poses): the closed form and
 // the default robust estimate (consensus, auto scale, arctan, covariance).
 // Skipped without the shared data.
 const std::vector<Rigid3>* RealPoses() {

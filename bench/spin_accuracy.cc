@@ -1,7 +1,7 @@
 // spin_accuracy: seeded coverage of the spin calibration's 95% regions and
 // its axis error against PLUS's closed form (on every frame, and with
 // SlicerIGT's 5 degree input threshold), on synthetic spin recordings
-// (issue 13 part 3). Prints one row per scenario.
+//. Prints one row per scenario.
 
 #include <gflags/gflags.h>
 

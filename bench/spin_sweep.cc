@@ -6,7 +6,7 @@
 #include "bench/parallel_for.h"
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
-#include "ciscal/solvers/spin_axis_plus.h"
+#include "ciscal/solvers/spin/spin_axis_plus.h"
 
 namespace ciscal {
 namespace {

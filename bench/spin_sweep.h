@@ -4,14 +4,15 @@
 #include <cstdint>
 
 #include "ciscal/sim/synthetic_spin.h"
-#include "ciscal/solvers/spin_axis.h"
+#include "ciscal/solvers/spin/spin_axis.h"
 
 namespace ciscal {
 
-// Seeded trials of the spin calibration (issue 13 part 3) on one scenario:
+// Seeded trials of the spin calibration on one scenario:
 // how often the true axis lies in each claimed 95% region, and the axis
-// error of the fixed-shaft model (solvers/spin_axis.h) and of PLUS's closed
-// form (solvers/spin_axis_plus.h). Trial i draws from TrialRng(seed, i).
+// error of the fixed-shaft model (ciscal/solvers/spin/spin_axis.h) and of
+// PLUS's closed form (ciscal/solvers/spin/spin_axis_plus.h). Trial i draws from
+// TrialRng(seed, i).
 struct SpinSweepResult {
   int trials = 0;
   double coverage_independent = 0.0;  // share inside the 95% region

@@ -19,7 +19,7 @@ foreach(fuzzer ${ciscal_fuzzers})
 endforeach()
 add_custom_target(fuzzers DEPENDS ${ciscal_fuzzers})
 
-# Exports (issue 12): one target per pose reader, built from
+# Exports: one target per pose reader, built from
 # pose_reader_fuzzer.cc, and one for NDI ToolTracker's CSV.
 foreach(format Matrices Plus Csv Ndi)
   string(TOLOWER ${format} name)
@@ -31,7 +31,7 @@ foreach(format Matrices Plus Csv Ndi)
   add_dependencies(fuzzers fuzz_pose_${name})
 endforeach()
 
-# Point registration (issue 13): one target per landmark-list format.
+# Point registration: one target per landmark-list format.
 foreach(format Csv Fcsv MarkupsJson PostsJson)
   string(TOLOWER ${format} name)
   add_executable(fuzz_points_${name} point_list_fuzzer.cc)

@@ -1,6 +1,7 @@
-// libFuzzer target for the landmark-list readers of core/point_list_io.h,
-// the format chosen at compile time by CISCAL_FUZZ_POINT_FORMAT (Csv, Fcsv,
-// MarkupsJson, PostsJson: the file's extension selects the reader).
+// libFuzzer target for the landmark-list readers of
+// ciscal/core/point_list_io.h, the format chosen at compile time by
+// CISCAL_FUZZ_POINT_FORMAT (Csv, Fcsv, MarkupsJson, PostsJson: the file's
+// extension selects the reader).
 //
 // Every input must either be refused with InputError or be read into a
 // consistent list: finite points within +-1e9 mm, labels none or one per

@@ -1,5 +1,5 @@
-// libFuzzer target for one pose reader of core/pose_io.h, chosen at compile
-// time by CISCAL_FUZZ_POSE_FORMAT: Matrices, Plus, Csv (the simple CSV
+// libFuzzer target for one pose reader of ciscal/core/pose_io.h, chosen at
+// compile time by CISCAL_FUZZ_POSE_FORMAT: Matrices, Plus, Csv (the simple CSV
 // reader) or Ndi (NDI ToolTracker's CSV export).
 //
 // Every input must either be refused with InputError or be read into a

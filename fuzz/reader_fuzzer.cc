@@ -1,7 +1,8 @@
 // libFuzzer target for one course reader, chosen at compile time by
 // CISCAL_FUZZ_KIND (CalBody, CalReadings, EmPivot, OptPivot, Output1 or
-// Auxiliary: the Read<KIND>/Write<KIND> pair of core/pa1_io.h; CtFiducials,
-// EmFiducials, EmNav, Output2 or Auxiliary2: those of core/pa2_io.h).
+// Auxiliary: the Read<KIND>/Write<KIND> pair of ciscal/core/pa1_io.h;
+// CtFiducials, EmFiducials, EmNav, Output2 or Auxiliary2: those of
+// ciscal/core/pa2_io.h).
 //
 // Every input must either be refused with InputError or be read into finite
 // values that the matching writer writes and the reader reads back to the

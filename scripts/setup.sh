@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ciscal needs (skipping those already present),
 # then configures and builds into build/ (or $CISCAL_BUILD_DIR).
-# Extra arguments are passed to the CMake configure step.
+#   scripts/setup.sh [TARGET...] [-DCMAKE_OPTION=...]
+# Arguments starting with - go to the CMake configure step; the others name
+# the targets to build (default: everything), e.g. `scripts/setup.sh pa1_app`
+# builds that program and the libraries it needs only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make libeigen3-dev libceres-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          libopenigtlink-dev)
+          libopenigtlink-dev python3)
 # The fuzz targets (fuzz/run.sh) need clang and its libFuzzer runtime.
 if [ "${CISCAL_FUZZ:-0}" = 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev)
@@ -25,6 +28,14 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
+cmake_args=()
+targets=()
+for arg in "$@"; do
+  case "$arg" in
+    -*) cmake_args+=("$arg") ;;
+    *) targets+=(--target "$arg") ;;
+  esac
+done
 build_dir=${CISCAL_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build_dir" -j "$(nproc)"
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "${cmake_args[@]}" >/dev/null
+cmake --build "$build_dir" -j "$(nproc)" "${targets[@]}"

@@ -12,7 +12,7 @@ namespace {
 using testing::HasSubstr;
 
 std::string Accuracy(const std::string& args) {
-  return std::string(CISCAL_ACCURACY_APP) + " " + args;
+  return std::string(CISCAL_ACCURACY) + " " + args;
 }
 
 constexpr char kSweep[] =
@@ -47,7 +47,7 @@ TEST(AccuracyApp, MergedShardsGiveTheSingleRunsCsv) {
 }
 
 TEST(AccuracyApp, ThreadCountDoesNotChangeTheCsv) {
-  // Issue 6's determinism across --threads, byte for byte, for the pivot and
+  // The determinism across --threads, byte for byte, for the pivot and
   // the distortion sweeps.
   TempDir dir;
   const std::string d = "'" + dir.path() + "/";
@@ -93,16 +93,16 @@ TEST(PivotAccuracyApp, BadFlagsAreReportedWithExitStatus1) {
        {"--outlier_loss=bogus", "--pose_loss_scale=-1 --trials=1", "--trials=0",
         "extra"}) {
     const CommandResult run =
-        RunCommand(std::string(CISCAL_PIVOT_ACCURACY_APP) + " " + args);
+        RunCommand(std::string(CISCAL_PIVOT_ACCURACY) + " " + args);
     EXPECT_EQ(run.exit_code, 1) << args << "\n" << run.output();
     EXPECT_THAT(run.output(), HasSubstr("error: ")) << args;
   }
-  const CommandResult bogus = RunCommand(
-      std::string(CISCAL_PIVOT_ACCURACY_APP) + " --outlier_loss=bogus");
+  const CommandResult bogus =
+      RunCommand(std::string(CISCAL_PIVOT_ACCURACY) + " --outlier_loss=bogus");
   EXPECT_THAT(bogus.output(), HasSubstr("unknown loss 'bogus'; valid losses: "
                                         "trivial, huber"));
-  const CommandResult run = RunCommand(std::string(CISCAL_PIVOT_ACCURACY_APP) +
-                                       " --trials=2 --seed=3");
+  const CommandResult run =
+      RunCommand(std::string(CISCAL_PIVOT_ACCURACY) + " --trials=2 --seed=3");
   ASSERT_EQ(run.exit_code, 0) << run.output();
   EXPECT_THAT(run.output(), HasSubstr("seed 3, trials 0..1"));
   EXPECT_THAT(run.output(), HasSubstr("markers"));

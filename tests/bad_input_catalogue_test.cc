@@ -456,7 +456,7 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, BadCommandTest,
                          testing::ValuesIn(BadCommands()),
                          [](const auto& info) { return info.param.name; });
 
-// ---- pose recordings (issue 12) ------------------------------------------
+// ---- pose recordings ------------------------------------------
 
 void PrintTo(const PoseBadInput& c, std::ostream* os) { *os << c.name; }
 
@@ -503,7 +503,7 @@ void PrintTo(const PoseVariantCase& c, std::ostream* os) {
 class PoseGoodVariantTest : public testing::TestWithParam<PoseVariantCase> {};
 
 // CR, CRLF, tabs, a byte order mark, blank lines, padding: the same poses,
-// frame ids and skipped frames (issue 15 item 6: a lone CR ends a line).
+// frame ids and skipped frames (a lone CR ends a line).
 TEST_P(PoseGoodVariantTest, ReadsAsTheGoodFile) {
   TempDir dir;
   const PoseGoodInput& good = *GetParam().input;

@@ -1,4 +1,4 @@
-// Issue 15, item 13: every benchmark program refuses a flag that is not
+// Every benchmark program refuses a flag that is not
 // finite or out of range with a one-line message and exit status 1 (they
 // aborted in the CRLB, or ran on with NaN).
 
@@ -14,7 +14,7 @@ using testing::HasSubstr;
 using testing::Not;
 
 TEST(BenchFlags, OutOfRangeAreRefusedWithAMessage) {
-  const std::string accuracy = CISCAL_ACCURACY_APP;
+  const std::string accuracy = CISCAL_ACCURACY;
   const std::vector<std::pair<std::string, std::string>> cases = {
       {accuracy + " --pivot_angle_deg=0", "--pivot_angle_deg"},
       {accuracy + " --pivot_angle_deg=nan", "--pivot_angle_deg"},
@@ -27,18 +27,16 @@ TEST(BenchFlags, OutOfRangeAreRefusedWithAMessage) {
       {accuracy + " --threads=0", "--threads"},
       {accuracy + " --sweep=distortion --strengths=1e300", "--strengths"},
       {accuracy + " --sweep=registration --points=1e300", "--points"},
-      {std::string(CISCAL_PIVOT_ACCURACY_APP) + " --noise_mm=nan",
-       "--noise_mm"},
-      {std::string(CISCAL_PIVOT_ACCURACY_APP) + " --pose_loss_scale=nan",
+      {std::string(CISCAL_PIVOT_ACCURACY) + " --noise_mm=nan", "--noise_mm"},
+      {std::string(CISCAL_PIVOT_ACCURACY) + " --pose_loss_scale=nan",
        "loss scale"},
-      {std::string(CISCAL_SCENARIOS_APP) + " --trials=0", "--trials"},
-      {std::string(CISCAL_REAL_RECORDING_APP) + " --parts=x", "--parts"},
-      {std::string(CISCAL_REAL_RECORDING_APP) + " --tracker_accuracy_mm=nan",
+      {std::string(CISCAL_SCENARIOS) + " --trials=0", "--trials"},
+      {std::string(CISCAL_REAL_RECORDING) + " --parts=x", "--parts"},
+      {std::string(CISCAL_REAL_RECORDING) + " --tracker_accuracy_mm=nan",
        "--tracker_accuracy_mm"},
-      {std::string(CISCAL_ROBUST_CHOICE_APP) + " --quantiles=abc",
-       "--quantiles"},
-      {std::string(CISCAL_ROBUST_CHOICE_APP) + " --losses=hubber", "hubber"},
-      {std::string(CISCAL_SCALE_BENCH_APP) + " --max_pose_frames=0",
+      {std::string(CISCAL_ROBUST_CHOICE) + " --quantiles=abc", "--quantiles"},
+      {std::string(CISCAL_ROBUST_CHOICE) + " --losses=hubber", "hubber"},
+      {std::string(CISCAL_SCALE_BENCH) + " --max_pose_frames=0",
        "--max_pose_frames"},
   };
   TempDir dir;

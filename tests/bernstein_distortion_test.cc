@@ -1,11 +1,11 @@
 // The Bernstein distortion model and its application, on hand-made data.
 
-#include "ciscal/solvers/bernstein_distortion.h"
+#include "ciscal/solvers/distortion/bernstein_distortion.h"
 
 #include <gtest/gtest.h>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/distortion_correction.h"
+#include "ciscal/solvers/distortion/distortion_correction.h"
 
 namespace ciscal {
 namespace {

@@ -10,7 +10,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,7 +1,7 @@
 // Fitting and selecting the EM distortion correction on seeded synthetic PA1
 // data sets with a known polynomial distortion, and on undistorted ones.
 
-#include "ciscal/solvers/distortion_fit.h"
+#include "ciscal/solvers/distortion/distortion_fit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/distortion_correction.h"
+#include "ciscal/solvers/distortion/distortion_correction.h"
 
 namespace ciscal {
 namespace {

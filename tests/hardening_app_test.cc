@@ -1,4 +1,4 @@
-// Issue 15 (Hardening II) through the apps, as a careless or unlucky user
+// Hardening through the apps, as a careless or unlucky user
 // meets it: full disks, overwritten references, long names, FIFOs, odd file
 // names, flags out of range. Each test says which item it covers.
 

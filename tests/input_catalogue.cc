@@ -104,7 +104,7 @@ const std::vector<CatalogueReader>& CatalogueReaders() {
        /*counted_header=*/false,
        "expected a line \"EM|Optical pivot post actual|est position = x, y, "
        "z\", found none"},
-      // PA2 (issue 14).
+      // PA2.
       {"ct-fiducials", Rewriter(ReadCtFiducials, WriteCtFiducials)},
       {"em-fiducialss", Rewriter(ReadEmFiducials, WriteEmFiducials)},
       {"EM-nav", Rewriter(ReadEmNav, WriteEmNav)},
@@ -113,7 +113,7 @@ const std::vector<CatalogueReader>& CatalogueReaders() {
        /*counted_header=*/false,
        "expected lines \"k WRT world: x, y, z\" and \"k WRT CT: x, y, z\" "
        "for navigation frames k = 0, 1, ..., found none"},
-      // Point registration (issue 13): register_app's landmark lists.
+      // Point registration: register_app's landmark lists.
       {"landmarks",
        [](const std::string& path) {
          return FormatPointList(PointListFormat::kCsv, ReadPointList(path));
@@ -178,7 +178,7 @@ const std::vector<BadInput>& BadInputs() {
        [](const std::string& good) -> Text { return WithZ(good, "1e999"); },
        At(2, kNotANumber), At(2, kNotANumber)},
       // strtod reads hex floats; the formats define decimal numbers only
-      // (issue 15: 0x1p3 in a calbody moved the optical post 3 mm).
+      // (0x1p3 in a calbody moved the optical post 3 mm).
       {"hex_float",
        [](const std::string& good) -> Text { return WithZ(good, "0x1p3"); },
        At(2, kNotANumber), At(2, kNotANumber)},
@@ -365,7 +365,7 @@ const std::vector<CatalogueApp>& CatalogueApps() {
                 "' --timing_runs=1 --losses=trivial";
        },
        CatalogueOutput::kExitCode},
-      // PA2 (issue 14); few trials and low distortion degrees: neither the
+      // PA2; few trials and low distortion degrees: neither the
       // budget nor the model choice is what is checked here (and both make
       // the sanitizer build's run of these cases slow).
       {"pa2_app",
@@ -379,7 +379,7 @@ const std::vector<CatalogueApp>& CatalogueApps() {
                 "--output_dir='" +
                 out_dir + "'";
        }},
-      // Point registration (issue 13): a landmark list onto itself.
+      // Point registration: a landmark list onto itself.
       {"register_app",
        CISCAL_REGISTER_APP,
        {"landmarks"},

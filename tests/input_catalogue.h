@@ -30,7 +30,7 @@ struct CatalogueReader {
   std::function<std::string()> good_text;
 };
 
-// Every reader of core/pa1_io.h and core/pa2_io.h.
+// Every reader of ciscal/core/pa1_io.h and ciscal/core/pa2_io.h.
 const std::vector<CatalogueReader>& CatalogueReaders();
 
 // In a free-text expectation: the reader's own none_found message.
@@ -82,7 +82,7 @@ struct CatalogueApp {
 };
 const std::vector<CatalogueApp>& CatalogueApps();
 
-// Bad pose recordings (issue 12: malformed NDI ToolTracker exports), read
+// Bad pose recordings (malformed NDI ToolTracker exports), read
 // by ReadPoseRecording and by pivot_app --poses.
 struct PoseBadInput {
   std::string name;

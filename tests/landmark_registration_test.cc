@@ -1,9 +1,9 @@
-// register_app's pipeline (solvers/landmark_registration.h) and its parts:
-// the fit against Horn and SVD, FRE and leave-one-out residuals against an
-// independent computation here, the TRE predictions against seeded
+// register_app's pipeline (ciscal/solvers/registration/landmark_registration.h)
+// and its parts: the fit against Horn and SVD, FRE and leave-one-out residuals
+// against an independent computation here, the TRE predictions against seeded
 // simulations, the outlier rule, pairing and refusals.
 
-#include "ciscal/solvers/landmark_registration.h"
+#include "ciscal/solvers/registration/landmark_registration.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,10 +14,10 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic_landmarks.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/registration_error_theory.h"
-#include "ciscal/solvers/registration_tre.h"
-#include "ciscal/solvers/svd_registration.h"
+#include "ciscal/solvers/registration/horn_registration.h"
+#include "ciscal/solvers/registration/registration_error_theory.h"
+#include "ciscal/solvers/registration/registration_tre.h"
+#include "ciscal/solvers/registration/svd_registration.h"
 
 namespace ciscal {
 namespace {

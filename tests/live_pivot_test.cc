@@ -15,7 +15,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/live/transform_composer.h"
 #include "ciscal/sim/random.h"
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/optim/robust_loss.h"
 
 namespace ciscal {
 namespace {
@@ -52,6 +52,7 @@ LivePivotOptions Options(double target_r95_mm) {
   options.calibration.robust.auto_scale = true;
   options.calibration.refine.loss.type = LossType::kArctan;  // the apps'
   options.target_r95_mm = target_r95_mm;
+  options.gate = true;  // these tests follow the gate's decisions
   return options;
 }
 

@@ -1,7 +1,7 @@
 // The loss scale from the data: chi-square quantiles, the robust noise
 // estimate, each loss's rejection point.
 
-#include "ciscal/solvers/loss_scale.h"
+#include "ciscal/solvers/optim/loss_scale.h"
 
 #include <gtest/gtest.h>
 

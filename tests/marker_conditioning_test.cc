@@ -1,27 +1,27 @@
-#include "ciscal/solvers/marker_conditioning.h"
+#include "ciscal/solvers/pivot/marker_conditioning.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
 
 namespace ciscal {
 namespace {
 
 using testing::HasSubstr;
 
-// Issue 15 item 5: a 3-marker probe on an 80 mm line with the middle marker
+// A 3-marker probe on an 80 mm line with the middle marker
 // `offset_mm` off it, pivoted as PivotScenario does (tip 150 mm below the
 // markers, +-30 degrees), marker noise `sigma_mm`.
-PivotRecording NearlyCollinear(double offset_mm, double sigma_mm, int frames,
+SyntheticPivot NearlyCollinear(double offset_mm, double sigma_mm, int frames,
                                uint64_t seed) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.num_markers = 3;
   scenario.num_frames = frames;
-  PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   Eigen::Matrix3Xd line(3, 3);
   line.col(0) = Vec3(-40, 0, 0);
   line.col(1) = Vec3(0, offset_mm, 0);
@@ -34,7 +34,7 @@ PivotRecording NearlyCollinear(double offset_mm, double sigma_mm, int frames,
   return rec;
 }
 
-MarkerConditioning Conditioning(const PivotRecording& rec) {
+MarkerConditioning Conditioning(const SyntheticPivot& rec) {
   return MeasureMarkerConditioning(
       rec.frames, EstimateProbePoses(rec.frames, RegistrationMethod::kHorn));
 }
@@ -53,7 +53,7 @@ TEST(MarkerConditioning, MeasuresTheRotationUncertaintyAboutTheWeakestAxis) {
   Rng rng(2);
   PivotScenario usual;
   usual.noise_sigma_mm = 0.5;
-  const PivotRecording rec = GeneratePivotRecording(usual, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(usual, &rng);
   const MarkerConditioning good = Conditioning(rec);
   EXPECT_NEAR(good.noise_sigma_mm, 0.5 * std::sqrt(2.0), 0.1);
   EXPECT_LT(good.rotation_sigma_deg, 1.0);
@@ -70,7 +70,7 @@ TEST(MarkerConditioning, MeasuresTheRotationUncertaintyAboutTheWeakestAxis) {
 TEST(MarkerConditioning, NearlyCollinearProbeIsRefusedOrCovered) {
   for (const double offset : {0.1, 1.0}) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-      const PivotRecording rec = NearlyCollinear(offset, 0.1, 30, seed);
+      const SyntheticPivot rec = NearlyCollinear(offset, 0.1, 30, seed);
       const std::string what = "offset " + std::to_string(offset) +
                                " mm, seed " + std::to_string(seed);
       for (const char* id : {"algebraic", "pose"}) {

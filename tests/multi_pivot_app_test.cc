@@ -89,7 +89,7 @@ TEST(MultiPivotApp, Refusals) {
       << single.err;
 }
 
-// The marker model (branch multimarker): the same session's markers as a
+// The marker model: the same session's markers as a
 // PA1 empivot file; pivot_app picks the marker model for a marker
 // recording and reports the posts in the same JSON shape.
 TEST(MultiPivotApp, MarkerModelOnTheMarkers) {

@@ -1,10 +1,11 @@
-// The marker model of landmark digitizing (issue 13 part 1): one tip and
-// every post from the raw markers (solvers/multi_pivot_markers.h) on
-// seeded synthetic landmark-digitizing sessions
-// (sim/synthetic_multi_pivot.h), against the single-post marker model on
-// one episode, and the coverage of its correlation-aware regions.
+// The marker model of landmark digitizing: one tip and
+// every post from the raw markers
+// (ciscal/solvers/digitization/multi_pivot_markers.h) on seeded synthetic
+// landmark-digitizing sessions (ciscal/sim/synthetic_multi_pivot.h), against
+// the single-post marker model on one episode, and the coverage of its
+// correlation-aware regions.
 
-#include "ciscal/solvers/multi_pivot_markers.h"
+#include "ciscal/solvers/digitization/multi_pivot_markers.h"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +14,12 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
-#include "ciscal/solvers/landmark_digitization.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/probe_poses.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tool_frame.h"
+#include "ciscal/solvers/digitization/landmark_digitization.h"
+#include "ciscal/solvers/estimators/pivot_joint.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/tool_frame.h"
 #include "tests/multi_pivot_support.h"
 
 namespace ciscal {

@@ -14,10 +14,10 @@
 
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
-#include "ciscal/solvers/landmark_digitization.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/point_uncertainty.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/digitization/landmark_digitization.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/registration/point_uncertainty.h"
+#include "ciscal/solvers/registration/registration.h"
 
 namespace ciscal {
 

@@ -1,6 +1,6 @@
-// Multi-pivot recordings (issue 13 part 1): episodes, the joint solve of
+// Multi-pivot recordings: episodes, the joint solve of
 // one tip and all posts, and its correlation-aware uncertainty, on seeded
-// synthetic landmark-digitizing sessions (sim/synthetic_multi_pivot.h).
+// synthetic landmark-digitizing sessions (ciscal/sim/synthetic_multi_pivot.h).
 
 #include <gtest/gtest.h>
 
@@ -13,11 +13,11 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_multi_pivot.h"
-#include "ciscal/solvers/landmark_digitization.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_types.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/digitization/landmark_digitization.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_types.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 #include "tests/multi_pivot_support.h"
 
 namespace ciscal {

@@ -1,8 +1,9 @@
 #ifndef CISCAL_TESTS_NDI_FIXTURE_H_
 #define CISCAL_TESTS_NDI_FIXTURE_H_
 
-// Small files in NDI ToolTracker's CSV layout (core/ndi_tooltracker_csv.h),
-// for the reader's tests and the bad-input catalogue.
+// Small files in NDI ToolTracker's CSV layout
+// (ciscal/core/ndi_tooltracker_csv.h), for the reader's tests and the bad-input
+// catalogue.
 
 #include <string>
 

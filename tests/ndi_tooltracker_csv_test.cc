@@ -9,9 +9,9 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/core/pose_io.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/robust_loss.h"
-#include "ciscal/solvers/tool_frame.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/optim/robust_loss.h"
+#include "ciscal/solvers/uncertainty/tool_frame.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 

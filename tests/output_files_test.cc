@@ -62,7 +62,7 @@ TEST(OutputFiles, AFailureLeavesNoneOfTheSet) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
-// Issue 15 item 11: something in the way of a later target is found before
+// Something in the way of a later target is found before
 // the first rename, so no part of the set appears.
 TEST(OutputFiles, SomethingInTheWayLeavesNoneOfTheSet) {
   TempDir dir;

@@ -101,10 +101,10 @@ double RmsDifference(const std::vector<PointCloud>& a,
 }
 
 TEST(CourseCleanSets, CExpectedRmsWithinTheIssuesTolerance) {
-  // Issue 2 asks C_expected within 0.015 mm on sets a and d. As an RMS over
-  // the 216 points that holds on both; set d's largest coordinate difference
-  // (0.020 mm) is at the floor set by the inputs' two printed decimals (see
-  // CourseSet and the README).
+  // The course asks for C_expected within 0.015 mm on sets a and d. As an RMS
+  // over the 216 points that holds on both; set d's largest coordinate
+  // difference (0.020 mm) is at the floor set by the inputs' two printed
+  // decimals (see CourseSet and the README).
   const std::string dir = CourseDataDir();
   if (dir.empty()) GTEST_SKIP() << "course data not found (CISCAL_DATA_DIR)";
   for (const char* name : {"a", "d"}) {

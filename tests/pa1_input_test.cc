@@ -11,7 +11,7 @@ namespace {
 
 using testing::HasSubstr;
 
-// Issue 15 item 3: the headers' counts are compared before any file is
+// The headers' counts are compared before any file is
 // parsed. Here the calreadings' N_D disagrees with the calbody's and the
 // empivot's body is broken; the mismatch is what must be reported (before,
 // every file was parsed first, so the empivot's error came first, and a

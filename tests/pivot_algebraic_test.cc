@@ -1,4 +1,4 @@
-#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
 
 namespace ciscal {
 namespace {
@@ -15,7 +15,7 @@ using testing::HasSubstr;
 
 TEST(PivotAlgebraic, RecoversTipAndPostFromExactPoses) {
   Rng rng(5);
-  const PivotRecording rec = GeneratePivotRecording(PivotScenario{}, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(PivotScenario{}, &rng);
   const PivotResult result = SolvePivotAlgebraic(rec.poses);
   EXPECT_LT((result.tip - rec.tip).norm(), 1e-9);
   EXPECT_LT((result.post - rec.post).norm(), 1e-9);
@@ -29,7 +29,7 @@ TEST(PivotAlgebraic, RecoversPostFromNoisyMarkers) {
   PivotScenario scenario;
   scenario.noise_sigma_mm = 0.1;
   scenario.num_frames = 50;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   const PivotResult result =
       CalibrateMarkerPivot(rec.frames, RegistrationMethod::kHorn);
   EXPECT_LT((result.post - rec.post).norm(), 0.3);
@@ -45,7 +45,7 @@ TEST(PivotAlgebraic, RefusesTooFewFrames) {
   Rng rng(7);
   PivotScenario scenario;
   scenario.num_frames = 2;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   EXPECT_THAT([&] { SolvePivotAlgebraic(rec.poses); },
               testing::ThrowsMessage<InputError>(
                   HasSubstr("at least 3 frames, got 2")));
@@ -55,7 +55,7 @@ TEST(PivotAlgebraic, RefusesTooLittleRotationSayingHowMuch) {
   Rng rng(8);
   PivotScenario scenario;
   scenario.pivot_angle_deg = 2.0;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   const double spread = RotationSpreadDeg(rec.poses);
   ASSERT_LT(spread, 15.0);
   EXPECT_THAT([&] { SolvePivotAlgebraic(rec.poses); },

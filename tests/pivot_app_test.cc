@@ -9,7 +9,7 @@
 
 #include "ciscal/core/pa1_io.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
 #include "tests/ndi_fixture.h"
 #include "tests/test_support.h"
 
@@ -272,7 +272,7 @@ TEST_F(PivotAppTest, EveryRegistryMethodRunsByItsId) {
   EXPECT_THAT(run.out, testing::Not(HasSubstr("markers huber")));
 }
 
-// ---- tracker exports (issue 12): --tool, the marker model on NDI data,
+// ---- tracker exports: --tool, the marker model on NDI data,
 // --output in every format.
 
 // An NDI ToolTracker file of a synthetic pivot recording (seed 31, 0.1 mm
@@ -322,7 +322,7 @@ class PivotAppExportsTest : public testing::Test {
                       "' " + args);
   }
   TempDir dir_;
-  PivotRecording truth_;
+  SyntheticPivot truth_;
   std::string path_;
 };
 

@@ -1,8 +1,8 @@
 // The correlation-aware (HAC) covariance of pivot estimates and the tracker
-// error model (issue 11, items 4 and 5), on seeded simulations: coverage of
+// error model, on seeded simulations: coverage of
 // the 95% regions, with independent and with time-correlated errors.
 
-#include "ciscal/solvers/pivot_correlated_covariance.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
 
 #include <gtest/gtest.h>
 
@@ -13,23 +13,23 @@
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/sim/synthetic_realistic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
-#include "ciscal/solvers/pivot_honest_uncertainty.h"
-#include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/pivot_pose_refine.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/probe_poses.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/split_consistency.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_joint.h"
+#include "ciscal/solvers/estimators/pivot_pose_refine.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/pivot_algebraic_uncertainty.h"
+#include "ciscal/solvers/uncertainty/pivot_honest_uncertainty.h"
+#include "ciscal/solvers/uncertainty/split_consistency.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 
 namespace ciscal {
 namespace {
 
 // The poses a tracker reports: its tool definition (the true geometry)
 // registered onto the measured markers.
-std::vector<Rigid3> TrackerPoses(const PivotRecording& rec) {
+std::vector<Rigid3> TrackerPoses(const SyntheticPivot& rec) {
   std::vector<Rigid3> poses;
   for (const PointCloud& frame : rec.frames) {
     poses.push_back(Register(RegistrationMethod::kHorn, rec.geometry, frame));
@@ -78,7 +78,7 @@ TEST(LongRunCovariance, MatchesTheVarianceOfAnAr1Mean) {
   EXPECT_LT(sum_iid / sum_means2, 0.1);  // (1 - rho) / (1 + rho) = 0.05
 }
 
-// The moving-sum Bartlett sum (issue 15: linear in frames whatever the
+// The moving-sum Bartlett sum (linear in frames whatever the
 // bandwidth) equals the lag-by-lag sum, for whole and fractional m, m
 // beyond the frames included.
 TEST(BartlettSum, EqualsTheLagByLagSum) {
@@ -164,7 +164,7 @@ TEST(PoseModelCorrelatedUncertainty, CoversUnderIndependentNoise) {
     PivotScenario scenario;
     scenario.num_frames = 40;
     scenario.noise_sigma_mm = 0.5;
-    const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+    const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     const PivotEstimate closed =
         AlgebraicPivotUncertainty(poses, SolvePivotAlgebraic(poses));
@@ -191,7 +191,7 @@ TEST(PoseModelCorrelatedUncertainty, CoversUnderCorrelatedOrientationError) {
     scenario.orientation_error_deg = 0.1;
     const RealisticPivotRecording realistic =
         GenerateRealisticPivotRecording(scenario, &rng);
-    const PivotRecording& rec = realistic.recording;
+    const SyntheticPivot& rec = realistic.recording;
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     const PivotEstimate closed =
         AlgebraicPivotUncertainty(poses, SolvePivotAlgebraic(poses));
@@ -208,7 +208,7 @@ TEST(PoseModelCorrelatedUncertainty, CoversUnderCorrelatedOrientationError) {
   EXPECT_LT(neff_sum / kTrials, 100.0);  // of 300 frames
 }
 
-// The robust default on issue 11's real_like recordings (slipped segments,
+// The robust default on the real_like recordings (slipped segments,
 // a transit, a static tail, AR(1) orientation error through a 400 mm tip):
 // the honest regions of tip and post cover 90-98%. On these seeded trials
 // (TrialRng(11, i), as bench/scenarios --seed=11 draws them) the tip's
@@ -224,7 +224,7 @@ TEST(PoseModelCorrelatedUncertainty, TipCoversRealLikeRecordings) {
   int tip_covered = 0, post_covered = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     Rng rng = TrialRng(11, trial);
-    const PivotRecording rec =
+    const SyntheticPivot rec =
         GenerateRealisticPivotRecording(scenario, &rng).recording;
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     const RobustPivotEstimate robust = EstimatePivotRobustFromPoses(poses, {});
@@ -250,7 +250,7 @@ TEST(PoseModelCorrelatedUncertainty, DoesNotShrinkWhenFramesAreDownWeighted) {
   Rng rng(77);
   RealisticPivotScenario scenario;
   scenario.orientation_error_deg = 0.1;
-  const PivotRecording rec =
+  const SyntheticPivot rec =
       GenerateRealisticPivotRecording(scenario, &rng).recording;
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   const PivotResult start = SolvePivotAlgebraic(poses);
@@ -285,7 +285,7 @@ TEST(MarkerModelCorrelatedUncertainty, CoversUnderIndependentNoise) {
     Rng rng(8000 + trial);
     PivotScenario scenario;
     scenario.noise_sigma_mm = 0.5;
-    const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+    const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
     const ProbePoses probe =
         EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
     const PivotEstimate joint = RefinePivotJoint(
@@ -325,7 +325,7 @@ TEST(TrackerErrorCovariance, TotalRegionCoversTheTipOverSessions) {
   double predicted = 0.0, observed = 0.0;
   for (int session = 0; session < kSessions; ++session) {
     Rng rng(9000 + session);
-    const PivotRecording rec =
+    const SyntheticPivot rec =
         GenerateRealisticPivotRecording(scenario, &rng).recording;
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     const PivotEstimate closed =
@@ -354,7 +354,7 @@ TEST(TrackerErrorCovariance, TotalRegionCoversTheTipOverSessions) {
 TEST(TrackerErrorCovariance, ZeroAccuracyAddsNothingAndBadModelsAreRefused) {
   Rng rng(3);
   PivotScenario scenario;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   const PivotEstimate closed =
       AlgebraicPivotUncertainty(poses, SolvePivotAlgebraic(poses));

@@ -11,7 +11,7 @@
 
 #include "ciscal/core/pa1_io.h"
 #include "ciscal/pa1/pa1_pipeline.h"
-#include "ciscal/solvers/pivot_methods.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

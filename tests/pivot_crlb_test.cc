@@ -1,15 +1,15 @@
-#include "ciscal/solvers/pivot_crlb.h"
+#include "ciscal/solvers/uncertainty/pivot_crlb.h"
 
 #include <gtest/gtest.h>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
 
 namespace ciscal {
 namespace {
 
-PivotRecording Recording(uint64_t seed, double sigma = 0.0) {
+SyntheticPivot Recording(uint64_t seed, double sigma = 0.0) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.noise_sigma_mm = sigma;
@@ -19,7 +19,7 @@ PivotRecording Recording(uint64_t seed, double sigma = 0.0) {
 // The post block of the inverse Fisher information in another gauge: the
 // parameters (R_k for k >= 1, h_j = g_j - tip, post) with R_0 held fixed,
 // which makes the information regular; Jacobians by central differences.
-Eigen::Matrix3d GaugeFixedNumericBound(const PivotRecording& rec,
+Eigen::Matrix3d GaugeFixedNumericBound(const SyntheticPivot& rec,
                                        double sigma) {
   const int frames = static_cast<int>(rec.poses.size());
   const int markers = rec.geometry.size();
@@ -55,7 +55,7 @@ Eigen::Matrix3d GaugeFixedNumericBound(const PivotRecording& rec,
 }
 
 TEST(PivotCrlb, MatchesAGaugeFixedNumericBound) {
-  const PivotRecording rec = Recording(11);
+  const SyntheticPivot rec = Recording(11);
   const Eigen::Matrix3d bound =
       PivotPostCrlb(rec.poses, rec.geometry, rec.tip, Vec3::Constant(0.5));
   const Eigen::Matrix3d numeric = GaugeFixedNumericBound(rec, 0.5);
@@ -64,7 +64,7 @@ TEST(PivotCrlb, MatchesAGaugeFixedNumericBound) {
 }
 
 TEST(PivotCrlb, ScalesWithSigmaSquared) {
-  const PivotRecording rec = Recording(12);
+  const SyntheticPivot rec = Recording(12);
   const Eigen::Matrix3d a =
       PivotPostCrlb(rec.poses, rec.geometry, rec.tip, Vec3::Constant(0.1));
   const Eigen::Matrix3d b =
@@ -75,7 +75,7 @@ TEST(PivotCrlb, ScalesWithSigmaSquared) {
 }
 
 TEST(PivotCrlb, DoesNotDependOnTheProbeFrame) {
-  const PivotRecording rec = Recording(13);
+  const SyntheticPivot rec = Recording(13);
   Rng rng(5);
   const Rigid3 q = RandomRigid(30.0, &rng);
   std::vector<Rigid3> moved;
@@ -89,7 +89,7 @@ TEST(PivotCrlb, DoesNotDependOnTheProbeFrame) {
 }
 
 TEST(PivotCrlb, MoreFramesTightenTheBound) {
-  const PivotRecording rec = Recording(14);
+  const SyntheticPivot rec = Recording(14);
   const std::vector<Rigid3> half(rec.poses.begin(), rec.poses.begin() + 6);
   const Vec3 sigma = Vec3::Constant(0.5);
   EXPECT_LT(PivotPostCrlb(rec.poses, rec.geometry, rec.tip, sigma).trace(),
@@ -101,7 +101,7 @@ TEST(PivotCrlb, TheAlgebraicMethodDoesNotBeatTheBound) {
   constexpr int kTrials = 300;
   double sum_error2 = 0.0, sum_bound = 0.0;
   for (int t = 0; t < kTrials; ++t) {
-    const PivotRecording rec = Recording(1000 + t, kSigma);
+    const SyntheticPivot rec = Recording(1000 + t, kSigma);
     const PivotResult pivot = SolvePivotAlgebraic(
         EstimateProbePoses(rec.frames, RegistrationMethod::kHorn).poses);
     sum_error2 += (pivot.post - rec.post).squaredNorm();

@@ -146,6 +146,30 @@ TEST(PivotLiveTest, EqualsPivotAppOnTheRealRecording) {
   EXPECT_EQ(JsonNumbers(live, "frames_received"), std::vector<double>{1151});
 }
 
+// With its defaults pivot_live keeps every frame, as pivot_app keeps every
+// frame of the folder: the same 1151 frames, the same static and transit
+// frames, and the same answer within the stream's float32 rounding (5e-7 mm
+// on this recording).
+TEST(PivotLiveTest, DefaultsGiveTheSameFramesAndAnswerAsPivotApp) {
+  const std::string real = RealPivotRecordingDir();
+  if (real.empty()) GTEST_SKIP() << "no shared real recording";
+  TempDir dir;
+  const LiveRun run =
+      RunLive(dir, "'" + real + "' --rate_hz=100000 --linger_seconds=0",
+              "--transform=StylusToTracker --target_r95_mm=0 --format=json");
+  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
+  const CommandResult offline = PivotApp("--poses='" + real + "'");
+  ASSERT_EQ(offline.exit_code, 0) << offline.output();
+  ExpectSameAnswer(run.live.out, offline.out, 1e-6);
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames"), std::vector<double>{1151});
+  EXPECT_EQ(JsonNumbers(run.live.out, "frames_received"),
+            std::vector<double>{1151});
+  EXPECT_EQ(JsonNumbers(run.live.out, "static_frames").size(),
+            JsonNumbers(offline.out, "static_frames").size());
+  EXPECT_EQ(JsonNumbers(run.live.out, "transit_frames").size(),
+            JsonNumbers(offline.out, "transit_frames").size());
+}
+
 // PLUS streams StylusToTracker and ReferenceToTracker; pivot_live composes
 // StylusToReference from them, as pivot_app does from the file.
 TEST(PivotLiveTest, ComposesThePlusTransformAsPivotAppDoes) {
@@ -217,8 +241,8 @@ TEST(PivotLiveTest, ComposesAgainstAMovingReference) {
   EXPECT_EQ(JsonNumbers(live, "frames_received"), std::vector<double>{297});
 }
 
-// With the gate on, --record holds the frames used: pivot_app on it gives
-// the live answer (to the 9 decimals the PLUS writer prints).
+// --record holds the frames used: pivot_app on it gives the live answer (to
+// the 9 decimals the PLUS writer prints), with the gate on too.
 TEST(PivotLiveTest, RecordRoundTrips) {
   TempDir dir;
   const std::string source = SynthRecording(dir, 300);
@@ -228,7 +252,7 @@ TEST(PivotLiveTest, RecordRoundTrips) {
               "'" + source +
                   "' --rate_hz=100000 "
                   "--linger_seconds=0",
-              "--transform=StylusToReference "
+              "--transform=StylusToReference --gate "
               "--target_r95_mm=0 --format=json --record='" +
                   record + "' --output='" + dir.path() + "/live.json'");
   ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;

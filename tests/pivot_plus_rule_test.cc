@@ -1,4 +1,4 @@
-#include "ciscal/solvers/pivot_plus_rule.h"
+#include "ciscal/solvers/estimators/pivot_plus_rule.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <cmath>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
 
 namespace ciscal {
 namespace {
@@ -73,7 +73,7 @@ std::vector<int> IndependentRule(const std::vector<Rigid3>& poses,
   return frames;
 }
 
-PivotRecording Slipped(uint64_t seed, double sigma_mm, double fraction) {
+SyntheticPivot Slipped(uint64_t seed, double sigma_mm, double fraction) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.num_frames = 20;
@@ -86,7 +86,7 @@ TEST(PivotPlusRule, DropsTheSlippedFramesAsAnIndependentComputationDoes) {
   int found = 0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     SCOPED_TRACE(seed);
-    const PivotRecording rec = Slipped(seed, 0.1, 0.2);
+    const SyntheticPivot rec = Slipped(seed, 0.1, 0.2);
     ASSERT_FALSE(rec.outlier_frames.empty());
     const std::vector<Rigid3> poses =
         EstimateProbePoses(rec.frames, RegistrationMethod::kHorn).poses;
@@ -112,7 +112,7 @@ TEST(PivotPlusRule, DropsTheSlippedFramesAsAnIndependentComputationDoes) {
 }
 
 TEST(PivotPlusRule, DropsNothingWithoutOutliers) {
-  const PivotRecording exact = Slipped(3, 0.0, 0.0);
+  const SyntheticPivot exact = Slipped(3, 0.0, 0.0);
   const PlusRuleResult plus = SolvePivotPlusRule(exact.poses);
   EXPECT_EQ(plus.dropped_rows, 0);
   EXPECT_TRUE(plus.dropped_frames.empty());
@@ -121,7 +121,7 @@ TEST(PivotPlusRule, DropsNothingWithoutOutliers) {
 }
 
 TEST(PivotPlusRule, RegistryEntryReportsDroppedFramesAndACovariance) {
-  const PivotRecording rec = Slipped(4, 0.1, 0.2);
+  const SyntheticPivot rec = Slipped(4, 0.1, 0.2);
   const PivotEstimate estimate =
       EstimatePivot(FindPivotMethod("plus_rule"), rec.frames);
   const PlusRuleResult plus = SolvePivotPlusRule(

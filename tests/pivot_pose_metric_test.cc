@@ -1,9 +1,9 @@
 // The pose model weighted by its residual's covariance in the tool frame
-// (solvers/pivot_pose_metric.h): the normal equations against a dense
-// solve, the metric's shape, and the weighted default against the
-// isotropic closed form and a sphere fit on recordings with a 400 mm tip.
+// (ciscal/solvers/uncertainty/pivot_pose_metric.h): the normal equations
+// against a dense solve, the metric's shape, and the weighted default against
+// the isotropic closed form and a sphere fit on recordings with a 400 mm tip.
 
-#include "ciscal/solvers/pivot_pose_metric.h"
+#include "ciscal/solvers/uncertainty/pivot_pose_metric.h"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +11,12 @@
 #include <cmath>
 
 #include "ciscal/sim/synthetic_realistic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_correlated_covariance.h"
-#include "ciscal/solvers/pivot_normal_equations.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/pivot_sphere.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot/pivot_sphere.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
 
 namespace ciscal {
 namespace {
@@ -79,7 +79,7 @@ TEST(PivotMetricNormalEquations, SameOptimumAsTheStackedWeightedSystem) {
 
 TEST(EstimatePoseMetric, DeterminantOneAndPrecisestAlongTheShaft) {
   const Recorded rec = Record(5);
-  const PivotRecording& truth = rec.truth.recording;
+  const SyntheticPivot& truth = rec.truth.recording;
   const Eigen::Matrix3d s =
       EstimatePoseMetric(rec.poses, truth.tip, truth.post);
   EXPECT_NEAR(s.determinant(), 1.0, 1e-9);

@@ -1,5 +1,5 @@
 // The pivot calibration methods against each other on seeded synthetic
-// recordings (issue 3's simulation: 6 markers, 12 frames, +-30 degrees).
+// recordings (the simulation: 6 markers, 12 frames, +-30 degrees).
 
 #include <ceres/manifold.h>
 #include <gmock/gmock.h>
@@ -13,13 +13,13 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
-#include "ciscal/solvers/pivot_error_terms.h"
-#include "ciscal/solvers/pivot_joint.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_pose_refine.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/estimators/pivot_joint.h"
+#include "ciscal/solvers/estimators/pivot_pose_refine.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_error_terms.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/uncertainty/pivot_algebraic_uncertainty.h"
 #include "tests/jacobian_check.h"
 
 namespace ciscal {
@@ -27,7 +27,7 @@ namespace {
 
 using testing::HasSubstr;
 
-PivotRecording Record(uint64_t seed, double sigma_mm,
+SyntheticPivot Record(uint64_t seed, double sigma_mm,
                       double outlier_fraction = 0.0) {
   Rng rng(seed);
   PivotScenario scenario;
@@ -38,7 +38,7 @@ PivotRecording Record(uint64_t seed, double sigma_mm,
 
 // A recording with the closed-form chain's stages: Horn poses, algebraic pivot.
 struct ClosedForm {
-  PivotRecording rec;
+  SyntheticPivot rec;
   ProbePoses probe;
   PivotResult algebraic;
 };
@@ -53,7 +53,7 @@ ClosedForm SolveClosedForm(uint64_t seed, double sigma_mm) {
 
 // The true tip in the PA1 probe frame of the recording (origin at the first
 // frame's marker centroid, axes the tracker's in the first frame).
-Vec3 TrueTipInProbeFrame(const PivotRecording& rec) {
+Vec3 TrueTipInProbeFrame(const SyntheticPivot& rec) {
   return rec.poses[0].linear() * (rec.tip - rec.geometry.Centroid());
 }
 
@@ -141,7 +141,7 @@ TEST(PivotRefinements, UseAGivenNoiseLevel) {
 }
 
 TEST(PivotJoint, ExactOnNoiseFreeMarkersWithThePa1Gauge) {
-  const PivotRecording rec = Record(5, 0.0);
+  const SyntheticPivot rec = Record(5, 0.0);
   const PivotEstimate joint =
       EstimatePivot(FindPivotMethod("markers"), rec.frames);
   ASSERT_TRUE(joint.solver.usable) << joint.solver.report;
@@ -159,7 +159,7 @@ TEST(PivotJoint, ExactOnNoiseFreeMarkersWithThePa1Gauge) {
 
 TEST(PivotJoint, ResultDoesNotDependOnTheInitialProbeFrame) {
   const ClosedForm c = SolveClosedForm(6, 0.5);
-  const PivotRecording& rec = c.rec;
+  const SyntheticPivot& rec = c.rec;
   const ProbePoses& probe = c.probe;
   const PivotResult& algebraic = c.algebraic;
   // The same initial estimate expressed in a probe frame turned by Q and
@@ -185,7 +185,7 @@ TEST(PivotJoint, ResultDoesNotDependOnTheInitialProbeFrame) {
 TEST(PivotJoint, RedescendingLossKeepsTheCovariance) {
   // Tukey gives slipped frames a zero Jacobian; their rotations must not
   // make the post's covariance singular.
-  const PivotRecording rec = Record(12, 0.1, 0.2);
+  const SyntheticPivot rec = Record(12, 0.1, 0.2);
   PivotCalibrationOptions options;
   options.refine.loss = {LossType::kTukey, 2.0, 1.0};
   const PivotEstimate joint =
@@ -197,7 +197,7 @@ TEST(PivotJoint, RedescendingLossKeepsTheCovariance) {
 }
 
 TEST(PivotRefinements, RefuseALossThatRejectsAlmostEveryFrame) {
-  const PivotRecording rec = Record(13, 0.5);
+  const SyntheticPivot rec = Record(13, 0.5);
   PivotCalibrationOptions options;
   options.refine.loss = {LossType::kTukey, 0.01, 1.0};
   for (const char* id : {"pose", "markers"}) {
@@ -237,7 +237,7 @@ MonteCarlo RunTrials(uint64_t first_seed, int trials, double sigma_mm,
   MonteCarlo mc;
   mc.trials = trials;
   for (int trial = 0; trial < trials; ++trial) {
-    const PivotRecording rec =
+    const SyntheticPivot rec =
         Record(first_seed + trial, sigma_mm, outlier_fraction);
     for (int m = 0; m < 3; ++m) {
       PivotCalibrationOptions options;
@@ -330,7 +330,7 @@ TEST(PivotMethodRegistry, FindsMethodsByIdAndChecksTheOptionsFirst) {
   EXPECT_THAT([&] { EstimatePivot(FindPivotMethod("algebraic"), {}, bad); },
               testing::ThrowsMessage<InputError>(
                   HasSubstr("between 0 and 180 degrees, got -5")));
-  const PivotRecording rec = Record(8, 0.2);
+  const SyntheticPivot rec = Record(8, 0.2);
   const PivotEstimate algebraic =
       EstimatePivot(FindPivotMethod("algebraic"), rec.frames);
   EXPECT_EQ(algebraic.poses.size(), rec.frames.size());
@@ -339,7 +339,7 @@ TEST(PivotMethodRegistry, FindsMethodsByIdAndChecksTheOptionsFirst) {
   EXPECT_EQ(algebraic.solver.iterations, 0);
 }
 
-// speed (issue 11): the pose term's closed-form Jacobian is automatic
+// speed: the pose term's closed-form Jacobian is automatic
 // differentiation's, with and without a tool-frame metric.
 TEST(PivotErrorTerms, PoseJacobianInClosedFormIsAutodiffs) {
   Rng rng(43);

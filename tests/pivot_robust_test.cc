@@ -2,7 +2,7 @@
 // scikit-surgery RANSAC peer, the robust estimator on synthetic recordings
 // and on the shared real recording.
 
-#include "ciscal/solvers/pivot_robust.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
 
 #include <gtest/gtest.h>
 
@@ -15,18 +15,18 @@
 #include "ciscal/core/error.h"
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_consensus.h"
-#include "ciscal/solvers/pivot_normal_equations.h"
-#include "ciscal/solvers/pivot_sksurgery_ransac.h"
-#include "ciscal/solvers/probe_poses.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/pivot/pivot_consensus.h"
+#include "ciscal/solvers/pivot/pivot_normal_equations.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
 namespace {
 
-PivotRecording Recording(uint64_t seed, int frames, double outliers,
+SyntheticPivot Recording(uint64_t seed, int frames, double outliers,
                          double sigma) {
   Rng rng(seed);
   PivotScenario scenario;
@@ -38,7 +38,7 @@ PivotRecording Recording(uint64_t seed, int frames, double outliers,
 
 // The poses a tracker would report: its tool definition registered onto
 // the noisy markers.
-std::vector<Rigid3> TrackerPoses(const PivotRecording& rec) {
+std::vector<Rigid3> TrackerPoses(const SyntheticPivot& rec) {
   std::vector<Rigid3> poses;
   for (const PointCloud& frame : rec.frames) {
     poses.push_back(Register(RegistrationMethod::kHorn, rec.geometry, frame));
@@ -63,7 +63,7 @@ std::vector<int> Complement(const std::vector<int>& frames, int n) {
 }
 
 TEST(PivotNormalEquations, SameOptimumAsTheStackedSvd) {
-  const PivotRecording rec = Recording(11, 40, 0.0, 0.3);
+  const SyntheticPivot rec = Recording(11, 40, 0.0, 0.3);
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   PivotNormalEquations equations;
   for (const Rigid3& pose : poses) equations.Add(pose);
@@ -84,7 +84,7 @@ TEST(PivotNormalEquations, SameOptimumAsTheStackedSvd) {
 }
 
 TEST(PivotNormalEquations, WeightsSelectFramesAndTwoFramesAreSingular) {
-  const PivotRecording rec = Recording(12, 30, 0.0, 0.3);
+  const SyntheticPivot rec = Recording(12, 30, 0.0, 0.3);
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   PivotNormalEquations weighted, subset;
   for (size_t k = 0; k < poses.size(); ++k) {
@@ -127,7 +127,7 @@ TEST(PivotConsensus, FindsTheSlippedFramesAndIsDeterministic) {
   int good = 0, good_left_out = 0;
   for (uint64_t seed = 21; seed < 31; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const PivotRecording rec = Recording(seed, 60, 0.28, 0.1);
+    const SyntheticPivot rec = Recording(seed, 60, 0.28, 0.1);
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     ConsensusOptions options;
     options.seed = seed;
@@ -156,7 +156,7 @@ TEST(PivotConsensus, FindsTheSlippedFramesAndIsDeterministic) {
 }
 
 TEST(PivotConsensus, GivenThresholdAndRefusals) {
-  const PivotRecording rec = Recording(41, 30, 0.2, 0.1);
+  const SyntheticPivot rec = Recording(41, 30, 0.2, 0.1);
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   ConsensusOptions options;
   options.threshold_mm = 3.0;
@@ -225,7 +225,7 @@ TEST(SksurgeryRansac, WorkedCase) {
 }
 
 TEST(RobustPivot, ResultStructIsFilledConsistently) {
-  const PivotRecording rec = Recording(51, 50, 0.2, 0.2);
+  const SyntheticPivot rec = Recording(51, 50, 0.2, 0.2);
   const std::vector<Rigid3> poses = TrackerPoses(rec);
   RobustPivotOptions options;
   options.consensus.seed = 9;
@@ -276,7 +276,7 @@ TEST(RobustPivot, ResultStructIsFilledConsistently) {
   EXPECT_THROW(EstimatePivotRobustFromPoses(poses, options), InputError);
 }
 
-// The hidden-recording setting of issue 11: 28% slipped frames. The default
+// The hidden-recording setting: 28% slipped frames. The default
 // robust estimate (auto-scaled Cauchy from the consensus start) against
 // scikit-surgery's RANSAC with its defaults, over seeded trials.
 TEST(RobustPivot, BeatsSksurgeryRansacWith28PercentSlippedFrames) {
@@ -285,7 +285,7 @@ TEST(RobustPivot, BeatsSksurgeryRansacWith28PercentSlippedFrames) {
   int ransac_failures = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     const uint64_t seed = 1000 + trial;
-    const PivotRecording rec = Recording(seed, 40, 0.28, 0.25);
+    const SyntheticPivot rec = Recording(seed, 40, 0.28, 0.25);
     const std::vector<Rigid3> poses = TrackerPoses(rec);
     RobustPivotOptions options;
     options.consensus.seed = seed;
@@ -326,7 +326,7 @@ TEST(RobustPivot, MarkerModelFindsTheSlippedFrames) {
   int good = 0, good_rejected = 0;
   for (uint64_t seed = 61; seed < 71; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const PivotRecording rec = Recording(seed, 30, 0.2, 0.2);
+    const SyntheticPivot rec = Recording(seed, 30, 0.2, 0.2);
     RobustPivotOptions options;
     options.consensus.seed = seed;
     const RobustPivotEstimate robust = EstimatePivotRobust(rec.frames, options);

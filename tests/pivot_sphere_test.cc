@@ -1,17 +1,17 @@
-#include "ciscal/solvers/pivot_sphere.h"
+#include "ciscal/solvers/pivot/pivot_sphere.h"
 
 #include <gtest/gtest.h>
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/probe_geometry_average.h"
-#include "ciscal/solvers/probe_poses.h"
+#include "ciscal/solvers/pivot/probe_geometry_average.h"
+#include "ciscal/solvers/pivot/probe_poses.h"
+#include "ciscal/solvers/registration/horn_registration.h"
 
 namespace ciscal {
 namespace {
 
-PivotRecording Recording(uint64_t seed, double sigma) {
+SyntheticPivot Recording(uint64_t seed, double sigma) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.noise_sigma_mm = sigma;
@@ -19,7 +19,7 @@ PivotRecording Recording(uint64_t seed, double sigma) {
 }
 
 TEST(PivotSphere, ExactWithoutNoise) {
-  const PivotRecording rec = Recording(21, 0.0);
+  const SyntheticPivot rec = Recording(21, 0.0);
   const ProbePoses probe =
       EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
   const PivotResult result = SolvePivotSphere(rec.frames, probe.poses);
@@ -31,7 +31,7 @@ TEST(PivotSphere, ExactWithoutNoise) {
 }
 
 TEST(PivotSphere, NoisyPostIsNearTheTruth) {
-  const PivotRecording rec = Recording(22, 0.2);
+  const SyntheticPivot rec = Recording(22, 0.2);
   const ProbePoses probe =
       EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
   EXPECT_LT((SolvePivotSphere(rec.frames, probe.poses).post - rec.post).norm(),
@@ -42,12 +42,12 @@ TEST(PivotSphere, RefusesTooLittleRotation) {
   PivotScenario scenario;
   scenario.pivot_angle_deg = 2.0;
   Rng rng(23);
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   EXPECT_THROW(SolvePivotSphere(rec.frames, rec.poses), InputError);
 }
 
 TEST(ProbeGeometryAverage, ExactWithoutNoise) {
-  const PivotRecording rec = Recording(24, 0.0);
+  const SyntheticPivot rec = Recording(24, 0.0);
   const AveragedProbePoses averaged =
       EstimateProbePosesAveraged(rec.frames, RegistrationMethod::kHorn);
   EXPECT_LE(averaged.iterations, 2);
@@ -73,7 +73,7 @@ double FitResidual(const ProbePoses& probe,
 }
 
 TEST(ProbeGeometryAverage, ConvergesAndFitsBetterThanTheFirstFrame) {
-  const PivotRecording rec = Recording(25, 0.5);
+  const SyntheticPivot rec = Recording(25, 0.5);
   const ProbePoses first =
       EstimateProbePoses(rec.frames, RegistrationMethod::kHorn);
   const AveragedProbePoses averaged =

@@ -1,4 +1,4 @@
-// The landmark-list readers (core/point_list_io.h) and the JSON reader
+// The landmark-list readers (ciscal/core/point_list_io.h) and the JSON reader
 // under them: good files of every format, round trips through the writers,
 // and bad files refused naming the file and line.
 

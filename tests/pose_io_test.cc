@@ -9,7 +9,7 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -23,7 +23,7 @@ constexpr char kIdentityRows[] = "1 0 0 10\n0 1 0 20\n0 0 1 30\n0 0 0 1\n";
 // A rotation by 90 degrees about z, translated; 16 numbers on one line.
 constexpr char kRotatedLine[] = "0 -1 0 1 1 0 0 2 0 0 1 3 0 0 0 1";
 
-PivotRecording SyntheticPivot(uint64_t seed) {
+SyntheticPivot MakeSyntheticPivot(uint64_t seed) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.num_frames = 15;
@@ -66,7 +66,7 @@ TEST(PoseMatrices, FolderIsReadInNameOrderSkippingHiddenFiles) {
   const std::filesystem::path folder =
       std::filesystem::path(dir.path()) / "frames";
   std::filesystem::create_directory(folder);
-  const PivotRecording truth = SyntheticPivot(11);
+  const SyntheticPivot truth = MakeSyntheticPivot(11);
   // Written in reverse order: the reader must sort by name.
   for (int k = static_cast<int>(truth.poses.size()) - 1; k >= 0; --k) {
     char name[32];
@@ -316,7 +316,7 @@ TEST(PlusSequence, MalformedFieldsFailAtTheirLine) {
                   "rec.mha: no Seq_FrameNNNN_<From>To<To>Transform field")));
 }
 
-// Issue 15 item 6: a lone CR ends a line as LF and CRLF do. Before, the
+// A lone CR ends a line as LF and CRLF do. Before, the
 // MISSING status after a CR was swallowed and the identity placeholder used.
 TEST(PlusSequence, LoneCrEndsALineAsLfAndCrlfDo) {
   const std::string lf =
@@ -367,7 +367,7 @@ TEST(PlusSequence, IdentityPlaceholdersAndMissingStatusFieldsAreReported) {
               HasSubstr("2 of 3 frames have no TransformStatus field"));
 }
 
-// Issue 15 item 4: a header longer than the reader's limit is refused, not
+// A header longer than the reader's limit is refused, not
 // cut (before, the frames past 256 MiB were silently dropped).
 TEST(PlusSequence, HeaderLongerThanTheLimitIsRefusedNotCut) {
   TempDir dir;
@@ -464,8 +464,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "\"Error\", found \"-1\""}),
     CaseName);
 
-// Issue 15 item 6: "1,0,0,0,0,0,0" in state "Out of Volume" is a
-// placeholder, not a pose; item 7: the Frame column names the frames.
+// "1,0,0,0,0,0,0" in state "Out of Volume" is a
+// placeholder, not a pose; the Frame column names the frames.
 TEST(PoseCsv, PlaceholderRowsAreSkippedAndFramesKeepTheirIds) {
   TempDir dir;
   const std::string path =
@@ -556,7 +556,7 @@ class PoseRoundTrip : public testing::TestWithParam<RoundTripCase> {};
 TEST_P(PoseRoundTrip, SyntheticPivotThroughTheFormatGivesTheSameCalibration) {
   const uint64_t seed = 21;
   SCOPED_TRACE("seed " + std::to_string(seed));
-  const PivotRecording truth = SyntheticPivot(seed);
+  const SyntheticPivot truth = MakeSyntheticPivot(seed);
   PoseRecording written = MakePoseRecording(truth.poses);
   // Frames 3 and 7 lost: formats that can say so keep their numbering.
   written.poses.erase(written.poses.begin() + 7);
@@ -688,7 +688,7 @@ TEST(PoseFixtures, MutatedFilesFailOnlyWithInputError) {
   EXPECT_GT(reads, 10);
 }
 
-// ---- timestamps (issue 16: igtl_replay streams with the recording's timing)
+// ---- timestamps (igtl_replay streams with the recording's timing)
 
 TEST(PoseTimestamps, PlusTimestampsOfTheUsedFramesAreRead) {
   const std::string text =
@@ -722,7 +722,7 @@ TEST(PoseTimestamps, PlusTimestampsOfTheUsedFramesAreRead) {
 }
 
 TEST(PoseTimestamps, PlusWriterWritesThemBackExactly) {
-  PoseRecording written = MakePoseRecording(SyntheticPivot(11).poses);
+  PoseRecording written = MakePoseRecording(MakeSyntheticPivot(11).poses);
   for (size_t k = 0; k < written.poses.size(); ++k) {
     written.timestamps_s.push_back(1378476416.9227552 + k / 60.0);
   }

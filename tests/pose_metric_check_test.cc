@@ -1,9 +1,9 @@
 // The check of the pose model's tool-frame weighting (Hausman's test,
-// solvers/pose_metric_check.h): the difference covariance against the
-// scatter of simulated differences, the test's size where the weighting
-// holds, the model error it adds where it is rejected.
+// ciscal/solvers/uncertainty/pose_metric_check.h): the difference covariance
+// against the scatter of simulated differences, the test's size where the
+// weighting holds, the model error it adds where it is rejected.
 
-#include "ciscal/solvers/pose_metric_check.h"
+#include "ciscal/solvers/uncertainty/pose_metric_check.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_realistic.h"
-#include "ciscal/solvers/pivot_correlated_covariance.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
 
 namespace ciscal {
 namespace {

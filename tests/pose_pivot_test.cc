@@ -8,11 +8,11 @@
 
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
-#include "ciscal/solvers/pivot_algebraic_uncertainty.h"
-#include "ciscal/solvers/pivot_pose_refine.h"
-#include "ciscal/solvers/pose_quality.h"
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/estimators/pivot_pose_refine.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pose_quality.h"
+#include "ciscal/solvers/registration/registration.h"
+#include "ciscal/solvers/uncertainty/pivot_algebraic_uncertainty.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -25,7 +25,7 @@ const std::vector<int> kLostFrames = {4, 17};
 // 0.1 mm marker noise, written as an NDI CSV with two lost frames and read
 // back. Returns the recording read; *truth gets the generator's truth.
 PoseRecording SlippedRecording(uint64_t seed, const TempDir& dir,
-                               PivotRecording* truth) {
+                               SyntheticPivot* truth) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.num_frames = 40;
@@ -58,7 +58,7 @@ TEST(PosePivot, RobustPoseModelRecoversThePostDespite30PercentSlippedFrames) {
     const uint64_t seed = 7001 + trial;
     SCOPED_TRACE("seed " + std::to_string(seed));
     TempDir dir;
-    PivotRecording truth;
+    SyntheticPivot truth;
     const PoseRecording rec = SlippedRecording(seed, dir, &truth);
     ASSERT_EQ(rec.poses.size(), 38u);
     const PoseQuality quality = MeasurePoseQuality(rec.poses);

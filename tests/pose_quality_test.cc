@@ -1,4 +1,4 @@
-#include "ciscal/solvers/pose_quality.h"
+#include "ciscal/solvers/pivot/pose_quality.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
 
 namespace ciscal {
 namespace {
@@ -18,7 +18,7 @@ using testing::AllOf;
 using testing::HasSubstr;
 using testing::ThrowsMessage;
 
-PivotRecording Pivot(double angle_deg, uint64_t seed) {
+SyntheticPivot Pivot(double angle_deg, uint64_t seed) {
   Rng rng(seed);
   PivotScenario scenario;
   scenario.pivot_angle_deg = angle_deg;
@@ -27,7 +27,7 @@ PivotRecording Pivot(double angle_deg, uint64_t seed) {
 }
 
 TEST(PoseQuality, MeasuresRotationAndTranslationSpread) {
-  const PivotRecording rec = Pivot(30.0, 1);
+  const SyntheticPivot rec = Pivot(30.0, 1);
   const PoseQuality quality = MeasurePoseQuality(rec.poses);
   EXPECT_EQ(quality.num_frames, 20);
   EXPECT_DOUBLE_EQ(quality.rotation_spread_deg, RotationSpreadDeg(rec.poses));
@@ -52,7 +52,7 @@ TEST(PoseQuality, TranslationSpreadIsTheLargestDistanceBetweenTwoPoses) {
 }
 
 TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
-  const PivotRecording rec = Pivot(3.0, 2);
+  const SyntheticPivot rec = Pivot(3.0, 2);
   const double spread = RotationSpreadDeg(rec.poses);
   ASSERT_LT(spread, 15.0);
   char measured[64];
@@ -75,7 +75,7 @@ TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
 
 TEST(PoseQuality, RefusesPosesThatBarelyMoved) {
   // Turning about the tool's own origin: plenty of rotation, no motion.
-  const PivotRecording rec = Pivot(30.0, 3);
+  const SyntheticPivot rec = Pivot(30.0, 3);
   std::vector<Rigid3> poses;
   for (const Rigid3& pose : rec.poses) {
     poses.push_back(MakeRigid(pose.linear(), Vec3(5, 5, 5)));
@@ -114,7 +114,7 @@ TEST(PoseQuality, RefusesInvalidThresholds) {
 }
 
 TEST(PoseQuality, RefusesTooFewFrames) {
-  const PivotRecording rec = Pivot(30.0, 5);
+  const SyntheticPivot rec = Pivot(30.0, 5);
   const std::vector<Rigid3> two(rec.poses.begin(), rec.poses.begin() + 2);
   EXPECT_THAT([&] { CheckPoseQuality(MeasurePoseQuality(two)); },
               ThrowsMessage<InputError>(

@@ -1,4 +1,4 @@
-#include "ciscal/solvers/pose_spread.h"
+#include "ciscal/solvers/pivot/pose_spread.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The honesty goal of issue 11 on the shared real recording (scikit-surgery's
+// The honesty goal on the shared real recording (scikit-surgery's
 // 1151 NDI poses): split into contiguous halves and quarters, the parts'
 // posts scatter about as much as their own claimed sigmas allow. Skipped
 // without the shared data.
@@ -10,13 +10,13 @@
 #include <string>
 
 #include "ciscal/core/pose_io.h"
-#include "ciscal/solvers/pivot_correlated_covariance.h"
-#include "ciscal/solvers/pivot_methods.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/pivot_types.h"
-#include "ciscal/solvers/pose_metric_check.h"
-#include "ciscal/solvers/split_consistency.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/methods/pivot_methods.h"
+#include "ciscal/solvers/pivot/pivot_types.h"
+#include "ciscal/solvers/uncertainty/pivot_correlated_covariance.h"
+#include "ciscal/solvers/uncertainty/pose_metric_check.h"
+#include "ciscal/solvers/uncertainty/split_consistency.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,6 +1,6 @@
 // Recording hygiene: static and transit frames, frame lists as ranges.
 
-#include "ciscal/solvers/recording_hygiene.h"
+#include "ciscal/solvers/pivot/recording_hygiene.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_consensus.h"
-#include "ciscal/solvers/pivot_robust.h"
-#include "ciscal/solvers/tracker_error_model.h"
+#include "ciscal/solvers/estimators/pivot_robust.h"
+#include "ciscal/solvers/pivot/pivot_consensus.h"
+#include "ciscal/solvers/uncertainty/tracker_error_model.h"
 #include "tests/test_support.h"
 
 namespace ciscal {
@@ -105,7 +105,7 @@ TEST(CheckRecordingHygiene, RealRecordingHasAStaticTail) {
   std::printf("real recording: gate %.2f mm, static %s, transit %s\n",
               hygiene.gate_mm, FormatFrameRanges(hygiene.static_frames).c_str(),
               FormatFrameRanges(hygiene.transit_frames).c_str());
-  // The tool rests from about frame 1115 (issue 11); the pivoting itself
+  // The tool rests from about frame 1115; the pivoting itself
   // moves 2-20 mm a frame and is not static.
   const std::vector<int>& frames = hygiene.static_frames;
   for (int k : Range(1131, 1150)) {

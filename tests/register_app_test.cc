@@ -11,8 +11,8 @@
 #include "ciscal/core/json_reader.h"
 #include "ciscal/core/point_list_io.h"
 #include "ciscal/sim/synthetic_landmarks.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/svd_registration.h"
+#include "ciscal/solvers/registration/horn_registration.h"
+#include "ciscal/solvers/registration/svd_registration.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,11 +1,11 @@
-#include "ciscal/solvers/registration_error_theory.h"
+#include "ciscal/solvers/registration/registration_error_theory.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/horn_registration.h"
+#include "ciscal/solvers/registration/horn_registration.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "ciscal/solvers/registration_input.h"
+#include "ciscal/solvers/registration/registration_input.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "ciscal/solvers/registration_refine.h"
+#include "ciscal/solvers/registration/registration_refine.h"
 
 #include <ceres/manifold.h>
 #include <gmock/gmock.h>
@@ -10,8 +10,8 @@
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/registration_error_term.h"
+#include "ciscal/solvers/registration/horn_registration.h"
+#include "ciscal/solvers/registration/registration_error_term.h"
 #include "tests/jacobian_check.h"
 
 namespace ciscal {

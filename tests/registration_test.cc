@@ -1,12 +1,12 @@
-#include "ciscal/solvers/registration.h"
+#include "ciscal/solvers/registration/registration.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/horn_registration.h"
-#include "ciscal/solvers/svd_registration.h"
+#include "ciscal/solvers/registration/horn_registration.h"
+#include "ciscal/solvers/registration/svd_registration.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/optim/robust_loss.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "ciscal/core/error.h"
-#include "ciscal/solvers/loss_slope.h"
-#include "ciscal/solvers/point_uncertainty.h"
+#include "ciscal/solvers/optim/loss_slope.h"
+#include "ciscal/solvers/registration/point_uncertainty.h"
 
 namespace ciscal {
 namespace {
@@ -123,7 +123,7 @@ TEST(RobustLoss, RefusesNonPositiveScales) {
   EXPECT_NE(MakeLoss({LossType::kTrivial, 0.0, 0.0}), nullptr);
 }
 
-// speed (issue 11): the reweighting's derivatives without the loss's value.
+// speed: the reweighting's derivatives without the loss's value.
 TEST(LossSlope, GivesTheCeresLossDerivativesAndWeight) {
   for (LossType type : AllLossTypes()) {
     SCOPED_TRACE(LossTypeToString(type));

@@ -1,4 +1,4 @@
-#include "ciscal/solvers/schur_covariance.h"
+#include "ciscal/solvers/optim/schur_covariance.h"
 
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
@@ -7,23 +7,23 @@
 #include <array>
 
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/ceres_solve.h"
-#include "ciscal/solvers/pivot_error_terms.h"
-#include "ciscal/solvers/registration.h"
-#include "ciscal/solvers/robust_loss.h"
+#include "ciscal/solvers/optim/ceres_solve.h"
+#include "ciscal/solvers/optim/robust_loss.h"
+#include "ciscal/solvers/pivot/pivot_error_terms.h"
+#include "ciscal/solvers/registration/registration.h"
 
 namespace ciscal {
 namespace {
 
-// The joint marker model's problem as solvers/pivot_joint.cc builds it
-// (rotations per frame, h_j, post; R_0 held at the identity), solved.
+// The joint marker model's problem as ciscal/solvers/estimators/pivot_joint.cc
+// builds it (rotations per frame, h_j, post; R_0 held at the identity), solved.
 struct JointProblem {
   ceres::Problem problem;
   std::vector<std::array<double, 4>> rotations;
   std::vector<Vec3> relative;
   Vec3 post;
 
-  JointProblem(const PivotRecording& rec, LossType loss_type,
+  JointProblem(const SyntheticPivot& rec, LossType loss_type,
                const std::vector<int>& held_frames) {
     const int n = rec.geometry.size();
     const Eigen::Matrix3d q0 = rec.poses[0].linear();
@@ -64,7 +64,7 @@ struct JointProblem {
   }
 };
 
-PivotRecording Recording(int markers, int frames, double sigma, double slip,
+SyntheticPivot Recording(int markers, int frames, double sigma, double slip,
                          uint64_t seed) {
   Rng rng(seed);
   PivotScenario scenario;
@@ -108,7 +108,7 @@ TEST(SchurCovariance, EqualsCeresDenseSvdOnTheJointPivotModel) {
 
 TEST(SchurCovariance, EqualsCeresWithARobustLossAndHeldFrames) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
-    const PivotRecording rec = Recording(5, 15, 0.1, 0.2, seed);
+    const SyntheticPivot rec = Recording(5, 15, 0.1, 0.2, seed);
     // As RefinePivotJoint does: the slipped frames' rotations held fixed.
     JointProblem joint(rec, LossType::kCauchy, rec.outlier_frames);
     ExpectSameAsCeres(&joint, "cauchy, seed " + std::to_string(seed));
@@ -119,7 +119,7 @@ TEST(SchurCovariance, EqualsCeresWithARobustLossAndHeldFrames) {
 // builds it: the same as ceres::Covariance, least squares and robust.
 TEST(SchurCovariance, EqualsCeresOnThePoseModel) {
   for (const LossType type : {LossType::kTrivial, LossType::kCauchy}) {
-    const PivotRecording rec = Recording(4, 40, 0.2, 0.2, 7);
+    const SyntheticPivot rec = Recording(4, 40, 0.2, 0.2, 7);
     Vec3 tip = rec.tip, post = rec.post;
     LossOptions loss;
     loss.type = type;

@@ -1,4 +1,4 @@
-// pivot_app --spin as a user runs it (issue 13 part 3): the full tool-tip
+// pivot_app --spin as a user runs it: the full tool-tip
 // frame in every output format, and the refusals.
 
 #include <gmock/gmock.h>
@@ -9,7 +9,7 @@
 #include "ciscal/core/pose_io.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_spin.h"
-#include "ciscal/solvers/spin_types.h"
+#include "ciscal/solvers/spin/spin_types.h"
 #include "tests/test_support.h"
 
 namespace ciscal {

@@ -1,7 +1,7 @@
-// Spin calibration (issue 13 part 3): the shaft axis estimators, their
+// Spin calibration: the shaft axis estimators, their
 // refusals, and the tool-tip frame's convention.
 
-#include "ciscal/solvers/spin_axis.h"
+#include "ciscal/solvers/spin/spin_axis.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -16,8 +16,8 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic_spin.h"
-#include "ciscal/solvers/spin_axis_plus.h"
-#include "ciscal/solvers/tool_tip_frame.h"
+#include "ciscal/solvers/spin/spin_axis_plus.h"
+#include "ciscal/solvers/spin/tool_tip_frame.h"
 
 namespace ciscal {
 namespace {

@@ -1,4 +1,4 @@
-// The realistic pivot recordings (issue 11, item 8): slipped runs,
+// The realistic pivot recordings: slipped runs,
 // transit, static tail, correlated orientation error, tracker error field.
 
 #include "ciscal/sim/synthetic_realistic.h"
@@ -29,7 +29,7 @@ TEST(RealisticPivotRecording, SlipsInRunsAfterTheTransitAndEndsStill) {
     s.transit_frames = 15;
     s.static_tail_frames = 25;
     const RealisticPivotRecording r = GenerateRealisticPivotRecording(s, &rng);
-    const PivotRecording& rec = r.recording;
+    const SyntheticPivot& rec = r.recording;
     ASSERT_EQ(rec.frames.size(), 325u);
     ASSERT_EQ(r.transit_frames.size(), 15u);
     EXPECT_EQ(r.transit_frames.back(), 14);
@@ -61,7 +61,7 @@ TEST(RealisticPivotRecording, OrientationErrorIsCorrelatedInTime) {
   s.noise_sigma_mm = 0.0;
   s.orientation_error_deg = 0.1;
   s.num_frames = 2000;
-  const PivotRecording rec = GenerateRealisticPivotRecording(s, &rng).recording;
+  const SyntheticPivot rec = GenerateRealisticPivotRecording(s, &rng).recording;
   // The markers' centroid stays put (rotation about it); the first marker
   // moves by the error's rotation: its displacement's lag-1 and lag-20
   // autocorrelations are about exp(-1/20) = 0.95 and exp(-1) = 0.37.
@@ -105,8 +105,8 @@ TEST(RealisticPivotRecording, SameSeedSameRecording) {
   s.field_accuracy_mm = 0.25;
   s.orientation_error_deg = 0.05;
   Rng a(9), b(9);
-  const PivotRecording ra = GenerateRealisticPivotRecording(s, &a).recording;
-  const PivotRecording rb = GenerateRealisticPivotRecording(s, &b).recording;
+  const SyntheticPivot ra = GenerateRealisticPivotRecording(s, &a).recording;
+  const SyntheticPivot rb = GenerateRealisticPivotRecording(s, &b).recording;
   ASSERT_EQ(ra.frames.size(), rb.frames.size());
   for (size_t k = 0; k < ra.frames.size(); ++k) {
     EXPECT_EQ(ra.frames[k].points(), rb.frames[k].points());

@@ -9,8 +9,8 @@ TEST(Synthetic, SameSeedSameData) {
   Rng a(99), b(99);
   PivotScenario scenario;
   scenario.noise_sigma_mm = 0.3;
-  const PivotRecording ra = GeneratePivotRecording(scenario, &a);
-  const PivotRecording rb = GeneratePivotRecording(scenario, &b);
+  const SyntheticPivot ra = GeneratePivotRecording(scenario, &a);
+  const SyntheticPivot rb = GeneratePivotRecording(scenario, &b);
   for (size_t k = 0; k < ra.frames.size(); ++k) {
     EXPECT_EQ(ra.frames[k].points(), rb.frames[k].points());
   }
@@ -20,7 +20,7 @@ TEST(Synthetic, PivotRecordingIsConsistent) {
   Rng rng(1);
   PivotScenario scenario;
   scenario.outlier_fraction = 0.25;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   ASSERT_EQ(rec.frames.size(), 12u);
   EXPECT_EQ(rec.outlier_frames.size(), 3u);
   for (size_t k = 0; k < rec.poses.size(); ++k) {
@@ -95,7 +95,7 @@ TEST(Synthetic, GlitchesMoveSingleMarkersByTheRequestedDistance) {
   PivotScenario scenario;
   scenario.num_frames = 200;
   scenario.noise.glitch_fraction = 0.1;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   int glitched = 0;
   for (size_t k = 0; k < rec.frames.size(); ++k) {
     const Eigen::Matrix3Xd truth =
@@ -129,7 +129,7 @@ TEST(Synthetic, FieldDistortionIsSmoothAndZeroAtItsCentre) {
   // A recording carries the field it applied.
   PivotScenario scenario;
   scenario.noise.distortion = 0.01;
-  const PivotRecording rec = GeneratePivotRecording(scenario, &rng);
+  const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
   const Vec3 truth = rec.poses[0] * rec.geometry.point(0);
   EXPECT_LT(
       (rec.frames[0].point(0) - (truth + rec.distortion.Displacement(truth)))

@@ -150,7 +150,7 @@ TEST(TextReader, SplitAndTrim) {
             (std::vector<std::string>{"a", "b", "c"}));
 }
 
-// ---- Hardening II (issue 15, items 3, 8, 12) -------------------------------
+// ---- Hardening ------------------------------------------------------------
 
 TEST(TextReader, RefusesNumbersTheFormatsDoNotDefine) {
   // strtod takes all of these; a hex float in a calbody moved a post 3 mm.

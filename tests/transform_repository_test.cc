@@ -102,7 +102,7 @@ HandParsed ParseByHand(const std::string& path) {
   return parsed;
 }
 
-// Issue 12 item 2: StylusToReference from a file holding StylusToTracker and
+// StylusToReference from a file holding StylusToTracker and
 // ReferenceToTracker equals composing the matrices by hand.
 TEST(TransformChain, SharedPlusFileGivesStylusToReferenceAsComposedByHand) {
   const std::string pa1 = CourseDataDir();

@@ -2,11 +2,11 @@
 
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
-#include "ciscal/solvers/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pivot_algebraic.h"
 
 int main() {
   ciscal::Rng rng(1);
-  const ciscal::PivotRecording rec =
+  const ciscal::SyntheticPivot rec =
       ciscal::GeneratePivotRecording(ciscal::PivotScenario{}, &rng);
   const ciscal::PivotResult result = ciscal::SolvePivotAlgebraic(rec.poses);
   const double error = (result.post - rec.post).norm();

@@ -87,8 +87,8 @@ endif()
 
 # Install and export so that find_package(ciscal) works.
 include(CMakePackageConfigHelpers)
-install(TARGETS ciscal_core ciscal_sim ciscal_solvers ciscal_pa1 ciscal_pa2
-                ciscal_live ciscal_calib
+install(TARGETS ciscal_core ciscal_sim ciscal_solvers ${ciscal_solvers_folders}
+                ciscal_pa1 ciscal_pa2 ciscal_live ciscal_calib
         EXPORT ciscalTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

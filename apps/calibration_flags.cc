@@ -79,8 +79,9 @@ CalibrationOptions CalibrationOptionsFromFlags() {
   pivot.refine.max_iterations = FLAGS_max_iterations;
   pivot.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
   options.tracker = FLAGS_tracker;
-  if (FLAGS_tracker_accuracy_mm >= 0.0) {
-    TrackerAccuracyMm(FLAGS_tracker);  // still a valid name
+  // NaN too, which Validate then refuses.
+  if (!(FLAGS_tracker_accuracy_mm < 0.0)) {
+    if (FLAGS_tracker != "auto") TrackerAccuracyMm(FLAGS_tracker);  // a name
     options.tracker.clear();
     pivot.tracker.accuracy_mm = FLAGS_tracker_accuracy_mm;
   }

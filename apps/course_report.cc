@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "ciscal/core/error.h"
+#include "ciscal/core/text_reader.h"
 
 namespace ciscal {
 
@@ -37,6 +39,28 @@ void PrintOutput1Comparison(const Output1& ours, const Output1& expected) {
   }
   std::printf("  C_expected    max %.4f mm, RMS %.4f mm over %d points\n",
               max_error, std::sqrt(sum_squares / count), count);
+}
+
+void CheckNotACourseFile(const std::string& out_path, const std::string& root) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path out = fs::weakly_canonical(out_path, error);
+  if (error) return;
+  for (const char* kind :
+       {"calbody", "calreadings", "empivot", "optpivot", "output1",
+        "auxilliary1", "ct-fiducials", "em-fiducialss", "EM-nav", "output2",
+        "auxilliary2"}) {
+    const std::string input = root + "-" + kind + ".txt";
+    const fs::path in = fs::weakly_canonical(input, error);
+    if (!error && in == out) {
+      throw InputError(PathForMessage(out_path) +
+                       ": writing the output there "
+                       "would overwrite the data set's " +
+                       kind + " file " + PathForMessage(input) +
+                       " (the reference it is compared against); choose "
+                       "another --output_dir");
+    }
+  }
 }
 
 }  // namespace ciscal

@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 #include <iostream>
 
 #include "apps/app_main.h"
@@ -37,29 +36,6 @@ DEFINE_int32(distortion_max_degree, 5,
 
 namespace ciscal {
 namespace {
-
-// The output must never replace one of the data set's own files: with
-// --output_dir=<the set's folder> it would replace the course's expected
-// output1, and the next run would compare against itself.
-void CheckNotAnInput(const std::string& out_path, const std::string& root) {
-  namespace fs = std::filesystem;
-  std::error_code error;
-  const fs::path out = fs::weakly_canonical(out_path, error);
-  if (error) return;
-  for (const char* kind : {"calbody", "calreadings", "empivot", "optpivot",
-                           "output1", "auxilliary1"}) {
-    const std::string input = root + "-" + kind + ".txt";
-    const fs::path in = fs::weakly_canonical(input, error);
-    if (!error && in == out) {
-      throw InputError(PathForMessage(out_path) +
-                       ": writing the output there "
-                       "would overwrite the data set's " +
-                       kind + " file " + PathForMessage(input) +
-                       " (the reference it is compared against); choose "
-                       "another --output_dir");
-    }
-  }
-}
 
 void PrintPost(const char* label, const PivotResult& pivot) {
   std::printf(
@@ -99,7 +75,7 @@ int Run(const std::vector<std::string>& args) {
       FileExists(auxiliary_path) ? ReadAuxiliary(auxiliary_path) : Auxiliary{};
   const std::string out_path =
       FLAGS_output_dir + "/" + BaseName(root) + "-output1.txt";
-  CheckNotAnInput(out_path, root);
+  CheckNotACourseFile(out_path, root);
   const Pa1Result result = RunPa1(input, options);
 
   CreateFolders(FLAGS_output_dir);

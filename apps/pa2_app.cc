@@ -81,15 +81,19 @@ int Run(const std::vector<std::string>& args) {
   const Pa2Input input = ReadPa2Input(root);
   const Pa2References references = ReadPa2References(input, root);
 
+  const std::string out_root = FLAGS_output_dir + "/" + BaseName(root);
+  const std::string output1_path = out_root + "-output1.txt";
+  const std::string output2_path = out_root + "-output2.txt";
+  const std::string report_path = out_root + "-report.json";
+  for (const std::string& path : {output1_path, output2_path, report_path}) {
+    CheckNotACourseFile(path, root);
+  }
+
   const Pa2Result result = RunPa2(input, options);
   const ErrorBudget budget =
       PredictNavigationError(input, options, result, budget_options);
 
   CreateFolders(FLAGS_output_dir);
-  const std::string out_root = FLAGS_output_dir + "/" + BaseName(root);
-  const std::string output1_path = out_root + "-output1.txt";
-  const std::string output2_path = out_root + "-output2.txt";
-  const std::string report_path = out_root + "-report.json";
   const Pa2Run run{root, input.pa1.empivot.frames.size(), options,
                    budget_options};
   WriteFilesTogether(

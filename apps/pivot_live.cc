@@ -106,7 +106,11 @@ int Run(const std::vector<std::string>& args) {
   options.gate = FLAGS_gate;
   options.max_kept_frames = FLAGS_max_kept_frames;
   LivePivot live(options);
-  const std::optional<OutputRequest> output = OutputRequestFromFlags({});
+  // The record is the only copy of the session: the report must not
+  // replace it.
+  const std::optional<OutputRequest> output = OutputRequestFromFlags(
+      FLAGS_record.empty() ? std::vector<std::string>{}
+                           : std::vector<std::string>{FLAGS_record});
 
   igtl::ClientSocket::Pointer socket = ConnectIgtl(host, port);
   TransformComposer composer(FLAGS_transform);

@@ -7,7 +7,7 @@ add_library(ciscal_bench STATIC
   registration_sweep.cc
 )
 target_link_libraries(ciscal_bench
-  PUBLIC ciscal_pa1 ciscal_sim
+  PUBLIC ciscal_pa1 ciscal_solvers ciscal_sim
   PRIVATE glog::glog ciscal_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(ciscal_bench PUBLIC Threads::Threads)

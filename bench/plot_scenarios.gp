@@ -35,6 +35,6 @@ set title "Post RMSE relative to the oracle (the default's weighted model, least
 set ylabel 'post RMSE / oracle'
 set logscale y
 set yrange [0.5:1000]
-methods = 'sksurgery_ransac plus_rule sphere algebraic oracle_algebraic robust_pose'
+methods = 'sksurgery_ransac plus_rule sksurgery_sphere algebraic oracle_algebraic robust_pose'
 colours = '#e6194b #f58231 #911eb4 #808000 #a9a9a9 #3cb44b'
 plot for [i=1:words(methods)] rows(word(methods, i)) using 7:xtic(1) title word(methods, i) lc rgb word(colours, i)

@@ -107,7 +107,7 @@ const std::vector<std::pair<std::string, MethodFunction>>& Methods() {
        [](const Trial& t) {
          return FromPivot(t, SolvePivotPlusRule(t.poses).pivot);
        }},
-      {"sphere",  // on the tool origins, as scikit-surgery fits it
+      {"sksurgery_sphere",  // on the tool origins, as scikit-surgery fits it
        [](const Trial& t) {
          std::vector<PointCloud> origins;
          for (const Rigid3& pose : t.poses) {

@@ -50,6 +50,7 @@ int Run(const std::vector<std::string>& args) {
   std::printf("%-28s %8s %8s %8s %8s %8s %7s %8s %7s %8s %7s\n", "scenario",
               "cov_iid", "cov_corr", "cov_head", "rms_deg", "r95_deg", "eff_fr",
               "plus_rms", "plus_no", "slicer", "sl_no");
+  CheckFlagRange("bandwidth_factor", FLAGS_bandwidth_factor, 0.1, 100.0);
   SpinAxisOptions options;
   options.correlated.bandwidth_factor = FLAGS_bandwidth_factor;
   for (const auto& [name, scenario] : scenarios) {

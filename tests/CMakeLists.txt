@@ -5,7 +5,7 @@ set(CISCAL_DATA_DIR_DEFAULT "${PROJECT_SOURCE_DIR}/../shared/data/pa1")
 
 add_library(ciscal_test_support STATIC test_support.cc)
 target_link_libraries(ciscal_test_support
-  PUBLIC ciscal_pa1 ciscal_sim glog::glog GTest::gtest GTest::gmock
+  PUBLIC ciscal_pa1 ciscal_solvers ciscal_sim glog::glog GTest::gtest GTest::gmock
   PRIVATE ciscal_warnings)
 target_compile_definitions(ciscal_test_support PRIVATE
   CISCAL_DATA_DIR_DEFAULT="${CISCAL_DATA_DIR_DEFAULT}")

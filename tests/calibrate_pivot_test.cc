@@ -116,6 +116,25 @@ TEST(CalibratePivot, RefusesBadOptionsAndRecordings) {
   options = CalibrationOptions();
   options.min_translation_mm = NAN;
   EXPECT_THROW(options.Validate(), InputError);
+  // A tracker field that would overflow its modes (these aborted before).
+  for (const double accuracy_mm :
+       std::vector<double>{1e60, NAN, -1.0, INFINITY}) {
+    options = CalibrationOptions();
+    options.tracker.clear();
+    options.pivot.tracker.accuracy_mm = accuracy_mm;
+    EXPECT_THAT([&] { options.Validate(); },
+                ::testing::ThrowsMessage<InputError>(
+                    HasSubstr("tracker accuracy must be between 0 and 100 mm")))
+        << accuracy_mm;
+  }
+  for (const double length_mm : std::vector<double>{1e-100, 0.0, NAN, 1e300}) {
+    options = CalibrationOptions();
+    options.pivot.tracker.correlation_length_mm = length_mm;
+    EXPECT_THAT([&] { options.Validate(); },
+                ::testing::ThrowsMessage<InputError>(HasSubstr(
+                    "correlation length must be between 1 and 1e6 mm")))
+        << length_mm;
+  }
   EXPECT_THAT([] { ReadPivotRecording(PivotRecordingSource()); },
               ::testing::ThrowsMessage<InputError>(
                   HasSubstr("give exactly one recording")));

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +26,39 @@ std::vector<std::string> Entries(const std::string& folder) {
   }
   std::sort(names.begin(), names.end());
   return names;
+}
+
+// A device, a FIFO or a symbolic link at the target is never replaced by the
+// written file (a rename over /dev/full used to turn it into a file).
+TEST(OutputFiles, RefusesToReplaceADeviceAFifoOrALink) {
+  TempDir dir;
+  const std::string fifo = dir.path() + "/fifo.json";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string elsewhere = dir.Write("elsewhere.txt", "not ours\n");
+  const std::string link = dir.path() + "/link.json";
+  std::filesystem::create_symlink(elsewhere, link);
+  std::vector<std::string> targets = {fifo, link};
+  const std::string device = dir.path() + "/null.json";
+  // Only root may make a device node (CI runs as root).
+  if (mknod(device.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0) {
+    targets.push_back(device);
+  }
+  for (const std::string& target : targets) {
+    EXPECT_THAT(
+        [&] { WriteFileWhole(target, "x"); },
+        testing::ThrowsMessage<InputError>(HasSubstr("refusing to replace it")))
+        << target;
+    EXPECT_FALSE(std::filesystem::is_regular_file(
+        std::filesystem::symlink_status(target)))
+        << target;
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(ReadFileToString(elsewhere), "not ours\n");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  OutputFiles folder;
+  EXPECT_THROW(folder.AddFolder(link, {{"a.txt", "a"}}), InputError);
+  // Nothing left behind but what was there.
+  EXPECT_EQ(Entries(dir.path()).size(), targets.size() + 1);
 }
 
 TEST(OutputFiles, NothingIsVisibleBeforeCommit) {

@@ -55,6 +55,19 @@ TEST_F(Pa2AppTest, WritesBothOutputsAndTheReport) {
   EXPECT_THAT(json, HasSubstr("\"error_vs_truth_mm\": "));
 }
 
+// With --output_dir the set's own folder, the outputs would replace the
+// course's expected output1 and output2 (this set has the second): refused,
+// the references kept.
+TEST_F(Pa2AppTest, RefusesToOverwriteTheReferenceOutputs) {
+  const std::string output2 = ReadFileToString(root_ + "-output2.txt");
+  const CommandResult run = RunCommand(Pa2App(Run(dir_.path() + "/my set/./")));
+  EXPECT_EQ(run.exit_code, 1) << run.output();
+  EXPECT_THAT(run.err, HasSubstr("would overwrite the data set's output1"));
+  EXPECT_EQ(ReadFileToString(root_ + "-output2.txt"), output2);
+  EXPECT_FALSE(PathExists(root_ + "-output1.txt"));
+  EXPECT_FALSE(PathExists(root_ + "-report.json"));
+}
+
 TEST_F(Pa2AppTest, SameSeedSameFiles) {
   const std::string a = dir_.path() + "/a", b = dir_.path() + "/b";
   ASSERT_EQ(RunCommand(Pa2App(Run(a))).exit_code, 0);

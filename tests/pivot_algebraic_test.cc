@@ -6,6 +6,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/pa1/pa1_pipeline.h"
 #include "ciscal/sim/synthetic.h"
+#include "ciscal/solvers/pivot/pose_spread.h"
 #include "ciscal/solvers/pivot/probe_poses.h"
 
 namespace ciscal {
@@ -56,7 +57,7 @@ TEST(PivotAlgebraic, RefusesTooLittleRotationSayingHowMuch) {
   PivotScenario scenario;
   scenario.pivot_angle_deg = 2.0;
   const SyntheticPivot rec = GeneratePivotRecording(scenario, &rng);
-  const double spread = RotationSpreadDeg(rec.poses);
+  const double spread = MaxRotationAngleDeg(rec.poses);
   ASSERT_LT(spread, 15.0);
   EXPECT_THAT([&] { SolvePivotAlgebraic(rec.poses); },
               testing::ThrowsMessage<InputError>(testing::AllOf(
@@ -86,7 +87,7 @@ TEST(PivotAlgebraic, RotationSpreadOfKnownAngles) {
         Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitY()).toRotationMatrix(),
         Vec3::Zero()));
   }
-  EXPECT_NEAR(RotationSpreadDeg(poses), 30.0, 1e-9);
+  EXPECT_NEAR(MaxRotationAngleDeg(poses), 30.0, 1e-9);
 }
 
 }  // namespace

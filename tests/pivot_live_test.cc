@@ -471,5 +471,23 @@ TEST(PivotLiveTest, ARefusedConnectionIsAOneLineError) {
   EXPECT_EQ(run.out, "");
 }
 
+// --record is the only copy of the session: an --output naming the same
+// file is refused before anything is received (it used to replace the
+// recording with the JSON report).
+TEST(PivotLiveTest, AnOutputOnTheRecordIsRefused) {
+  TempDir dir;
+  for (const std::string& output :
+       {dir.path() + "/s.igs.mha", dir.path() + "/./s.igs.mha"}) {
+    const CommandResult run = RunCommand(
+        std::string(CISCAL_PIVOT_LIVE) +
+        " --igtl=127.0.0.1:1 --transform=StylusToTracker --record='" +
+        dir.path() + "/s.igs.mha' --output='" + output +
+        "' --output_format=json");
+    EXPECT_EQ(run.exit_code, 1) << run.output();
+    EXPECT_NE(run.err.find("refusing to overwrite it"), std::string::npos)
+        << run.err << output;
+  }
+}
+
 }  // namespace
 }  // namespace ciscal

@@ -10,6 +10,7 @@
 #include "ciscal/core/error.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/solvers/pivot/pivot_algebraic.h"
+#include "ciscal/solvers/pivot/pose_spread.h"
 
 namespace ciscal {
 namespace {
@@ -30,7 +31,7 @@ TEST(PoseQuality, MeasuresRotationAndTranslationSpread) {
   const SyntheticPivot rec = Pivot(30.0, 1);
   const PoseQuality quality = MeasurePoseQuality(rec.poses);
   EXPECT_EQ(quality.num_frames, 20);
-  EXPECT_DOUBLE_EQ(quality.rotation_spread_deg, RotationSpreadDeg(rec.poses));
+  EXPECT_DOUBLE_EQ(quality.rotation_spread_deg, MaxRotationAngleDeg(rec.poses));
   // Every pose puts the tip on the post, F_k tip = R_k tip + x_k = post, so
   // two frames' translations differ by (R_j - R_i) tip.
   double largest = 0.0;
@@ -53,7 +54,7 @@ TEST(PoseQuality, TranslationSpreadIsTheLargestDistanceBetweenTwoPoses) {
 
 TEST(PoseQuality, RefusesTooLittleRotationSayingWhatWasMeasured) {
   const SyntheticPivot rec = Pivot(3.0, 2);
-  const double spread = RotationSpreadDeg(rec.poses);
+  const double spread = MaxRotationAngleDeg(rec.poses);
   ASSERT_LT(spread, 15.0);
   char measured[64];
   std::snprintf(measured, sizeof(measured), "turned through %.2f degrees",

@@ -12,5 +12,5 @@ add_library(ciscal_calib
 add_library(ciscal::calib ALIAS ciscal_calib)
 set_target_properties(ciscal_calib PROPERTIES EXPORT_NAME calib)
 target_link_libraries(ciscal_calib
-  PUBLIC ciscal_pa1
+  PUBLIC ciscal_pa1 ciscal_solvers
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)

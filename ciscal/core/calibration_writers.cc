@@ -311,8 +311,12 @@ CalibrationFormat CalibrationFormatFromPath(const std::string& path) {
 void RefuseToOverwriteInput(const std::string& path,
                             const std::vector<std::string>& inputs) {
   for (const std::string& input : inputs) {
-    std::error_code error;
-    if (path == input || std::filesystem::equivalent(path, input, error)) {
+    std::error_code error, canonical_error;
+    // Also when neither exists yet (pivot_live's record and report).
+    if (path == input || std::filesystem::equivalent(path, input, error) ||
+        (std::filesystem::weakly_canonical(path, canonical_error) ==
+             std::filesystem::weakly_canonical(input, canonical_error) &&
+         !canonical_error)) {
       throw InputError(path + ": is an input of this run (" +
                        QuoteForMessage(input, 200) +
                        "); refusing to overwrite it, choose another output");

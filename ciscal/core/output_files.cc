@@ -131,6 +131,24 @@ std::string Folder(const std::string& path) {
                    std::strerror(error));
 }
 
+// Only a regular file (or a folder, for a folder) is replaced: a device, a
+// FIFO or a symbolic link at the target is someone else's, and a rename over
+// it would destroy it.
+void RefuseSpecialTarget(const std::string& path, bool folder) {
+  struct stat info;
+  if (lstat(path.c_str(), &info) != 0) return;  // a new name
+  const char* kind = S_ISLNK(info.st_mode)    ? "a symbolic link"
+                     : S_ISCHR(info.st_mode)  ? "a character device"
+                     : S_ISBLK(info.st_mode)  ? "a block device"
+                     : S_ISFIFO(info.st_mode) ? "a FIFO"
+                     : S_ISSOCK(info.st_mode) ? "a socket"
+                                              : nullptr;
+  if (kind == nullptr) return;
+  throw InputError(PathForMessage(path) + ": is " + kind + ", not a " +
+                   (folder ? "folder" : "regular file") +
+                   "; refusing to replace it (choose another output)");
+}
+
 void WriteAll(int fd, const std::string& content, const std::string& target) {
   size_t done = 0;
   while (done < content.size()) {
@@ -166,6 +184,7 @@ void OutputFiles::Discard() {
 }
 
 void OutputFiles::Add(const std::string& path, const std::string& content) {
+  RefuseSpecialTarget(path, /*folder=*/false);
   InstallHandlerOnce();
   std::string temporary = Folder(path) + "/.ciscal-XXXXXX";
   int fd = -1;
@@ -183,6 +202,7 @@ void OutputFiles::Add(const std::string& path, const std::string& content) {
 void OutputFiles::AddFolder(
     const std::string& path,
     const std::vector<std::pair<std::string, std::string>>& files) {
+  RefuseSpecialTarget(path, /*folder=*/true);
   InstallHandlerOnce();
   std::string temporary = Folder(path) + "/.ciscal-XXXXXX";
   {

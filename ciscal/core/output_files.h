@@ -21,7 +21,9 @@ namespace ciscal {
 // name of up to 255 bytes works. Throws InputError, naming the file, when a
 // file cannot be written or renamed; Commit first refuses a folder where a
 // file goes and a file where a folder goes, and should a rename still fail,
-// removes the targets it had renamed, so that none of the set is left.
+// removes the targets it had renamed, so that none of the set is left. A
+// target that is a device, a FIFO, a socket or a symbolic link is refused
+// (InputError) before anything is written: it is never replaced.
 class OutputFiles {
  public:
   OutputFiles() = default;

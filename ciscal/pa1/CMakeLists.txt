@@ -6,5 +6,5 @@ add_library(ciscal_pa1
 add_library(ciscal::pa1 ALIAS ciscal_pa1)
 set_target_properties(ciscal_pa1 PROPERTIES EXPORT_NAME pa1)
 target_link_libraries(ciscal_pa1
-  PUBLIC ciscal_solvers
+  PUBLIC ciscal_solvers_pivot ciscal_solvers_distortion
   PRIVATE $<BUILD_INTERFACE:ciscal_warnings>)

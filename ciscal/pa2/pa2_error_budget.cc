@@ -6,6 +6,7 @@
 #include <random>
 
 #include "ciscal/core/error.h"
+#include "ciscal/sim/random.h"
 #include "ciscal/sim/synthetic.h"
 #include "ciscal/solvers/registration/point_uncertainty.h"
 #include "ciscal/solvers/registration/registration_error_theory.h"
@@ -264,11 +265,10 @@ ErrorBudget PredictNavigationError(const Pa2Input& input,
     std::vector<Eigen::Matrix3d> second_moment(num_points,
                                                Eigen::Matrix3d::Zero());
     for (int t = 0; t < budget.trials; ++t) {
-      // Trial t of source s draws from its own stream: the figures do not
-      // depend on which sources ran before.
-      std::seed_seq seq{budget.seed, static_cast<uint64_t>(s),
-                        static_cast<uint64_t>(t)};
-      Rng rng(seq);
+      // Trial t of source s draws from its own stream (the one seeding
+      // scheme, all 64 bits of the seed): the figures do not depend on which
+      // sources ran before.
+      Rng rng = TrialRng(budget.seed, s * budget.trials + t);
       BernsteinDistortion model = fit.model;
       if (on(ErrorSource::kDistortionFit) && perturbation) {
         std::vector<CalFrame> frames = pa1.calreadings;

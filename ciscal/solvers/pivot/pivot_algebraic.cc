@@ -25,10 +25,6 @@ constexpr double kMinAxisRatio = 0.05;
 
 }  // namespace
 
-double RotationSpreadDeg(const std::vector<Rigid3>& poses) {
-  return MaxRotationAngleDeg(poses);
-}
-
 double CheckPivotPoses(const std::vector<Rigid3>& poses,
                        const PivotOptions& options) {
   options.Validate();
@@ -37,7 +33,7 @@ double CheckPivotPoses(const std::vector<Rigid3>& poses,
                      std::to_string(options.min_frames) + " frames, got " +
                      std::to_string(poses.size()));
   }
-  const double spread = RotationSpreadDeg(poses);
+  const double spread = MaxRotationAngleDeg(poses);
   if (spread < options.min_rotation_deg) {
     throw InputError(
         "too little rotation for pivot calibration: the probe turned through " +

@@ -8,9 +8,6 @@
 
 namespace ciscal {
 
-// The largest angle (degrees) between the orientations of any two poses.
-double RotationSpreadDeg(const std::vector<Rigid3>& poses);
-
 // Throws InputError unless there are enough frames with enough rotation, in
 // more than one direction (rotations about a single axis leave the tip
 // unobservable); returns the rotation spread (degrees).

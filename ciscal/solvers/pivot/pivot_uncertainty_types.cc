@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ciscal/core/error.h"
+#include "ciscal/core/string_util.h"
 
 namespace ciscal {
 namespace {
@@ -45,12 +46,18 @@ double TrackerAccuracyMm(const std::string& tracker) {
 }
 
 void ValidateTrackerErrorModel(const TrackerErrorModel& model) {
-  if (!(model.accuracy_mm >= 0.0) || !std::isfinite(model.accuracy_mm)) {
-    throw InputError("tracker accuracy must be a finite number >= 0 mm");
+  // Beyond these the field's modes overflow: a tracker is not 10 cm off, and
+  // its error does not vary over less than a millimetre.
+  if (!(model.accuracy_mm >= 0.0 && model.accuracy_mm <= 100.0)) {
+    throw InputError("tracker accuracy must be between 0 and 100 mm, got " +
+                     StringPrintf("%g", model.accuracy_mm));
   }
-  if (!(model.correlation_length_mm > 0.0) ||
-      !std::isfinite(model.correlation_length_mm)) {
-    throw InputError("tracker error correlation length must be > 0 mm");
+  if (!(model.correlation_length_mm >= 1.0 &&
+        model.correlation_length_mm <= 1e6)) {
+    throw InputError(
+        "tracker error correlation length must be between 1 and 1e6 mm, "
+        "got " +
+        StringPrintf("%g", model.correlation_length_mm));
   }
   if (model.num_modes < 1) {
     throw InputError("tracker error model needs at least 1 mode");

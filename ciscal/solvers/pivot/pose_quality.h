@@ -21,7 +21,7 @@ struct PoseQualityOptions {
 // How far a pose recording turned and moved.
 struct PoseQuality {
   int num_frames = 0;
-  double rotation_spread_deg = 0.0;  // RotationSpreadDeg
+  double rotation_spread_deg = 0.0;  // MaxRotationAngleDeg
   // The largest distance between two poses' translations (mm).
   double translation_spread_mm = 0.0;
 };

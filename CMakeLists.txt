@@ -29,6 +29,29 @@ option(CISCAL_BUILD_FUZZ
        "Build the libFuzzer targets in fuzz/ (clang; implies CISCAL_SANITIZE)"
        OFF)
 
+# The Python module (python/): on by default when pybind11 and Python 3 are
+# found, except in the sanitizer builds (an instrumented module would need
+# the sanitizer runtime preloaded into the interpreter).
+if(NOT CISCAL_SANITIZE AND NOT CISCAL_BUILD_FUZZ)
+  # Debian's interpreter: the one python3-numpy and python3-pybind11 are
+  # built for; a pyenv or venv python3 earlier on PATH lacks them.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(ciscal_python_default ON)
+else()
+  set(ciscal_python_default OFF)
+endif()
+option(CISCAL_BUILD_PYTHON
+       "Build the Python module ciscal (pybind11; off when it is missing)"
+       ${ciscal_python_default})
+
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -83,6 +106,16 @@ endif()
 if(CISCAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CISCAL_BUILD_PYTHON)
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "CISCAL_BUILD_PYTHON needs Python 3 and pybind11 "
+            "(pybind11-dev, python3-dev), and no sanitizer build")
+  endif()
+  if(CISCAL_BUILD_TESTS)
+    enable_testing()
+  endif()
+  add_subdirectory(python)
 endif()
 
 # Install and export so that find_package(ciscal) works.

@@ -1,0 +1,80 @@
+"""ciscal: pivot calibration of tracked tools, as the program pivot_app does it.
+
+    import ciscal
+    rec = ciscal.read_poses("recording/")          # any format pivot_app reads
+    cal = ciscal.pivot_calibration(rec.matrices)   # or pivot_calibration(rec)
+    cal.tip, cal.post, cal.post_semi_axes_95_mm
+    ciscal.write_calibration(cal, "tip.xml")       # PLUS, ITK, matrix, JSON
+
+Bad input raises ValueError (the library's message) or TypeError (wrong
+type, dtype or keyword). See docs/python.md.
+"""
+
+from ciscal._ciscal import (PivotCalibration, Recording, calibration_formats,
+                            default_options, pose_formats)
+from ciscal import _ciscal
+
+__all__ = [
+    "PivotCalibration", "Recording", "pivot_calibration", "read_poses",
+    "read_pivot_recording", "write_calibration", "default_options",
+    "calibration_formats", "pose_formats",
+]
+
+
+def pivot_calibration(matrices, **options):
+    """Pivot calibration of an N x 4 x 4 array of tool-to-tracker poses (mm;
+    float64 or float32, any memory order) or of a Recording.
+
+    Keywords are pivot_app's flags (method, model, registration, loss,
+    loss_scale="auto" or mm, loss_scale2, seed, noise_sigma, max_iterations,
+    min_rotation_deg, min_translation_mm, tracker, tracker_accuracy_mm,
+    tracker_correlation_mm, min_spin_deg); their defaults, default_options(),
+    are the library's CalibrationOptions{}. Returns a PivotCalibration: tip,
+    post, tip_covariance, post_covariance, tip_semi_axes_95_mm,
+    post_semi_axes_95_mm (the headline, total uncertainty), rejected,
+    residuals_mm, static, transit, loss_scale_mm, notes, to_dict() (pivot_app
+    --format=json) and report_text().
+    """
+    return _ciscal.pivot_calibration(matrices, **options)
+
+
+def read_poses(path, tool=None, transform=None, format="auto"):
+    """Reads a pose recording as pivot_app --poses does: NDI ToolTracker or
+    NDI Track CSV (`tool`: a part of the tool's name, port or serial), PLUS
+    sequences (.mha, .nrrd; `transform`, e.g. "StylusToReference", composed
+    from the file's transforms when needed), 4x4 matrices (a file or a folder
+    of files). `format`: one of pose_formats().
+
+    Returns a Recording: .matrices (N x 4 x 4 float64), .frame_ids (each
+    frame as the user knows it: file name, frame number), .frame_numbers,
+    .source, .notes. Pass it to pivot_calibration() to get exactly what
+    pivot_app reports for the file (markers of an NDI CSV included).
+    """
+    return _ciscal.read_poses(path, tool or "", transform or "", format)
+
+
+def read_pivot_recording(empivot=None, optpivot=None, calbody=None,
+                         calreadings=None, poses=None, tool=None,
+                         transform=None, format="auto", spin=None,
+                         registration=None):
+    """Reads any recording pivot_app takes, under its flag names: exactly one
+    of empivot (optionally corrected for EM distortion with calreadings and
+    calbody), optpivot with calbody, or poses; and optionally a spin
+    recording (for the full tool-tip frame). Returns a Recording for
+    pivot_calibration()."""
+    if registration is None:
+        registration = default_options()["registration"]
+    return _ciscal.read_pivot_recording(
+        empivot or "", optpivot or "", calbody or "", calreadings or "",
+        poses or "", tool or "", transform or "", format, spin or "",
+        registration)
+
+
+def write_calibration(result, path, format=None, from_frame="StylusTip",
+                      to_frame="Stylus"):
+    """Writes the calibration as pivot_app --output does: format one of
+    calibration_formats() (default: from the extension: .xml PLUS, .tfm ITK,
+    .txt/.4x4 matrix, .json the report). Refuses to overwrite the recording
+    it came from. Returns the line pivot_app prints about it."""
+    return _ciscal.write_calibration(result, path, format, from_frame,
+                                     to_frame)

@@ -1,0 +1,611 @@
+// _ciscal: the library's calibration entry points for Python (pybind11).
+// The package python/ciscal/ wraps it; this file only converts: numpy
+// arrays and keywords in, numpy arrays and the library's reports out.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ciscal/calib/calibration_output.h"
+#include "ciscal/calib/pivot_calibration.h"
+#include "ciscal/calib/pivot_recording.h"
+#include "ciscal/calib/pivot_report.h"
+#include "ciscal/core/calibration_writers.h"
+#include "ciscal/core/error.h"
+#include "ciscal/core/pose_io.h"
+#include "ciscal/core/pose_io_internal.h"
+#include "ciscal/solvers/estimators/pivot_sksurgery_ransac.h"
+#include "ciscal/solvers/optim/robust_loss.h"
+#include "ciscal/solvers/pivot/pivot_sphere.h"
+#include "ciscal/solvers/pivot/pivot_types.h"
+#include "ciscal/solvers/pivot/pivot_uncertainty_types.h"
+#include "ciscal/solvers/registration/registration.h"
+
+namespace py = pybind11;
+
+namespace ciscal {
+namespace {
+
+// A recording as Python holds it: what pivot_app would read, and the files
+// it came from (what an output must not overwrite).
+struct PyRecording {
+  PivotRecording recording;
+  std::vector<std::string> inputs;
+};
+
+struct PyCalibration {
+  PivotRecording recording;
+  PivotCalibration calibration;
+  std::vector<std::string> inputs;
+};
+
+py::array_t<double> ToArray(const Vec3& v) {
+  py::array_t<double> out(3);
+  for (int i = 0; i < 3; ++i) out.mutable_at(i) = v(i);
+  return out;
+}
+
+py::array_t<double> ToArray(const Eigen::Matrix3d& m) {
+  py::array_t<double> out({3, 3});
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.mutable_at(r, c) = m(r, c);
+  }
+  return out;
+}
+
+template <typename T>
+py::array_t<T> ToArray(const std::vector<T>& values) {
+  return py::array_t<T>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+// The uncertainty's arrays, or None when the covariance is singular (as the
+// JSON report writes null).
+py::object Covariance(const PointUncertainty& u) {
+  return u.valid ? py::object(ToArray(u.covariance)) : py::none();
+}
+py::object SemiAxes(const PointUncertainty& u) {
+  return u.valid ? py::object(ToArray(u.semi_axes_95_mm)) : py::none();
+}
+
+py::array_t<double> PosesToArray(const std::vector<Rigid3>& poses) {
+  py::array_t<double> out(
+      {static_cast<py::ssize_t>(poses.size()), py::ssize_t{4}, py::ssize_t{4}});
+  auto view = out.mutable_unchecked<3>();
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const Eigen::Matrix4d m = poses[k].matrix();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) view(k, r, c) = m(r, c);
+    }
+  }
+  return out;
+}
+
+// The poses of an N x 4 x 4 array, read in place through its strides (no
+// copy, whatever its order), each checked as the pose readers check a
+// matrix (its rotation replaced by the nearest orthonormal one, as the
+// readers do). Wrong type or dtype: TypeError; wrong shape or a bad matrix:
+// InputError (ValueError).
+template <typename T>
+std::vector<Rigid3> PosesOfArray(const py::array& array) {
+  const auto view = array.unchecked<T, 3>();
+  std::vector<Rigid3> poses(static_cast<size_t>(view.shape(0)));
+  for (py::ssize_t k = 0; k < view.shape(0); ++k) {
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) {
+        m(r, c) = static_cast<double>(view(k, r, c));
+        if (!std::isfinite(m(r, c))) {
+          throw InputError("matrix " + std::to_string(k) + ": entry (" +
+                           std::to_string(r) + ", " + std::to_string(c) +
+                           ") is not a finite number");
+        }
+      }
+    }
+    const std::string problem = pose_io_internal::ToRigid(m, &poses[k]);
+    if (!problem.empty()) {
+      throw InputError("matrix " + std::to_string(k) + " is " + problem);
+    }
+  }
+  return poses;
+}
+
+std::vector<Rigid3> PosesFromArray(const py::handle& object) {
+  if (!py::isinstance<py::array>(object)) {
+    throw py::type_error(
+        "matrices must be a numpy array of shape (N, 4, 4) or a recording "
+        "(ciscal.read_poses, ciscal.read_pivot_recording), got " +
+        std::string(py::str(py::type::of(object))));
+  }
+  const py::array array = py::reinterpret_borrow<py::array>(object);
+  const bool f64 = array.dtype().is(py::dtype::of<double>());
+  const bool f32 = array.dtype().is(py::dtype::of<float>());
+  if (!f64 && !f32) {
+    throw py::type_error("matrices must be float64 or float32, got " +
+                         std::string(py::str(array.dtype())));
+  }
+  if (array.ndim() != 3 || array.shape(1) != 4 || array.shape(2) != 4) {
+    std::string shape = "(";
+    for (py::ssize_t d = 0; d < array.ndim(); ++d) {
+      shape += (d ? ", " : "") + std::to_string(array.shape(d));
+    }
+    throw InputError("matrices must have shape (N, 4, 4), got " + shape +
+                     (array.ndim() == 1 ? ",)" : ")"));
+  }
+  return f64 ? PosesOfArray<double>(array) : PosesOfArray<float>(array);
+}
+
+// A pose recording of an array, numbered as one file of matrices is (the
+// matrix number, 0-based).
+PivotRecording RecordingFromPoses(std::vector<Rigid3> poses) {
+  PivotRecording recording;
+  recording.label = "tool";
+  recording.source =
+      "numpy array (" + std::to_string(poses.size()) + " matrices)";
+  for (size_t k = 0; k < poses.size(); ++k) {
+    recording.frame_numbers.push_back(static_cast<int>(k));
+    recording.frame_ids.push_back(std::to_string(k));
+  }
+  recording.poses = std::move(poses);
+  return recording;
+}
+
+std::string String(const py::handle& value, const std::string& name) {
+  if (!py::isinstance<py::str>(value)) {
+    throw py::type_error(name + " must be a str, got " +
+                         std::string(py::str(py::type::of(value))));
+  }
+  return value.cast<std::string>();
+}
+
+double Number(const py::handle& value, const std::string& name) {
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))) {
+    throw py::type_error(name + " must be a number, got " +
+                         std::string(py::str(py::type::of(value))));
+  }
+  return value.cast<double>();
+}
+
+int64_t Integer(const py::handle& value, const std::string& name) {
+  if (py::isinstance<py::bool_>(value) || !py::isinstance<py::int_>(value)) {
+    throw py::type_error(name + " must be an int, got " +
+                         std::string(py::str(py::type::of(value))));
+  }
+  return value.cast<int64_t>();
+}
+
+// pivot_app's flags into the options, as apps/calibration_flags.cc,
+// method_flags.cc and recording_flags.cc map them; defaults are
+// CalibrationOptions{}'s (the fields left alone).
+CalibrationOptions OptionsFromKeywords(const py::dict& keywords) {
+  CalibrationOptions options;
+  PivotCalibrationOptions& pivot = options.pivot;
+  std::optional<double> tracker_accuracy_mm;
+  for (const auto& item : keywords) {
+    const std::string key = item.first.cast<std::string>();
+    const py::handle value = item.second;
+    if (key == "method") {
+      options.method = String(value, key);
+    } else if (key == "model") {
+      options.model = String(value, key);
+    } else if (key == "registration") {
+      pivot.registration = ParseRegistrationMethod(String(value, key));
+    } else if (key == "loss") {
+      pivot.refine.loss.type = ParseLossType(String(value, key));
+    } else if (key == "loss_scale") {
+      pivot.robust.auto_scale =
+          py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
+      if (!pivot.robust.auto_scale) {
+        if (py::isinstance<py::str>(value)) {
+          throw InputError(
+              "--loss_scale must be auto or a number of mm, got \"" +
+              value.cast<std::string>() + "\"");
+        }
+        pivot.refine.loss.scale_mm = Number(value, key);
+      }
+    } else if (key == "loss_scale2") {
+      pivot.refine.loss.scale2_mm = Number(value, key);
+    } else if (key == "seed") {
+      const int64_t seed = Integer(value, key);
+      if (seed < 0) throw InputError("--seed must be >= 0");
+      pivot.robust.seed = static_cast<uint64_t>(seed);
+    } else if (key == "noise_sigma") {
+      pivot.refine.noise_sigma_mm = Number(value, key);
+    } else if (key == "max_iterations") {
+      const int64_t n = Integer(value, key);
+      if (n < INT32_MIN || n > INT32_MAX) {
+        throw InputError("--max_iterations is out of range");
+      }
+      pivot.refine.max_iterations = static_cast<int>(n);
+    } else if (key == "min_rotation_deg") {
+      pivot.pivot.min_rotation_deg = Number(value, key);
+    } else if (key == "min_translation_mm") {
+      options.min_translation_mm = Number(value, key);
+    } else if (key == "tracker") {
+      options.tracker = String(value, key);
+    } else if (key == "tracker_accuracy_mm") {
+      tracker_accuracy_mm = Number(value, key);
+    } else if (key == "tracker_correlation_mm") {
+      pivot.tracker.correlation_length_mm = Number(value, key);
+    } else if (key == "min_spin_deg") {
+      options.spin.min_spin_deg = Number(value, key);
+    } else {
+      throw py::type_error(
+          "pivot_calibration() got an unexpected keyword "
+          "argument '" +
+          key + "'");
+    }
+  }
+  if (tracker_accuracy_mm && *tracker_accuracy_mm >= 0.0) {
+    TrackerAccuracyMm(options.tracker);  // still a valid name
+    options.tracker.clear();
+    pivot.tracker.accuracy_mm = *tracker_accuracy_mm;
+  }
+  options.Validate();
+  return options;
+}
+
+// The defaults, under pivot_app's flag names, read from the struct.
+py::dict DefaultOptions() {
+  const CalibrationOptions d;
+  py::dict out;
+  out["method"] = d.method;
+  out["model"] = d.model;
+  out["registration"] = RegistrationMethodName(d.pivot.registration);
+  out["loss"] = LossTypeToString(d.pivot.refine.loss.type);
+  if (d.pivot.robust.auto_scale) {
+    out["loss_scale"] = "auto";
+  } else {
+    out["loss_scale"] = d.pivot.refine.loss.scale_mm;
+  }
+  out["loss_scale2"] = d.pivot.refine.loss.scale2_mm;
+  out["seed"] = d.pivot.robust.seed;
+  out["noise_sigma"] = d.pivot.refine.noise_sigma_mm;
+  out["max_iterations"] = d.pivot.refine.max_iterations;
+  out["min_rotation_deg"] = d.pivot.pivot.min_rotation_deg;
+  out["min_translation_mm"] = d.min_translation_mm;
+  out["tracker"] = d.tracker;
+  out["tracker_accuracy_mm"] = -1.0;  // pivot_app's: negative, --tracker's
+  out["tracker_correlation_mm"] = d.pivot.tracker.correlation_length_mm;
+  out["min_spin_deg"] = d.spin.min_spin_deg;
+  return out;
+}
+
+PyCalibration Calibrate(const py::object& input, const py::dict& keywords) {
+  const CalibrationOptions options = OptionsFromKeywords(keywords);
+  PyCalibration result;
+  if (py::isinstance<PyRecording>(input)) {
+    const PyRecording& read = input.cast<const PyRecording&>();
+    result.recording = read.recording;
+    result.inputs = read.inputs;
+  } else {
+    result.recording = RecordingFromPoses(PosesFromArray(input));
+  }
+  py::gil_scoped_release release;
+  result.calibration = CalibratePivot(result.recording, options);
+  return result;
+}
+
+PyRecording ReadPoseFile(const std::string& path, const std::string& tool,
+                         const std::string& transform,
+                         const std::string& format) {
+  PivotRecordingSource source;
+  source.poses = path;
+  source.pose.tool = tool;
+  source.pose.transform_name = transform;
+  source.pose.format = ParsePoseFormat(format);
+  PyRecording out;
+  out.inputs = source.Paths();
+  py::gil_scoped_release release;
+  out.recording = ReadPivotRecording(source);
+  return out;
+}
+
+PyRecording ReadRecording(const std::string& empivot,
+                          const std::string& optpivot,
+                          const std::string& calbody,
+                          const std::string& calreadings,
+                          const std::string& poses, const std::string& tool,
+                          const std::string& transform,
+                          const std::string& format, const std::string& spin,
+                          const std::string& registration) {
+  PivotRecordingSource source;
+  source.empivot = empivot;
+  source.optpivot = optpivot;
+  source.calbody = calbody;
+  source.calreadings = calreadings;
+  source.poses = poses;
+  source.pose.tool = tool;
+  source.pose.transform_name = transform;
+  source.pose.format = ParsePoseFormat(format);
+  source.spin = spin;
+  const RegistrationMethod method = ParseRegistrationMethod(registration);
+  PyRecording out;
+  out.inputs = source.Paths();
+  py::gil_scoped_release release;
+  out.recording = ReadPivotRecording(source, method);
+  return out;
+}
+
+// pivot_app --output: the same request, check and writer.
+std::string WriteCalibration(const PyCalibration& result,
+                             const std::string& path, const py::object& format,
+                             const std::string& from_frame,
+                             const std::string& to_frame) {
+  OutputRequest request;
+  request.path = path;
+  request.format = format.is_none()
+                       ? CalibrationFormatFromPath(path)
+                       : ParseCalibrationFormat(String(format, "format"));
+  request.from_frame = from_frame;
+  request.to_frame = to_frame;
+  CheckOutputRequest(request, result.inputs);
+  const PivotCalibration& calibration = result.calibration;
+  const std::optional<SpinCalibration>& spin = calibration.spin;
+  const std::string json = request.format == CalibrationFormat::kJson
+                               ? PivotReportJson(result.recording, calibration)
+                               : std::string();
+  return WriteOutput(
+      request, calibration.estimate.pivot.tip,
+      calibration.estimate.pivot.rms_mm,
+      result.recording.source +
+          (spin ? "; shaft axis from " + spin->source : ""),
+      json, result.inputs,
+      spin ? std::optional<Eigen::Matrix3d>(spin->tip_rotation) : std::nullopt);
+}
+
+py::tuple SksurgeryRansac(const py::object& matrices, int iterations,
+                          double threshold_mm, double consensus_fraction,
+                          uint64_t seed) {
+  const std::vector<Rigid3> poses = PosesFromArray(matrices);
+  SksurgeryRansacOptions options;
+  options.iterations = iterations;
+  options.threshold_mm = threshold_mm;
+  options.consensus_fraction = consensus_fraction;
+  options.seed = seed;
+  SksurgeryRansacResult result;
+  {
+    py::gil_scoped_release release;
+    result = SolvePivotSksurgeryRansac(poses, options);
+  }
+  return py::make_tuple(ToArray(result.pivot.tip), ToArray(result.pivot.post),
+                        ToArray(result.inlier_frames),
+                        ToArray(result.pivot.frame_residuals_mm));
+}
+
+// The sphere fit on the tool origins' trajectory (one "marker" per frame,
+// the pose's translation), as scikit-surgery fits the matrices'
+// translations.
+py::tuple OriginSphere(const py::object& matrices) {
+  const std::vector<Rigid3> poses = PosesFromArray(matrices);
+  std::vector<PointCloud> frames;
+  for (const Rigid3& pose : poses) {
+    frames.emplace_back(Eigen::Matrix3Xd(pose.translation()));
+  }
+  PivotResult result;
+  {
+    py::gil_scoped_release release;
+    result = SolvePivotSphere(frames, poses, PivotOptions{});
+  }
+  return py::make_tuple(ToArray(result.tip), ToArray(result.post),
+                        ToArray(result.frame_residuals_mm));
+}
+
+// The C++ call alone, for the overhead benchmark: seconds per call of
+// CalibratePivot on the array's poses (converted once), the fastest of
+// `repeats` calls.
+double TimeCppCalibration(const py::object& matrices, int repeats) {
+  const PivotRecording recording = RecordingFromPoses(PosesFromArray(matrices));
+  const CalibrationOptions options;
+  py::gil_scoped_release release;
+  double best = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const PivotCalibration calibration = CalibratePivot(recording, options);
+    const std::chrono::duration<double> took =
+        std::chrono::steady_clock::now() - start;
+    if (calibration.estimate.pivot.frame_residuals_mm.empty()) return -1.0;
+    best = std::min(best, took.count());
+  }
+  return best;
+}
+
+}  // namespace
+}  // namespace ciscal
+
+PYBIND11_MODULE(_ciscal, m) {
+  using namespace ciscal;
+  m.doc() = "ciscal's calibration library (use the package ciscal).";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& error) {
+      PyErr_SetString(PyExc_ValueError, error.what());
+    }
+  });
+
+  py::class_<PyRecording>(m, "Recording",
+                          "A recording as pivot_app reads it (opaque; pass "
+                          "it to pivot_calibration).")
+      .def_property_readonly(
+          "matrices",
+          [](const PyRecording& r) { return PosesToArray(r.recording.poses); },
+          "The poses, N x 4 x 4 float64 (empty for a marker recording).")
+      .def_property_readonly(
+          "frame_ids",
+          [](const PyRecording& r) { return r.recording.frame_ids; },
+          "Each pose's frame as the user knows it (file name, frame number).")
+      .def_property_readonly(
+          "frame_numbers",
+          [](const PyRecording& r) {
+            return ToArray(r.recording.frame_numbers);
+          },
+          "Each pose's frame in the source (0-based).")
+      .def_property_readonly(
+          "source", [](const PyRecording& r) { return r.recording.source; })
+      .def_property_readonly(
+          "label", [](const PyRecording& r) { return r.recording.label; })
+      .def_property_readonly(
+          "notes", [](const PyRecording& r) { return r.recording.notes; })
+      .def_property_readonly(
+          "num_marker_frames",
+          [](const PyRecording& r) { return r.recording.frames.size(); })
+      .def("__repr__", [](const PyRecording& r) {
+        return "<ciscal.Recording " + r.recording.source + ", " +
+               std::to_string(r.recording.is_pose_recording()
+                                  ? r.recording.poses.size()
+                                  : r.recording.frames.size()) +
+               " frames>";
+      });
+
+  py::class_<PyCalibration>(m, "PivotCalibration",
+                            "What pivot_app reports: tip (tool frame, mm), "
+                            "post (tracker frame, mm), their headline "
+                            "uncertainty and the quality report.")
+      .def_property_readonly("tip",
+                             [](const PyCalibration& c) {
+                               return ToArray(c.calibration.estimate.pivot.tip);
+                             })
+      .def_property_readonly(
+          "post",
+          [](const PyCalibration& c) {
+            return ToArray(c.calibration.estimate.pivot.post);
+          })
+      .def_property_readonly(
+          "tip_covariance",
+          [](const PyCalibration& c) {
+            return Covariance(HeadlineTip(c.calibration.estimate));
+          })
+      .def_property_readonly(
+          "post_covariance",
+          [](const PyCalibration& c) {
+            return Covariance(HeadlinePost(c.calibration.estimate));
+          })
+      .def_property_readonly(
+          "tip_semi_axes_95_mm",
+          [](const PyCalibration& c) {
+            return SemiAxes(HeadlineTip(c.calibration.estimate));
+          })
+      .def_property_readonly(
+          "post_semi_axes_95_mm",
+          [](const PyCalibration& c) {
+            return SemiAxes(HeadlinePost(c.calibration.estimate));
+          })
+      .def_property_readonly(
+          "rejected",
+          [](const PyCalibration& c) {
+            return ToArray(c.calibration.estimate.rejected_frames);
+          })
+      .def_property_readonly(
+          "residuals_mm",
+          [](const PyCalibration& c) {
+            return ToArray(c.calibration.estimate.pivot.frame_residuals_mm);
+          })
+      .def_property_readonly("rms_mm",
+                             [](const PyCalibration& c) {
+                               return c.calibration.estimate.pivot.rms_mm;
+                             })
+      .def_property_readonly(
+          "static",
+          [](const PyCalibration& c) {
+            return ToArray(c.calibration.hygiene
+                               ? c.calibration.hygiene->static_frames
+                               : std::vector<int>());
+          })
+      .def_property_readonly(
+          "transit",
+          [](const PyCalibration& c) {
+            return ToArray(c.calibration.hygiene
+                               ? c.calibration.hygiene->transit_frames
+                               : std::vector<int>());
+          })
+      .def_property_readonly(
+          "loss_scale_mm",
+          [](const PyCalibration& c) {
+            const PivotEstimate& e = c.calibration.estimate;
+            return e.robust.used ? e.robust.loss.scale_mm
+                                 : c.calibration.options.refine.loss.scale_mm;
+          })
+      .def_property_readonly(
+          "method",
+          [](const PyCalibration& c) { return c.calibration.method->id; },
+          "The registry id of the method that ran.")
+      .def_property_readonly(
+          "notes", [](const PyCalibration& c) { return c.recording.notes; })
+      .def(
+          "report_json",
+          [](const PyCalibration& c) {
+            return PivotReportJson(c.recording, c.calibration);
+          },
+          "pivot_app --format=json's report.")
+      .def(
+          "report_text",
+          [](const PyCalibration& c) {
+            return PivotReportText(c.recording, c.calibration);
+          },
+          "pivot_app's report for people.")
+      .def(
+          "to_dict",
+          [](const PyCalibration& c) {
+            return py::module_::import("json").attr("loads")(
+                PivotReportJson(c.recording, c.calibration));
+          },
+          "The JSON report as a dict.")
+      .def("__repr__", [](const PyCalibration& c) {
+        const Vec3& t = c.calibration.estimate.pivot.tip;
+        const Vec3& p = c.calibration.estimate.pivot.post;
+        char text[200];
+        std::snprintf(text, sizeof(text),
+                      "<ciscal.PivotCalibration tip (%.4f, %.4f, %.4f) post "
+                      "(%.4f, %.4f, %.4f) mm>",
+                      t.x(), t.y(), t.z(), p.x(), p.y(), p.z());
+        return std::string(text);
+      });
+
+  m.def(
+      "pivot_calibration",
+      [](const py::object& input, const py::kwargs& keywords) {
+        return Calibrate(input, keywords);
+      },
+      py::arg("matrices"));
+  m.def("default_options", &DefaultOptions);
+  m.def("read_poses", &ReadPoseFile, py::arg("path"), py::arg("tool") = "",
+        py::arg("transform") = "", py::arg("format") = "auto");
+  m.def("read_pivot_recording", &ReadRecording, py::arg("empivot") = "",
+        py::arg("optpivot") = "", py::arg("calbody") = "",
+        py::arg("calreadings") = "", py::arg("poses") = "",
+        py::arg("tool") = "", py::arg("transform") = "",
+        py::arg("format") = "auto", py::arg("spin") = "",
+        py::arg("registration") =
+            RegistrationMethodName(CalibrationOptions().pivot.registration));
+  m.def("write_calibration", &WriteCalibration, py::arg("result"),
+        py::arg("path"), py::arg("format") = py::none(),
+        py::arg("from_frame") = "StylusTip", py::arg("to_frame") = "Stylus");
+  m.def("calibration_formats", [] {
+    std::vector<std::string> names;
+    for (const CalibrationFormatInfo& f : CalibrationFormats()) {
+      names.push_back(f.name);
+    }
+    return names;
+  });
+  m.def("pose_formats", [] {
+    std::vector<std::string> names = {"auto"};
+    for (const PoseFormatInfo& f : PoseFormats()) names.push_back(f.name);
+    return names;
+  });
+  m.def("_sksurgery_ransac", &SksurgeryRansac, py::arg("matrices"),
+        py::arg("iterations"), py::arg("threshold_mm"),
+        py::arg("consensus_fraction"), py::arg("seed"));
+  m.def("_origin_sphere", &OriginSphere, py::arg("matrices"));
+  m.def("_time_cpp_calibration", &TimeCppCalibration, py::arg("matrices"),
+        py::arg("repeats"));
+}

@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make libeigen3-dev libceres-dev libgflags-dev
           libgoogle-glog-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          libopenigtlink-dev python3)
+          libopenigtlink-dev python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest)
 # The fuzz targets (fuzz/run.sh) need clang and its libFuzzer runtime.
 if [ "${CISCAL_FUZZ:-0}" = 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev)

@@ -3,6 +3,7 @@
 import glob
 import json
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -12,6 +13,7 @@ import ciscal
 from conftest import app_json
 
 TOL_MM = 1e-9
+DATE = re.compile(r' Date="[0-9_]*"')
 
 
 def load_matrices(folder):
@@ -166,7 +168,9 @@ def test_write_calibration_as_pivot_app(real_dir, pivot_app, tmp_path):
         pivot_app("--poses=" + real_dir, "--output=" + str(theirs),
                   "--output_format=" + name, "--from_frame=Tip",
                   "--to_frame=Pointer")
-        assert ours.read_bytes() == theirs.read_bytes(), name
+        # PLUS's element carries the time it was written.
+        assert (DATE.sub("", ours.read_text()) ==
+                DATE.sub("", theirs.read_text())), name
     # From the extension.
     ciscal.write_calibration(cal, str(tmp_path / "tip.xml"))
     assert "<Transform" in (tmp_path / "tip.xml").read_text()

@@ -31,11 +31,13 @@ if(CISCAL_BUILD_TESTS)
   set(ciscal_python_test_env
       PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}
       CISCAL_DATA_DIR_DEFAULT=${PROJECT_SOURCE_DIR}/../shared/data/pa1)
-  if(TARGET pivot_app)
-    list(APPEND ciscal_python_test_env
-         CISCAL_PIVOT_APP=$<TARGET_FILE:pivot_app>)
-  endif()
-  foreach(name module sksurgery bad_input)
+  foreach(app pivot_app register_app)
+    if(TARGET ${app})
+      string(TOUPPER ${app} name)
+      list(APPEND ciscal_python_test_env CISCAL_${name}=$<TARGET_FILE:${app}>)
+    endif()
+  endforeach()
+  foreach(name module sksurgery bad_input landmarks)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${name}.py)

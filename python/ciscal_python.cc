@@ -16,18 +16,23 @@
 #include <vector>
 
 #include "ciscal/calib/calibration_output.h"
+#include "ciscal/calib/digitization_report.h"
 #include "ciscal/calib/pivot_calibration.h"
 #include "ciscal/calib/pivot_recording.h"
 #include "ciscal/calib/pivot_report.h"
 #include "ciscal/core/calibration_writers.h"
 #include "ciscal/core/error.h"
+#include "ciscal/core/point_list_io.h"
 #include "ciscal/core/pose_io.h"
 #include "ciscal/core/pose_io_internal.h"
+#include "ciscal/core/text_reader.h"
+#include "ciscal/solvers/digitization/landmark_digitization.h"
 #include "ciscal/solvers/estimators/pivot_sksurgery_ransac.h"
 #include "ciscal/solvers/optim/robust_loss.h"
 #include "ciscal/solvers/pivot/pivot_sphere.h"
 #include "ciscal/solvers/pivot/pivot_types.h"
 #include "ciscal/solvers/pivot/pivot_uncertainty_types.h"
+#include "ciscal/solvers/registration/landmark_registration.h"
 #include "ciscal/solvers/registration/registration.h"
 
 namespace py = pybind11;
@@ -419,6 +424,188 @@ double TimeCppCalibration(const py::object& matrices, int repeats) {
   return best;
 }
 
+// pivot_app --pivots: one tip and every post of a landmark-digitizing
+// recording, its options mapped as pivot_app maps its flags.
+struct PyDigitization {
+  PivotRecording recording;
+  DigitizationOptions options;
+  LandmarkDigitization result;
+};
+
+PyDigitization Digitize(const py::object& input, const py::object& posts,
+                        const py::object& tip, const py::object& frame_rate_hz,
+                        const py::object& pivot_gate_mm,
+                        const py::object& min_shaft_motion_mm,
+                        const py::dict& keywords) {
+  const CalibrationOptions calibration = OptionsFromKeywords(keywords);
+  PyDigitization out;
+  PivotRecording read;
+  if (py::isinstance<PyRecording>(input)) {
+    read = input.cast<const PyRecording&>().recording;
+  } else {
+    read = RecordingFromPoses(PosesFromArray(input));
+  }
+  const bool pose_recording = read.is_pose_recording();
+  if (calibration.method != "robust") {
+    throw InputError(
+        "--pivots runs the robust pose model (--model=pose) or marker model "
+        "(--model=markers); it takes no --method");
+  }
+  DigitizationOptions& options = out.options;
+  options.model =
+      !calibration.model.empty()
+          ? ParseDigitizationModel(calibration.model)
+          : (!pose_recording && tip.is_none() ? DigitizationModel::kMarkers
+                                              : DigitizationModel::kPose);
+  if (!(py::isinstance<py::str>(posts) &&
+        posts.cast<std::string>() == "auto")) {
+    const int64_t n =
+        py::isinstance<py::str>(posts) ? 0 : Integer(posts, "posts");
+    if (n < 1 || n > 10000) {
+      throw InputError(
+          "--pivots must be auto or a number of posts >= 1, got \"" +
+          std::string(py::str(posts)) + "\"");
+    }
+    options.required_posts = static_cast<int>(n);
+  }
+  if (!tip.is_none()) {
+    const std::vector<double> xyz = tip.cast<std::vector<double>>();
+    if (xyz.size() != 3 || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) ||
+        !std::isfinite(xyz[2])) {
+      throw InputError("--tip must be x,y,z in mm, got \"" +
+                       std::string(py::str(tip)) + "\"");
+    }
+    options.solve.known_tip = Vec3(xyz[0], xyz[1], xyz[2]);
+  }
+  if (!frame_rate_hz.is_none()) {
+    options.episodes.frame_rate_hz = Number(frame_rate_hz, "frame_rate_hz");
+  }
+  if (!pivot_gate_mm.is_none()) {
+    options.episodes.gate_mm = Number(pivot_gate_mm, "pivot_gate_mm");
+  }
+  if (!min_shaft_motion_mm.is_none()) {
+    options.episodes.min_shaft_motion_mm =
+        Number(min_shaft_motion_mm, "min_shaft_motion_mm");
+  }
+  const PivotCalibrationOptions resolved =
+      MethodOptions(calibration, pose_recording);
+  options.solve.loss = resolved.refine.loss;
+  options.solve.auto_scale = resolved.robust.auto_scale;
+  options.solve.tracker = resolved.tracker;
+  options.Validate();
+  py::gil_scoped_release release;
+  const bool markers = options.model == DigitizationModel::kMarkers;
+  if (pose_recording) CheckPoseRecordingQuality(read.poses, calibration);
+  out.recording = DigitizationRecording(std::move(read), markers,
+                                        calibration.pivot.registration);
+  out.result = DigitizeLandmarks(
+      out.recording.poses, options,
+      markers ? out.recording.frames : std::vector<PointCloud>());
+  return out;
+}
+
+// A point list of a path (any format register_app reads) or of an N x 3
+// array (with optional labels).
+PointList PointListOf(const py::object& input, const py::object& labels,
+                      const std::string& name) {
+  if (py::isinstance<py::str>(input)) {
+    if (!labels.is_none()) {
+      throw py::type_error(name + "_labels go with an array, not a file");
+    }
+    return ReadPointList(input.cast<std::string>());
+  }
+  if (!py::isinstance<py::array>(input)) {
+    throw py::type_error(name + " must be a path or an (N, 3) array, got " +
+                         std::string(py::str(py::type::of(input))));
+  }
+  const py::array array = py::reinterpret_borrow<py::array>(input);
+  if (!array.dtype().is(py::dtype::of<double>()) &&
+      !array.dtype().is(py::dtype::of<float>())) {
+    throw py::type_error(name + " must be float64 or float32, got " +
+                         std::string(py::str(array.dtype())));
+  }
+  if (array.ndim() != 2 || array.shape(1) != 3) {
+    throw InputError(name + " must have shape (N, 3)");
+  }
+  const py::array_t<double> values =
+      py::array_t<double>::ensure(array);  // float32: converted
+  const auto view = values.unchecked<2>();
+  PointList list;
+  list.source = name + " (numpy array)";
+  Eigen::Matrix3Xd points(3, view.shape(0));
+  for (py::ssize_t i = 0; i < view.shape(0); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      points(a, i) = view(i, a);
+      if (!std::isfinite(points(a, i))) {
+        throw InputError(name + " point " + std::to_string(i) +
+                         " is not finite");
+      }
+    }
+  }
+  list.points = PointCloud(points);
+  if (!labels.is_none()) {
+    list.labels = labels.cast<std::vector<std::string>>();
+    if (static_cast<py::ssize_t>(list.labels.size()) != view.shape(0)) {
+      throw InputError(name + "_labels must have one label per point");
+    }
+  }
+  return list;
+}
+
+// register_app on point lists: its options (defaults from
+// LandmarkRegistrationOptions{}) and checks.
+LandmarkRegistration RegisterPointLists(
+    const py::object& moving, const py::object& fixed,
+    const py::object& targets, const py::object& covariances,
+    const py::object& moving_labels, const py::object& fixed_labels,
+    const std::string& registration, bool refine, const std::string& loss,
+    double loss_scale, double fle_mm, const std::string& targets_frame,
+    bool exclude_outliers, double outlier_factor) {
+  if (targets_frame != "fixed" && targets_frame != "moving") {
+    throw InputError("unknown --targets_frame \"" + targets_frame +
+                     "\"; valid: fixed, moving");
+  }
+  if (!refine && loss != "trivial") {
+    throw InputError("--loss goes with --refine");
+  }
+  if (!(outlier_factor > 1.0)) {
+    throw InputError("--outlier_factor must be above 1");
+  }
+  LandmarkRegistrationOptions options;
+  options.registration.method = ParseRegistrationMethod(registration);
+  options.registration.refine = refine;
+  options.registration.refine_options.loss.type = ParseLossType(loss);
+  options.registration.refine_options.loss.scale_mm = loss_scale;
+  options.exclude_outliers = exclude_outliers;
+  options.outlier_rule.factor = outlier_factor;
+  options.fle_rms_mm = fle_mm;
+  options.targets_in_moving = targets_frame == "moving";
+  options.registration.Validate();
+  const PointList moving_list = PointListOf(moving, moving_labels, "moving");
+  const PointList fixed_list = PointListOf(fixed, fixed_labels, "fixed");
+  std::optional<PointList> target_list;
+  if (!targets.is_none()) {
+    target_list = PointListOf(targets, py::none(), "targets");
+  }
+  std::optional<PointCovariances> covariance_list;
+  if (!covariances.is_none()) {
+    covariance_list = ReadPointCovariances(String(covariances, "covariances"));
+  }
+  py::gil_scoped_release release;
+  return RegisterLandmarks(moving_list, fixed_list,
+                           covariance_list ? &*covariance_list : nullptr,
+                           target_list ? &*target_list : nullptr, options);
+}
+
+py::array_t<double> ToArray(const Rigid3& pose) {
+  py::array_t<double> out({4, 4});
+  const Eigen::Matrix4d m = pose.matrix();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) out.mutable_at(r, c) = m(r, c);
+  }
+  return out;
+}
+
 }  // namespace
 }  // namespace ciscal
 
@@ -602,6 +789,156 @@ PYBIND11_MODULE(_ciscal, m) {
     for (const PoseFormatInfo& f : PoseFormats()) names.push_back(f.name);
     return names;
   });
+  py::class_<PyDigitization>(m, "Digitization",
+                             "pivot_app --pivots: one tip and the posts.")
+      .def_property_readonly("tip",
+                             [](const PyDigitization& d) {
+                               return ToArray(d.result.estimate.tip);
+                             })
+      .def_property_readonly(
+          "posts",
+          [](const PyDigitization& d) {
+            const std::vector<Vec3>& posts = d.result.estimate.posts;
+            py::array_t<double> out(
+                {static_cast<py::ssize_t>(posts.size()), py::ssize_t{3}});
+            for (size_t i = 0; i < posts.size(); ++i) {
+              for (int a = 0; a < 3; ++a) out.mutable_at(i, a) = posts[i](a);
+            }
+            return out;
+          },
+          "P x 3, in order of first visit (tracker frame, mm).")
+      .def_property_readonly(
+          "tip_semi_axes_95_mm",
+          [](const PyDigitization& d) {
+            return SemiAxes(d.result.estimate.tip_uncertainty);
+          })
+      .def_property_readonly("post_semi_axes_95_mm",
+                             [](const PyDigitization& d) {
+                               py::list out;
+                               for (const PointUncertainty& u :
+                                    d.result.estimate.post_uncertainty) {
+                                 out.append(SemiAxes(u));
+                               }
+                               return out;
+                             })
+      .def_property_readonly(
+          "rejected",
+          [](const PyDigitization& d) {
+            return ToArray(d.result.estimate.rejected_frames);
+          })
+      .def_property_readonly(
+          "residuals_mm",
+          [](const PyDigitization& d) {
+            return ToArray(d.result.estimate.frame_residuals_mm);
+          })
+      .def("report_json",
+           [](const PyDigitization& d) {
+             return DigitizationReportJson(d.recording, d.options, d.result);
+           })
+      .def("report_text",
+           [](const PyDigitization& d) {
+             return DigitizationReportText(d.recording, d.options, d.result);
+           })
+      .def("to_dict", [](const PyDigitization& d) {
+        return py::module_::import("json").attr("loads")(
+            DigitizationReportJson(d.recording, d.options, d.result));
+      });
+
+  py::class_<LandmarkRegistration>(
+      m, "LandmarkRegistration",
+      "register_app: moving onto fixed, FRE, leave-one-out, TRE.")
+      .def_property_readonly("moving_to_fixed",
+                             [](const LandmarkRegistration& r) {
+                               return ToArray(r.fit.moving_to_fixed);
+                             })
+      .def_property_readonly(
+          "fre_rms_mm",
+          [](const LandmarkRegistration& r) { return r.fit.fre_rms_mm; })
+      .def_property_readonly(
+          "residuals_mm",
+          [](const LandmarkRegistration& r) {
+            return ToArray(r.fit.residuals_mm);
+          },
+          "Per kept pair, in the order of `kept`.")
+      .def_property_readonly(
+          "leave_one_out_mm",
+          [](const LandmarkRegistration& r) { return r.leave_one_out_mm; },
+          "Per kept pair; None where it cannot be computed.")
+      .def_property_readonly(
+          "kept",
+          [](const LandmarkRegistration& r) {
+            return ToArray(r.exclusion.kept);
+          },
+          "Indices into `pairs`.")
+      .def_property_readonly("excluded",
+                             [](const LandmarkRegistration& r) {
+                               return ToArray(r.exclusion.excluded);
+                             })
+      .def_property_readonly(
+          "pairs",
+          [](const LandmarkRegistration& r) {
+            py::list out;
+            for (const LandmarkPair& p : r.pairs) {
+              out.append(py::make_tuple(p.moving, p.fixed, p.label));
+            }
+            return out;
+          },
+          "(moving index, fixed index, label) per pair.")
+      .def_property_readonly(
+          "fle_rms_mm",
+          [](const LandmarkRegistration& r) { return r.fle_rms_mm; })
+      .def_property_readonly(
+          "fle_estimated",
+          [](const LandmarkRegistration& r) { return r.fle_estimated; })
+      .def_property_readonly(
+          "predicted_fre_rms_mm",
+          [](const LandmarkRegistration& r) { return r.predicted_fre_rms_mm; })
+      .def_property_readonly("targets", [](const LandmarkRegistration& r) {
+        py::list out;
+        for (const TargetPrediction& t : r.targets) {
+          py::dict d;
+          d["label"] = t.label;
+          d["fixed_mm"] = ToArray(t.fixed_mm);
+          d["tre_rms_mm"] = t.tre_rms_mm;
+          if (t.covariance_mm2) {
+            d["tre_covariance_mm2"] = ToArray(*t.covariance_mm2);
+            d["tre_rms_anisotropic_mm"] = t.tre_rms_anisotropic_mm;
+          }
+          out.append(d);
+        }
+        return out;
+      });
+
+  m.def(
+      "digitize",
+      [](const py::object& input, const py::object& posts,
+         const py::object& tip, const py::object& frame_rate_hz,
+         const py::object& pivot_gate_mm, const py::object& min_shaft_motion_mm,
+         const py::kwargs& keywords) {
+        return Digitize(input, posts, tip, frame_rate_hz, pivot_gate_mm,
+                        min_shaft_motion_mm, keywords);
+      },
+      py::arg("matrices"), py::arg("posts") = "auto",
+      py::arg("tip") = py::none(), py::arg("frame_rate_hz") = py::none(),
+      py::arg("pivot_gate_mm") = py::none(),
+      py::arg("min_shaft_motion_mm") = py::none());
+  {
+    const LandmarkRegistrationOptions d;
+    m.def(
+        "register", &RegisterPointLists, py::arg("moving"), py::arg("fixed"),
+        py::arg("targets") = py::none(), py::arg("covariances") = py::none(),
+        py::arg("moving_labels") = py::none(),
+        py::arg("fixed_labels") = py::none(),
+        py::arg("registration") = RegistrationMethodName(d.registration.method),
+        py::arg("refine") = d.registration.refine,
+        py::arg("loss") =
+            LossTypeToString(d.registration.refine_options.loss.type),
+        py::arg("loss_scale") = d.registration.refine_options.loss.scale_mm,
+        py::arg("fle_mm") = d.fle_rms_mm,
+        py::arg("targets_frame") = d.targets_in_moving ? "moving" : "fixed",
+        py::arg("exclude_outliers") = d.exclude_outliers,
+        py::arg("outlier_factor") = d.outlier_rule.factor);
+  }
   m.def("_sksurgery_ransac", &SksurgeryRansac, py::arg("matrices"),
         py::arg("iterations"), py::arg("threshold_mm"),
         py::arg("consensus_fraction"), py::arg("seed"));

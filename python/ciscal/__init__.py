@@ -10,14 +10,16 @@ Bad input raises ValueError (the library's message) or TypeError (wrong
 type, dtype or keyword). See docs/python.md.
 """
 
-from ciscal._ciscal import (PivotCalibration, Recording, calibration_formats,
+from ciscal._ciscal import (Digitization, LandmarkRegistration,
+                            PivotCalibration, Recording, calibration_formats,
                             default_options, pose_formats)
 from ciscal import _ciscal
 
 __all__ = [
     "PivotCalibration", "Recording", "pivot_calibration", "read_poses",
     "read_pivot_recording", "write_calibration", "default_options",
-    "calibration_formats", "pose_formats",
+    "calibration_formats", "pose_formats", "register", "digitize",
+    "Digitization", "LandmarkRegistration",
 ]
 
 
@@ -78,3 +80,35 @@ def write_calibration(result, path, format=None, from_frame="StylusTip",
     it came from. Returns the line pivot_app prints about it."""
     return _ciscal.write_calibration(result, path, format, from_frame,
                                      to_frame)
+
+
+def digitize(matrices, posts="auto", tip=None, frame_rate_hz=None,
+             pivot_gate_mm=None, min_shaft_motion_mm=None, **options):
+    """pivot_app --pivots: a landmark-digitizing recording (an N x 4 x 4
+    array or a Recording) that pivots on several points in turn: finds the
+    pivot episodes and posts and solves one tip and all posts jointly.
+    posts: "auto" or the number required; tip: (x, y, z) already known (then
+    the posts are just digitized); frame_rate_hz, pivot_gate_mm,
+    min_shaft_motion_mm: None for the library's defaults (20 Hz, 1.5 mm,
+    30 mm); options: pivot_calibration's (model, loss, loss_scale, tracker,
+    ...). Returns a Digitization: tip, posts (P x 3), tip_semi_axes_95_mm,
+    post_semi_axes_95_mm, rejected, residuals_mm, to_dict() (pivot_app
+    --pivots --format=json), report_text()."""
+    return _ciscal.digitize(matrices, posts, tip, frame_rate_hz,
+                            pivot_gate_mm, min_shaft_motion_mm, **options)
+
+
+def register(moving, fixed, targets=None, covariances=None,
+             moving_labels=None, fixed_labels=None, **options):
+    """register_app: the landmarks `moving` onto `fixed`, each a path (CSV
+    x,y,z or label,x,y,z, 3D Slicer .fcsv or .mrk.json, a posts JSON such as
+    digitize's report) or an N x 3 array (optionally labelled: paired by
+    label when both are). targets: points (path or array) at which to
+    predict the TRE; covariances: a path of per-pair localisation
+    covariances. options: registration ("horn"/"svd"), refine, loss,
+    loss_scale, fle_mm, targets_frame ("fixed"/"moving"), exclude_outliers,
+    outlier_factor, as register_app's flags. Returns a LandmarkRegistration:
+    moving_to_fixed (4 x 4), fre_rms_mm, residuals_mm, leave_one_out_mm,
+    kept, excluded, pairs, fle_rms_mm, predicted_fre_rms_mm, targets."""
+    return _ciscal.register(moving, fixed, targets, covariances,
+                            moving_labels, fixed_labels, **options)

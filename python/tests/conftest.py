@@ -43,12 +43,11 @@ def pa1_root():
     return root
 
 
-@pytest.fixture
-def pivot_app():
-    """Runs pivot_app with flags; returns its stdout (exit 0 required)."""
-    app = os.environ.get("CISCAL_PIVOT_APP", "")
+def program(name):
+    """Runs the program with flags; returns its stdout (exit 0 required)."""
+    app = os.environ.get("CISCAL_" + name.upper(), "")
     if not app or not os.path.exists(app):
-        pytest.skip("no pivot_app (CISCAL_PIVOT_APP)")
+        pytest.skip("no " + name + " (CISCAL_" + name.upper() + ")")
 
     def run(*flags):
         done = subprocess.run([app] + list(flags), capture_output=True,
@@ -57,6 +56,22 @@ def pivot_app():
         return done.stdout
 
     return run
+
+
+@pytest.fixture
+def pivot_app():
+    return program("pivot_app")
+
+
+@pytest.fixture
+def register_app():
+    return program("register_app")
+
+
+@pytest.fixture
+def repo_data():
+    """The repository's own synthetic data (data/)."""
+    return os.path.join(REPO, "data")
 
 
 def app_json(pivot_app, *flags):

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <utility>
@@ -191,7 +192,8 @@ int64_t Integer(const py::handle& value, const std::string& name) {
 // pivot_app's flags into the options, as apps/calibration_flags.cc,
 // method_flags.cc and recording_flags.cc map them; defaults are
 // CalibrationOptions{}'s (the fields left alone).
-CalibrationOptions OptionsFromKeywords(const py::dict& keywords) {
+CalibrationOptions OptionsFromKeywords(const py::dict& keywords,
+                                       const std::string& function) {
   CalibrationOptions options;
   PivotCalibrationOptions& pivot = options.pivot;
   std::optional<double> tracker_accuracy_mm;
@@ -207,15 +209,21 @@ CalibrationOptions OptionsFromKeywords(const py::dict& keywords) {
     } else if (key == "loss") {
       pivot.refine.loss.type = ParseLossType(String(value, key));
     } else if (key == "loss_scale") {
-      pivot.robust.auto_scale =
-          py::isinstance<py::str>(value) && value.cast<std::string>() == "auto";
-      if (!pivot.robust.auto_scale) {
-        if (py::isinstance<py::str>(value)) {
-          throw InputError(
-              "--loss_scale must be auto or a number of mm, got \"" +
-              value.cast<std::string>() + "\"");
-        }
+      // A number, or text as pivot_app's flag takes it.
+      const std::string text = py::isinstance<py::str>(value)
+                                   ? value.cast<std::string>()
+                                   : std::string();
+      pivot.robust.auto_scale = text == "auto";
+      if (!py::isinstance<py::str>(value)) {
         pivot.refine.loss.scale_mm = Number(value, key);
+      } else if (!pivot.robust.auto_scale) {
+        char* end = nullptr;
+        pivot.refine.loss.scale_mm = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0') {
+          throw InputError(
+              "--loss_scale must be auto or a number of mm, got \"" + text +
+              "\"");
+        }
       }
     } else if (key == "loss_scale2") {
       pivot.refine.loss.scale2_mm = Number(value, key);
@@ -286,7 +294,8 @@ py::dict DefaultOptions() {
 }
 
 PyCalibration Calibrate(const py::object& input, const py::dict& keywords) {
-  const CalibrationOptions options = OptionsFromKeywords(keywords);
+  const CalibrationOptions options =
+      OptionsFromKeywords(keywords, "pivot_calibration");
   PyCalibration result;
   if (py::isinstance<PyRecording>(input)) {
     const PyRecording& read = input.cast<const PyRecording&>();
@@ -437,7 +446,8 @@ PyDigitization Digitize(const py::object& input, const py::object& posts,
                         const py::object& pivot_gate_mm,
                         const py::object& min_shaft_motion_mm,
                         const py::dict& keywords) {
-  const CalibrationOptions calibration = OptionsFromKeywords(keywords);
+  const CalibrationOptions calibration =
+      OptionsFromKeywords(keywords, "digitize");
   PyDigitization out;
   PivotRecording read;
   if (py::isinstance<PyRecording>(input)) {

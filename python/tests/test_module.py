@@ -116,6 +116,8 @@ def test_pa1_equals_pivot_app(pa1_root, pivot_app):
     ({"method": "horn"}, ["--method=horn"]),
     ({"method": "ceres", "loss": "huber", "loss_scale": 2.5},
      ["--method=ceres", "--loss=huber", "--loss_scale=2.5"]),
+    ({"method": "ceres", "loss": "cauchy", "loss_scale": "1.5"},
+     ["--method=ceres", "--loss=cauchy", "--loss_scale=1.5"]),
     ({"seed": 7, "tracker": "polaris_vega"},
      ["--seed=7", "--tracker=polaris_vega"]),
     ({"tracker": "none", "tracker_accuracy_mm": 0.1,

@@ -7,6 +7,7 @@ add_library(ciscal_calib
   pivot_calibration.cc
   pivot_recording.cc
   pivot_report.cc
+  pivot_report_html.cc
   spin_calibration.cc
 )
 add_library(ciscal::calib ALIAS ciscal_calib)

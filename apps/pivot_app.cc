@@ -13,12 +13,18 @@
 #include "apps/pivot_flags.h"
 #include "ciscal/calib/digitization_report.h"
 #include "ciscal/calib/pivot_report.h"
+#include "ciscal/calib/pivot_report_html.h"
+#include "ciscal/core/calibration_writers.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/pose_io.h"
 #include "ciscal/core/text_reader.h"
 #include "ciscal/solvers/digitization/landmark_digitization.h"
 
 DEFINE_string(format, "text", "Output: text (for people) or json.");
+DEFINE_string(report, "",
+              "Also write the calibration report for people to FILE: one "
+              "self-contained HTML page (residual per frame, rotation "
+              "coverage, 95% regions, what to do next).");
 DEFINE_string(pivots, "",
               "A landmark-digitizing recording (--poses, --empivot, "
               "--optpivot) that pivots on "
@@ -127,7 +133,22 @@ int Run(const std::vector<std::string>& args) {
   const PivotRecordingSource source = RecordingSourceFromFlags();
   const std::optional<OutputRequest> output =
       OutputRequestFromFlags(source.Paths());
-  if (!FLAGS_pivots.empty() || !FLAGS_tip.empty()) {
+  const bool digitizing = !FLAGS_pivots.empty() || !FLAGS_tip.empty();
+  if (!FLAGS_report.empty()) {
+    if (digitizing) {
+      throw InputError(
+          "--report is the report of one pivot; --pivots and --tip have "
+          "none (use --format=json)");
+    }
+    // Checked now, as --output is: not an input, not inside a folder read,
+    // and not the --output file.
+    OutputRequest report;
+    report.path = FLAGS_report;
+    report.format = CalibrationFormat::kJson;
+    CheckOutputRequest(report, source.Paths());
+    if (output) RefuseToOverwriteInput(FLAGS_report, {output->path});
+  }
+  if (digitizing) {
     if (!source.spin.empty()) {
       throw InputError("--spin goes with one pivot, not with --pivots");
     }
@@ -141,6 +162,10 @@ int Run(const std::vector<std::string>& args) {
                          (output && output->format == CalibrationFormat::kJson);
   const std::string json =
       want_json ? PivotReportJson(recording, calibration) : std::string();
+  // Built before any file is written, so that a failure writes none.
+  const std::string html = FLAGS_report.empty()
+                               ? std::string()
+                               : PivotReportHtml(recording, calibration);
   std::cout << (FLAGS_format == "json"
                     ? json
                     : PivotReportText(recording, calibration));
@@ -154,6 +179,10 @@ int Run(const std::vector<std::string>& args) {
         json, source.Paths(),
         spin ? std::optional<Eigen::Matrix3d>(spin->tip_rotation)
              : std::nullopt);
+  }
+  if (!FLAGS_report.empty()) {
+    WriteCalibrationOutput(FLAGS_report, html, source.Paths());
+    std::cerr << "report written to " << FLAGS_report << " (html)\n";
   }
   return 0;
 }
@@ -178,7 +207,8 @@ int main(int argc, char** argv) {
           "       [--output=FILE [--output_format=" +
           ciscal::CalibrationFormatNames("|", "") +
           "]\n"
-          "        [--from_frame=StylusTip --to_frame=Stylus]]\n"
+          "        [--from_frame=StylusTip --to_frame=Stylus]] "
+          "[--report=FILE.html]\n"
           "       [--spin=FILE_OR_DIR [--min_spin_deg=30]] (with --poses: the "
           "shaft axis, and --output writes the full tool-tip frame)\n"
           "       --poses=...|--empivot=... --pivots=auto|N [--tip=x,y,z]\n"

@@ -146,6 +146,7 @@ ciscal_add_test(multi_pivot_app_test LABEL app SOURCES ndi_fixture.cc
 ciscal_add_test(spin_app_test LABEL app PROGRAMS pivot_app synth_poses_app)
 ciscal_add_test(calibrate_pivot_test LABEL app LIBS ciscal_calib
   PROGRAMS pivot_app)
+ciscal_add_test(pivot_report_html_test LABEL unit LIBS ciscal_calib)
 if(TARGET pivot_live)
   ciscal_add_test(pivot_live_test LABEL app TIMEOUT 300
     PROGRAMS pivot_live igtl_replay pivot_app synth_poses_app)
@@ -186,6 +187,18 @@ add_test(NAME include_layers_self_test
           --self-test)
 set_tests_properties(include_layers include_layers_self_test
   PROPERTIES LABELS unit)
+
+# pivot_app --report as a browser shows it: the shared real recording's
+# page rendered by headless Chromium is not blank (skipped without the
+# recording or Chromium).
+add_test(NAME report_screenshot_test
+  COMMAND Python3::Interpreter
+          ${CMAKE_CURRENT_SOURCE_DIR}/report_screenshot_test.py
+          --pivot_app $<TARGET_FILE:pivot_app>
+          --recording ${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151
+          --work_dir ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot)
+set_tests_properties(report_screenshot_test PROPERTIES
+  LABELS app SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # A consumer built without the sanitizer flags cannot link instrumented
 # libraries, so the sanitizer build leaves this test out.

@@ -69,6 +69,10 @@ std::string Ranges(const std::vector<int>& frames) {
   return colon == std::string::npos ? text : text.substr(colon + 2);
 }
 
+std::string Radius95Text(const PointUncertainty& u) {
+  return u.valid ? StringPrintf("%.2f mm", Radius95(u)) : "not available";
+}
+
 std::string Plural(size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
@@ -402,11 +406,12 @@ std::string CoveragePlot(const PivotCalibration& run,
       svg += "<circle class=\"ring\" cx=\"" + Px(cx) + "\" cy=\"" + Px(cy) +
              "\" r=\"" + Px(r) + "\"/>\n";
       svg += Text(cx + r * 0.7071 + 2, cy - r * 0.7071 - 2,
-                  Fixed(ring, 0) + "\u00b0", "start", " class=\"small\"");
+                  Fixed(ring, 0) + "\u00b0", "start", " class=\"small halo\"");
     }
     svg += Line(cx - radius, cy, cx + radius, cy, "class=\"grid\"");
     svg += Line(cx, cy - radius, cx, cy + radius, "class=\"grid\"");
-    svg += Text(cx + radius + 4, cy + 4, "x", "start", " class=\"small\"");
+    svg +=
+        Text(cx + radius + 4, cy + 4, "tracker x", "start", " class=\"small\"");
     for (const Vec3& d : directions) {
       const double angle = std::acos(std::clamp(d.dot(mean), -1.0, 1.0));
       const double azimuth = std::atan2(d.dot(up), d.dot(right));
@@ -415,11 +420,10 @@ std::string CoveragePlot(const PivotCalibration& run,
              Px(cx + r * std::cos(azimuth)) + "\" cy=\"" +
              Px(cy - r * std::sin(azimuth)) + "\" r=\"2\"/>\n";
     }
-    svg += Text(cx, kHeight - 6.0,
-                "shaft directions of " +
-                    Plural(directions.size(), "used frame", "used frames") +
-                    " (equal-area, about their mean)",
-                "middle", " class=\"small\"");
+    svg += Text(10.0, kHeight - 6.0,
+                "shaft directions, " +
+                    Plural(directions.size(), "used frame", "used frames"),
+                "start", " class=\"small\"");
   }
   // Bars: the rotation about each tool axis.
   const double bx = 330.0, bw = 300.0;
@@ -485,8 +489,11 @@ std::string RegionPlot(const std::string& name, const PointUncertainty& u) {
   for (int a = 0; a < 3; ++a) {
     extent = std::max(extent, std::sqrt(q * std::max(0.0, u.covariance(a, a))));
   }
-  const std::vector<double> ticks = NiceTicks(-1.15 * extent, 1.15 * extent, 4);
-  const double half = std::max(std::abs(ticks.front()), std::abs(ticks.back()));
+  // Symmetric about the estimate, out to the tick beyond the widest shadow.
+  const std::vector<double> steps = NiceTicks(0.0, 1.1 * extent, 5);
+  const double step = steps.size() > 1 ? steps[1] - steps[0] : 1.1 * extent;
+  const double half = step * std::ceil(1.1 * extent / step - 1e-9);
+  const std::vector<double> ticks = NiceTicks(-half, half, 4);
   static const int kPlanes[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   const char* const kNames = "xyz";
   const double size = 170.0;
@@ -581,10 +588,11 @@ std::vector<std::string> Advice(const PivotCalibration& run,
   const double post_r95 = Radius95(HeadlinePost(estimate));
   const double tip_r95 = Radius95(HeadlineTip(estimate));
   if (post_r95 > kAdviseRadiusMm || tip_r95 > kAdviseRadiusMm) {
-    items.push_back(StringPrintf(
-        "The 95%% radius is %.2f mm for the post and %.2f mm for the tip "
-        "(above %.0f mm): record longer or pivot wider.",
-        post_r95, tip_r95, kAdviseRadiusMm));
+    items.push_back("The 95% radius is " +
+                    Radius95Text(HeadlinePost(estimate)) +
+                    " for the post and " + Radius95Text(HeadlineTip(estimate)) +
+                    " for the tip (above " + Fixed(kAdviseRadiusMm, 0) +
+                    " mm): record longer or pivot wider.");
   }
   return items;
 }
@@ -602,12 +610,14 @@ td { padding: 2px 0; }
 code, .num { font-family: "DejaVu Sans Mono", monospace; }
 .verdict { padding: 0.5em 0.8em; border-left: 6px solid; margin: 0.8em 0; }
 .ok { border-color: #2f855a; background: #f0fff4; }
+.fix { border-color: #d69e2e; background: #fffaf0; }
 .bad { border-color: #c53030; background: #fff5f5; }
 .caption { font-size: 0.85em; color: #555; margin: 0.2em 0 0; }
 svg { display: block; font-size: 11px; }
 svg text { fill: #333; }
 svg .small { font-size: 10px; fill: #555; }
 svg .title { font-size: 12px; }
+svg .halo { paint-order: stroke; stroke: #fff; stroke-width: 3px; }
 svg .warn { fill: #c53030; font-weight: bold; }
 svg .frame { fill: none; stroke: #888; }
 svg .grid { stroke: #e4e4e4; }
@@ -676,11 +686,18 @@ std::string PivotReportHtml(const PivotRecording& recording,
       << "<title>Pivot calibration: " << Escape(label) << "</title>\n"
       << kStyle << "</head>\n<body>\n";
   out << "<h1>Pivot calibration: " << Escape(label) << "</h1>\n";
-  out << "<div class=\"verdict " << (ok ? "ok" : "bad") << "\"><b>"
-      << Escape(usable) << "</b>"
-      << (advice.empty() ? "; nothing to fix in this recording." : "")
+  // Green only when nothing needs doing: a usable solution of a poor
+  // recording is amber.
+  out << "<div class=\"verdict "
+      << (!ok              ? "bad"
+          : advice.empty() ? "ok"
+                           : "fix")
+      << "\"><b>" << Escape(usable) << "</b>"
+      << " &mdash; post 95% radius " << Radius95Text(post) << ", tip "
+      << Radius95Text(tip)
+      << (advice.empty() ? "; nothing to fix in this recording."
+                         : "; see what to do next below.")
       << "</div>\n";
-
   out << "<table>\n";
   out << Row("recording", Escape(recording.source));
   out << Row(

@@ -3,6 +3,7 @@
 
 #include <gflags/gflags.h>
 
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -141,12 +142,25 @@ int Run(const std::vector<std::string>& args) {
           "none (use --format=json)");
     }
     // Checked now, as --output is: not an input, not inside a folder read,
-    // and not the --output file.
+    // not the --output file, in a folder that exists.
     OutputRequest report;
     report.path = FLAGS_report;
     report.format = CalibrationFormat::kJson;
     CheckOutputRequest(report, source.Paths());
-    if (output) RefuseToOverwriteInput(FLAGS_report, {output->path});
+    std::error_code error;
+    if (output &&
+        (FLAGS_report == output->path ||
+         std::filesystem::equivalent(FLAGS_report, output->path, error))) {
+      throw InputError("--report and --output name the same file \"" +
+                       FLAGS_report + "\"");
+    }
+    // The calibration is not worth running when the page cannot be written.
+    const std::filesystem::path folder =
+        std::filesystem::path(FLAGS_report).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder, error)) {
+      throw InputError("--report=" + FLAGS_report + ": no folder \"" +
+                       folder.string() + "\"");
+    }
   }
   if (digitizing) {
     if (!source.spin.empty()) {

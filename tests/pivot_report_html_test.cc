@@ -35,9 +35,12 @@ int Count(const std::string& text, const std::string& what) {
   return n;
 }
 
+// The id of a frame of SlippedPoseRecording from its number.
+int FrameId(int number) { return 5000 + (number - 1000) / 10; }
+
 // A pose recording with slipped frames (the tip 15 mm off the post), the
 // tool resting for its last 12 frames, frames numbered from 1000 in steps
-// of 10, and a hostile source name.
+// of 10 with ids from 5000 in steps of 1, and a hostile source name.
 PivotRecording SlippedPoseRecording() {
   PivotScenario scenario;
   scenario.num_frames = 80;
@@ -68,7 +71,7 @@ PivotRecording SlippedPoseRecording() {
   }
   for (size_t k = 0; k < recording.poses.size(); ++k) {
     recording.frame_numbers.push_back(1000 + 10 * static_cast<int>(k));
-    recording.frame_ids.push_back(std::to_string(1000 + 10 * k));
+    recording.frame_ids.push_back(std::to_string(5000 + k));
   }
   return recording;
 }
@@ -117,32 +120,39 @@ TEST(PivotReportHtml, MarksRejectedAndStaticFramesOfAPoseRecording) {
                         "%.4f %.4f %.4f", post.semi_axes_95_mm.x(),
                         post.semi_axes_95_mm.y(), post.semi_axes_95_mm.z())));
 
-  // Every frame is plotted, by its source number; every rejected one
-  // ringed, every static one a square.
+  // Every frame is plotted, named by its id as the text report names it;
+  // every rejected one ringed, every static one a square.
   for (const int number : recording.frame_numbers) {
-    EXPECT_THAT(html,
-                HasSubstr("data-frame=\"" + std::to_string(number) + "\""))
+    EXPECT_THAT(html, HasSubstr("data-frame=\"" +
+                                std::to_string(FrameId(number)) + "\""))
         << number;
   }
+  std::vector<int> rejected_ids, static_ids;
   for (const int frame : estimate.rejected_frames) {
     EXPECT_GE(frame, 1000);
+    rejected_ids.push_back(FrameId(frame));
     EXPECT_THAT(html, HasSubstr("<circle class=\"rejected\" data-frame=\"" +
-                                std::to_string(frame) + "\""))
+                                std::to_string(FrameId(frame)) + "\""))
         << frame;
   }
   EXPECT_EQ(Count(html, "class=\"rejected\""),
             static_cast<int>(estimate.rejected_frames.size()));
+  EXPECT_THAT(text, HasSubstr(FormatFrameRanges(rejected_ids)));
+  EXPECT_THAT(
+      html,
+      HasSubstr(FormatFrameRanges(rejected_ids)
+                    .substr(FormatFrameRanges(rejected_ids).find(": ") + 2)));
   for (const int frame : calibration.hygiene->static_frames) {
+    static_ids.push_back(FrameId(frame));
     EXPECT_THAT(html, HasSubstr("<rect class=\"static\" data-frame=\"" +
-                                std::to_string(frame) + "\""))
+                                std::to_string(FrameId(frame)) + "\""))
         << frame;
   }
   EXPECT_EQ(Count(html, "class=\"static\""),
             static_cast<int>(calibration.hygiene->static_frames.size()));
   EXPECT_THAT(html, HasSubstr("The tool rested in "));
-  EXPECT_THAT(html,
-              HasSubstr(FormatFrameRanges(calibration.hygiene->static_frames)));
-  EXPECT_THAT(html, HasSubstr("The tip slipped on the post"));
+  EXPECT_THAT(html, HasSubstr("static " + FormatFrameRanges(static_ids)));
+  EXPECT_THAT(html, HasSubstr("the tip slipped on the post there"));
   EXPECT_THAT(html, HasSubstr(UsableText(estimate)));
   // The robust estimate's loss scale is drawn.
   ASSERT_TRUE(estimate.robust.used);

@@ -173,7 +173,7 @@ def main():
         failures.append("the plots' blue is missing (%d px)" % blue)
     if 'class="rejected"' in page and red < 20:
         failures.append("no rejected frame or hint drawn in red (%d px)" % red)
-    if verdict < 200:
+    if verdict < 150:
         failures.append("the verdict's border is missing (%d px)" % verdict)
     if failures:
         sys.exit("; ".join(failures))

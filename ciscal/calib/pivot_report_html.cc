@@ -8,6 +8,7 @@
 
 #include "ciscal/calib/pivot_report.h"
 #include "ciscal/core/string_util.h"
+#include "ciscal/core/text_reader.h"
 #include "ciscal/solvers/optim/robust_loss.h"
 #include "ciscal/solvers/pivot/pose_spread.h"
 #include "ciscal/solvers/pivot/recording_hygiene.h"
@@ -92,7 +93,8 @@ struct Frame {
 // recording solves on the frames with markers (marker_poses), whose tool
 // poses are the tracker's (the tip was moved into its tool frame).
 std::vector<Frame> Frames(const PivotRecording& recording,
-                          const PivotCalibration& run) {
+                          const PivotCalibration& run, bool* by_ids) {
+  *by_ids = false;
   const PivotEstimate& estimate = run.estimate;
   const std::vector<double>& residuals = estimate.pivot.frame_residuals_mm;
   const bool use_markers = recording.poses.empty() ||
@@ -133,7 +135,35 @@ std::vector<Frame> Frames(const PivotRecording& recording,
     frame.still = still.count(frame.number) > 0;
     frame.transit = transit.count(frame.number) > 0;
   }
+  // Named as the text report names them: by the source's frame ids when
+  // every one is a number (ascending), else by the frame numbers.
+  std::vector<int> ids;
+  for (const Frame& frame : frames) {
+    const auto at =
+        std::lower_bound(recording.frame_numbers.begin(),
+                         recording.frame_numbers.end(), frame.number);
+    const size_t k = at - recording.frame_numbers.begin();
+    uint64_t id = 0;
+    if (at == recording.frame_numbers.end() || *at != frame.number ||
+        k >= recording.frame_ids.size() ||
+        !ParseUnsignedInteger(recording.frame_ids[k], &id) || id > 1000000000 ||
+        (!ids.empty() && static_cast<int>(id) <= ids.back())) {
+      return frames;
+    }
+    ids.push_back(static_cast<int>(id));
+  }
+  for (size_t k = 0; k < frames.size(); ++k) frames[k].number = ids[k];
+  *by_ids = !frames.empty();
   return frames;
+}
+
+// The numbers of the frames that have `flag`.
+std::vector<int> Numbers(const std::vector<Frame>& frames, bool Frame::*flag) {
+  std::vector<int> numbers;
+  for (const Frame& frame : frames) {
+    if (frame.*flag) numbers.push_back(frame.number);
+  }
+  return numbers;
 }
 
 // About `target` ticks at 1, 2 or 5 times a power of ten covering [lo, hi].
@@ -250,7 +280,7 @@ std::string Swatch(double x, double y, const char* shape, const char* colour,
 // the inliers' are drawn at the top edge, so that slips do not squash the
 // inliers into the axis.
 std::string ResidualPlot(const PivotCalibration& run,
-                         const std::vector<Frame>& frames) {
+                         const std::vector<Frame>& frames, bool by_ids) {
   const PivotEstimate& estimate = run.estimate;
   const bool robust = estimate.robust.used;
   const double scale_mm = estimate.robust.loss.scale_mm;
@@ -277,9 +307,11 @@ std::string ResidualPlot(const PivotCalibration& run,
   const Scale x{static_cast<double>(first),
                 static_cast<double>(std::max(last, first + 1)), 70.0,
                 kWidth - 15.0};
-  const Scale y{0.0, top, kHeight - 64.0, 12.0};
+  const Scale y{0.0, top, kHeight - 64.0, 24.0};
   std::string svg = SvgOpen(kWidth, kHeight, "residual per frame");
-  svg += Axes(x, x_int_ticks, y, y_ticks, "frame (numbered as in the source)",
+  svg += Axes(x, x_int_ticks, y, y_ticks,
+              by_ids ? "frame (the source's frame ids)"
+                     : "frame (numbered as in the source)",
               estimate.residual == PivotResidual::kMarkerDistance
                   ? "RMS marker distance (mm)"
                   : "|F_k tip - post| (mm)");
@@ -350,9 +382,10 @@ std::string ResidualPlot(const PivotCalibration& run,
     lx += 145;
   }
   if (off_scale > 0) {
-    svg += Text(kWidth - 10.0, ly + 4,
+    svg += Text(x.to, 16.0,
                 std::to_string(off_scale) + " above " + Fixed(top, 2) +
-                    " mm, drawn at the top (max " + Fixed(max_all, 1) + " mm)",
+                    " mm, drawn on the top edge (max " + Fixed(max_all, 1) +
+                    " mm)",
                 "end", " class=\"small\"");
   }
   return svg + "</svg>\n";
@@ -568,12 +601,30 @@ std::vector<std::string> Advice(const PivotCalibration& run,
     if (frame.still) still.push_back(frame.number);
   }
   if (!slipped.empty()) {
-    items.push_back(
-        "The tip slipped on the post (or the tracker glitched) in " +
+    double worst = 0.0;
+    for (const Frame& frame : frames) {
+      if (frame.rejected && !frame.transit) {
+        worst = std::max(worst, frame.residual_mm);
+      }
+    }
+    std::string item =
+        "The robust loss rejected " +
         Plural(slipped.size(), "frame", "frames") + " (" +
         Fixed(100.0 * slipped.size() / std::max<size_t>(1, frames.size()), 1) +
-        "%): " + Ranges(slipped) +
-        "; they were rejected. Keep the tip seated in the divot.");
+        "%): " + Ranges(slipped) + "; their residuals reach " +
+        Fixed(worst, worst < 0.1 ? 4 : 2) + " mm";
+    if (estimate.robust.used) {
+      item += ", against the loss scale " +
+              Fixed(estimate.robust.loss.scale_mm,
+                    estimate.robust.loss.scale_mm < 0.1 ? 4 : 2) +
+              " mm";
+    }
+    // Beyond a millimetre a frame is off the post, not noisy.
+    item += worst > kAdviseRadiusMm
+                ? ": the tip slipped on the post there (or the tracker "
+                  "glitched); keep it seated in the divot."
+                : ".";
+    items.push_back(item);
   }
   if (!transit_rejected.empty()) {
     items.push_back("The tool was brought onto or taken off the post in " +
@@ -665,7 +716,8 @@ std::string PivotReportHtml(const PivotRecording& recording,
                             const PivotCalibration& run) {
   const PivotEstimate& estimate = run.estimate;
   const PivotResult& pivot = estimate.pivot;
-  const std::vector<Frame> frames = Frames(recording, run);
+  bool by_ids = false;
+  const std::vector<Frame> frames = Frames(recording, run, &by_ids);
   std::vector<Rigid3> used_poses;
   for (const Frame& frame : frames) {
     if (!frame.rejected) used_poses.push_back(frame.pose);
@@ -720,16 +772,17 @@ std::string PivotReportHtml(const PivotRecording& recording,
                    " mm");
   }
   const size_t rejected = estimate.rejected_frames.size();
-  out << Row("frames",
-             std::to_string(frames.size() - std::min(rejected, frames.size())) +
-                 " used of " + std::to_string(frames.size()) + ", " +
-                 std::to_string(rejected) + " rejected" +
-                 (rejected ? ": " + Ranges(estimate.rejected_frames) : ""));
+  out << Row(
+      "frames",
+      std::to_string(frames.size() - std::min(rejected, frames.size())) +
+          " used of " + std::to_string(frames.size()) + ", " +
+          std::to_string(rejected) + " rejected" +
+          (rejected ? ": " + Ranges(Numbers(frames, &Frame::rejected)) : ""));
   if (run.hygiene) {
     out << Row("hygiene",
-               "static " + FormatFrameRanges(run.hygiene->static_frames) +
+               "static " + FormatFrameRanges(Numbers(frames, &Frame::still)) +
                    "; transit " +
-                   FormatFrameRanges(run.hygiene->transit_frames) +
+                   FormatFrameRanges(Numbers(frames, &Frame::transit)) +
                    " (motion gate " + Fixed(run.hygiene->gate_mm, 3) + " mm)");
   }
   out << Row("residual",
@@ -765,7 +818,7 @@ std::string PivotReportHtml(const PivotRecording& recording,
     out << "</ul>\n";
   }
 
-  out << "<h2>Residual per frame</h2>\n" << ResidualPlot(run, frames);
+  out << "<h2>Residual per frame</h2>\n" << ResidualPlot(run, frames, by_ids);
   out << "<p class=\"caption\">Each frame's residual over the recording; "
          "rejected frames ringed in red"
       << (estimate.robust.used ? ", the dashed line the robust loss's scale"

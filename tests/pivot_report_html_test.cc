@@ -231,5 +231,57 @@ TEST(PivotReportHtml, NamesTheLeastRotatedToolAxis) {
   EXPECT_EQ(MeasureToolAxisRotation({}).hint, "");
 }
 
+// A pose recording pivoting the tip (0, 0, -150), on the shaft's axis z,
+// about the post (200, 200, 200) by the rotations `turn(u, v)` for u, v in
+// [-1, 1], with 0.1 mm of noise.
+template <typename Turn>
+PivotRecording TurnedRecording(Turn turn) {
+  Rng rng = TrialRng(3, 0);
+  std::normal_distribution<double> noise;
+  const Vec3 tip(0, 0, -150), post(200, 200, 200);
+  PivotRecording recording;
+  recording.label = "stylus";
+  recording.source = "turned";
+  for (int k = 0; k < 60; ++k) {
+    Rigid3 pose = Rigid3::Identity();
+    pose.linear() = turn(std::sin(0.37 * k), std::cos(0.23 * k));
+    pose.translation() = post - pose.linear() * tip +
+                         0.1 * Vec3(noise(rng), noise(rng), noise(rng));
+    recording.poses.push_back(pose);
+  }
+  return recording;
+}
+
+Eigen::Matrix3d Turn(const Vec3& axis, double deg) {
+  return Rotated(axis, deg).linear();
+}
+
+TEST(PivotReportHtml, HintsTheAxisThatNeedsRotation) {
+  // Tilted about x, spun about the shaft, hardly turned about y.
+  const PivotRecording spun = TurnedRecording([](double u, double v) {
+    return Eigen::Matrix3d(Turn(Vec3::UnitX(), 25 * u) *
+                           Turn(Vec3::UnitZ(), 25 * v));
+  });
+  const std::string html = PivotReportHtml(spun, CalibratePivot(spun));
+  ExpectWellFormed(html);
+  EXPECT_THAT(html,
+              HasSubstr("<b>rotate more about the tool&#39;s y axis</b>"));
+  EXPECT_THAT(html, HasSubstr("class=\"bar low\""));
+  // Tilted about x and y, never spun about the shaft: nothing to hint.
+  const PivotRecording tilted = TurnedRecording([](double u, double v) {
+    return Eigen::Matrix3d(Turn(Vec3::UnitX(), 25 * u) *
+                           Turn(Vec3::UnitY(), 25 * v));
+  });
+  const std::string plain = PivotReportHtml(tilted, CalibratePivot(tilted));
+  ExpectWellFormed(plain);
+  EXPECT_THAT(plain, Not(HasSubstr("rotate more")));
+  EXPECT_THAT(plain, Not(HasSubstr("class=\"bar low\"")));
+  EXPECT_THAT(plain, HasSubstr("least about z, the shaft&#39;s axis"));
+  // Where pivot_live would hint the shaft's axis.
+  std::vector<Rigid3> poses = tilted.poses;
+  EXPECT_EQ(MeasureToolAxisRotation(poses).hint,
+            "rotate more about the tool's z axis");
+}
+
 }  // namespace
 }  // namespace ciscal

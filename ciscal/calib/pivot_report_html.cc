@@ -22,6 +22,8 @@ constexpr double kDeg = 180.0 / M_PI;
 constexpr int kWidth = 700;
 constexpr int kHeight = 260;
 constexpr double kAdviseRadiusMm = 1.0;
+// pivot_live's default (LivePivotOptions::hint_ratio).
+constexpr double kHintRatio = 0.5;
 
 const char* const kUsedColour = "#2b6cb0";
 const char* const kRejectedColour = "#d62728";
@@ -275,6 +277,14 @@ std::string Swatch(double x, double y, const char* shape, const char* colour,
   return svg + Text(x + 10, y + 4, label, "start");
 }
 
+// The axis the hint names, -1 when none.
+int HintedAxis(const ToolAxisRotation& axes) {
+  const size_t at = axes.hint.rfind(" axis");
+  if (at == std::string::npos || at == 0) return -1;
+  const char name = axes.hint[at - 1];
+  return name >= 'x' && name <= 'z' ? name - 'x' : -1;
+}
+
 // The residual of every frame over the frames, the rejected, static and
 // transit frames marked, and the robust loss's scale. Residuals far above
 // the inliers' are drawn at the top edge, so that slips do not squash the
@@ -396,7 +406,8 @@ std::string ResidualPlot(const PivotCalibration& run,
 // mean, and the rotation about each tool axis as bars.
 std::string CoveragePlot(const PivotCalibration& run,
                          const std::vector<Frame>& frames,
-                         const ToolAxisRotation& axes) {
+                         const ToolAxisRotation& axes,
+                         const std::string& shaft_note) {
   const Vec3& tip = run.estimate.pivot.tip;
   std::vector<Vec3> directions;
   if (tip.norm() > 1e-9) {
@@ -463,14 +474,12 @@ std::string CoveragePlot(const PivotCalibration& run,
   svg += Text(bx, 30.0, "rotation about each tool axis (range, deg)", "start",
               " class=\"title\"");
   const double max_range = std::max(1.0, axes.range_deg.maxCoeff());
-  int least = 0;
-  axes.range_deg.minCoeff(&least);
   const std::vector<double> ticks = NiceTicks(0.0, max_range, 5);
   const Scale bar{0.0, std::max(max_range, ticks.back()), bx + 20,
                   bx + 20 + bw};
   for (int a = 0; a < 3; ++a) {
     const double by = 50.0 + 38.0 * a;
-    const bool hinted = !axes.hint.empty() && a == least;
+    const bool hinted = a == HintedAxis(axes);
     svg += Text(bx + 10, by + 17, std::string(1, "xyz"[a]), "end");
     svg += "<rect class=\"" + std::string(hinted ? "bar low" : "bar") +
            "\" x=\"" + Px(bar(0)) + "\" y=\"" + Px(by) + "\" width=\"" +
@@ -490,9 +499,10 @@ std::string CoveragePlot(const PivotCalibration& run,
                   "\u00b0 (largest angle between two frames)",
               "start");
   svg += Text(bx, 222.0,
-              axes.hint.empty() ? "every axis turned at least half as much as "
-                                  "the most turned one"
-                                : axes.hint,
+              !axes.hint.empty()    ? axes.hint
+              : !shaft_note.empty() ? shaft_note
+                                    : "every axis turned at least half as much "
+                                      "as the most turned one",
               "start", axes.hint.empty() ? "" : " class=\"warn\"");
   return svg + "</svg>\n";
 }
@@ -584,8 +594,8 @@ std::vector<std::string> Advice(const PivotCalibration& run,
                     Escape(UsableText(estimate)) + ".");
   }
   if (!axes.hint.empty()) {
-    int least = 0, most = 0;
-    axes.range_deg.minCoeff(&least);
+    const int least = HintedAxis(axes);
+    int most = 0;
     axes.range_deg.maxCoeff(&most);
     items.push_back("<b>" + Escape(axes.hint) + "</b>: it turned " +
                     Fixed(axes.range_deg[least], 1) + "&deg; about " +
@@ -722,7 +732,27 @@ std::string PivotReportHtml(const PivotRecording& recording,
   for (const Frame& frame : frames) {
     if (!frame.rejected) used_poses.push_back(frame.pose);
   }
-  const ToolAxisRotation axes = MeasureToolAxisRotation(used_poses);
+  ToolAxisRotation axes = MeasureToolAxisRotation(used_poses, kHintRatio);
+  // Spin about the shaft is not needed when the tool tilts about the other
+  // two axes: the tilts alone fix every component of the tip. So when the
+  // least-turned axis is the shaft's, the hint names the other axes' lesser
+  // one if that turned too little, else nothing.
+  std::string shaft_note;
+  int least = 0;
+  axes.range_deg.minCoeff(&least);
+  if (!axes.hint.empty() && pivot.tip.norm() > 0.0 &&
+      std::abs(pivot.tip.normalized()[least]) >= std::cos(30.0 / kDeg)) {
+    const int a = (least + 1) % 3, b = (least + 2) % 3;
+    const int other = axes.range_deg[a] <= axes.range_deg[b] ? a : b;
+    if (axes.range_deg[other] < kHintRatio * axes.range_deg.maxCoeff()) {
+      axes.hint =
+          std::string("rotate more about the tool's ") + "xyz"[other] + " axis";
+    } else {
+      shaft_note = std::string("least about ") + "xyz"[least] +
+                   ", the shaft's axis: a pivot needs no spin about it";
+      axes.hint.clear();
+    }
+  }
   const std::vector<std::string> advice = Advice(run, frames, axes);
   const std::string usable = UsableText(estimate);
   const bool ok = usable == "usable";
@@ -828,7 +858,8 @@ std::string PivotReportHtml(const PivotRecording& recording,
                         "pose-model estimates only")
       << ".</p>\n";
 
-  out << "<h2>Rotation coverage</h2>\n" << CoveragePlot(run, frames, axes);
+  out << "<h2>Rotation coverage</h2>\n"
+      << CoveragePlot(run, frames, axes, shaft_note);
   out << "<p class=\"caption\">Left: the direction from the tool's origin to "
          "the tip in the tracker frame, one dot per used frame, projected "
          "about the mean direction (rings: angle from it). Right: the range "

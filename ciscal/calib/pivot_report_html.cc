@@ -25,11 +25,6 @@ constexpr double kAdviseRadiusMm = 1.0;
 // pivot_live's default (LivePivotOptions::hint_ratio).
 constexpr double kHintRatio = 0.5;
 
-const char* const kUsedColour = "#2b6cb0";
-const char* const kRejectedColour = "#d62728";
-const char* const kStaticColour = "#e69f00";
-const char* const kTransitColour = "#8e44ad";
-
 std::string Escape(const std::string& text) {
   std::string out;
   out.reserve(text.size());
@@ -252,27 +247,27 @@ std::string Axes(const Scale& x, const std::vector<double>& x_ticks,
   return svg;
 }
 
-std::string Swatch(double x, double y, const char* shape, const char* colour,
+// A legend entry: the marker of `kind` (the plot's CSS class; "key" keeps
+// it apart from the frames' markers) and its label.
+std::string Swatch(double x, double y, const std::string& kind,
                    const std::string& label) {
+  const std::string cls = "class=\"key " + kind + "\"";
   std::string svg;
-  if (std::string(shape) == "ring") {
-    svg += "<circle cx=\"" + Px(x) + "\" cy=\"" + Px(y) +
-           "\" r=\"5\" fill=\"none\" stroke=\"" + colour +
-           "\" stroke-width=\"2\"/>\n";
-  } else if (std::string(shape) == "square") {
-    svg += "<rect x=\"" + Px(x - 4) + "\" y=\"" + Px(y - 4) +
-           "\" width=\"8\" height=\"8\" fill=\"" + colour + "\"/>\n";
-  } else if (std::string(shape) == "diamond") {
-    svg += "<path d=\"M" + Px(x) + " " + Px(y - 5) + "L" + Px(x + 5) + " " +
-           Px(y) + "L" + Px(x) + " " + Px(y + 5) + "L" + Px(x - 5) + " " +
-           Px(y) + "Z\" fill=\"" + colour + "\"/>\n";
-  } else if (std::string(shape) == "dash") {
-    svg += Line(x - 8, y, x + 8, y,
-                std::string("stroke=\"") + colour +
-                    "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\"");
+  if (kind == "rejected") {
+    svg += "<circle " + cls + " cx=\"" + Px(x) + "\" cy=\"" + Px(y) +
+           "\" r=\"4.5\"/>\n";
+  } else if (kind == "static") {
+    svg += "<rect " + cls + " x=\"" + Px(x - 4) + "\" y=\"" + Px(y - 4) +
+           "\" width=\"8\" height=\"8\"/>\n";
+  } else if (kind == "transit") {
+    svg += "<path " + cls + " d=\"M" + Px(x) + " " + Px(y - 5) + "L" +
+           Px(x + 5) + " " + Px(y) + "L" + Px(x) + " " + Px(y + 5) + "L" +
+           Px(x - 5) + " " + Px(y) + "Z\"/>\n";
+  } else if (kind == "scale") {
+    svg += Line(x - 8, y, x + 8, y, cls + " stroke-dasharray=\"5 3\"");
   } else {
-    svg += "<circle cx=\"" + Px(x) + "\" cy=\"" + Px(y) +
-           "\" r=\"2.5\" fill=\"" + colour + "\"/>\n";
+    svg += "<circle " + cls + " cx=\"" + Px(x) + "\" cy=\"" + Px(y) +
+           "\" r=\"2.5\"/>\n";
   }
   return svg + Text(x + 10, y + 4, label, "start");
 }
@@ -374,21 +369,20 @@ std::string ResidualPlot(const PivotCalibration& run,
     return std::count_if(frames.begin(), frames.end(),
                          [flag](const Frame& f) { return f.*flag; });
   };
-  svg += Swatch(lx, ly, "dot", kUsedColour,
-                "frame (" + std::to_string(frames.size()) + ")");
+  svg +=
+      Swatch(lx, ly, "used", "frame (" + std::to_string(frames.size()) + ")");
   lx += 105;
-  svg += Swatch(lx, ly, "ring", kRejectedColour,
+  svg += Swatch(lx, ly, "rejected",
                 "rejected (" + std::to_string(count(&Frame::rejected)) + ")");
   lx += 105;
-  svg += Swatch(lx, ly, "square", kStaticColour,
+  svg += Swatch(lx, ly, "static",
                 "static (" + std::to_string(count(&Frame::still)) + ")");
   lx += 95;
-  svg += Swatch(lx, ly, "diamond", kTransitColour,
+  svg += Swatch(lx, ly, "transit",
                 "transit (" + std::to_string(count(&Frame::transit)) + ")");
   lx += 100;
   if (robust) {
-    svg += Swatch(lx, ly, "dash", "#555",
-                  "loss scale " + Fixed(scale_mm, 3) + " mm");
+    svg += Swatch(lx, ly, "scale", "loss scale " + Fixed(scale_mm, 3) + " mm");
     lx += 145;
   }
   if (off_scale > 0) {

@@ -196,6 +196,20 @@ TEST(PivotReportHtml, MarksRejectedFramesOfAMarkerRecording) {
   }
 }
 
+TEST(PivotReportHtml, SaysWhenThereIsNoCovariance) {
+  const PivotRecording recording = SlippedPoseRecording();
+  PivotCalibration calibration = CalibratePivot(recording);
+  calibration.estimate.honest.valid = false;
+  calibration.estimate.tip = PointUncertainty();
+  calibration.estimate.post = PointUncertainty();
+  const std::string html = PivotReportHtml(recording, calibration);
+  ExpectWellFormed(html);
+  EXPECT_THAT(html, HasSubstr("post 95% radius not available"));
+  EXPECT_THAT(html, HasSubstr("the post&#39;s 95% region is not available"));
+  EXPECT_THAT(html, HasSubstr("the tip&#39;s 95% region is not available"));
+  EXPECT_THAT(html, Not(HasSubstr("class=\"region\"")));
+}
+
 Rigid3 Rotated(const Vec3& axis, double deg) {
   Rigid3 pose = Rigid3::Identity();
   pose.linear() =

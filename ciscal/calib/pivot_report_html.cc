@@ -165,6 +165,7 @@ std::vector<int> Numbers(const std::vector<Frame>& frames, bool Frame::*flag) {
 
 // About `target` ticks at 1, 2 or 5 times a power of ten covering [lo, hi].
 std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return {};
   if (!(hi > lo)) hi = lo + 1.0;
   const double raw = (hi - lo) / std::max(1, target);
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
@@ -174,8 +175,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
     if (step >= raw) break;
   }
   std::vector<double> ticks;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step;
-       t += step) {
+  for (double t = std::ceil(lo / step - 1e-9) * step;
+       t <= hi + 1e-9 * step && ticks.size() < 50; t += step) {
     ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
   }
   return ticks;
@@ -302,7 +303,7 @@ std::string ResidualPlot(const PivotCalibration& run,
   if (!(top > 0.0)) top = max_all > 0.0 ? max_all * 1.1 : 1.0;
   if (max_all <= 3.0 * top) top = std::max(top, max_all * 1.05);
   const std::vector<double> y_ticks = NiceTicks(0.0, top, 5);
-  top = std::max(top, y_ticks.back());
+  if (!y_ticks.empty()) top = std::max(top, y_ticks.back());
   const std::vector<double> x_ticks =
       NiceTicks(first, std::max(last, first + 1), 7);
   std::vector<double> x_int_ticks;
@@ -469,8 +470,8 @@ std::string CoveragePlot(const PivotCalibration& run,
               " class=\"title\"");
   const double max_range = std::max(1.0, axes.range_deg.maxCoeff());
   const std::vector<double> ticks = NiceTicks(0.0, max_range, 5);
-  const Scale bar{0.0, std::max(max_range, ticks.back()), bx + 20,
-                  bx + 20 + bw};
+  const Scale bar{0.0, std::max(max_range, ticks.empty() ? 0.0 : ticks.back()),
+                  bx + 20, bx + 20 + bw};
   for (int a = 0; a < 3; ++a) {
     const double by = 50.0 + 38.0 * a;
     const bool hinted = a == HintedAxis(axes);
@@ -516,15 +517,16 @@ double RegionQuantile(const PointUncertainty& u) {
 std::string RegionPlot(const std::string& name, const PointUncertainty& u) {
   std::string svg = SvgOpen(kWidth, kHeight, name + " 95% region");
   const double q = RegionQuantile(u);
-  if (!u.valid || !std::isfinite(q)) {
+  double extent = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    extent = std::max(extent, std::sqrt(q * std::max(0.0, u.covariance(a, a))));
+  }
+  if (!u.valid || !std::isfinite(q) || !std::isfinite(extent) ||
+      !(extent > 0.0)) {
     svg +=
         Text(kWidth / 2.0, kHeight / 2.0,
              "the " + name + "'s 95% region is not available (no covariance)");
     return svg + "</svg>\n";
-  }
-  double extent = 0.0;
-  for (int a = 0; a < 3; ++a) {
-    extent = std::max(extent, std::sqrt(q * std::max(0.0, u.covariance(a, a))));
   }
   // Symmetric about the estimate, out to the tick beyond the widest shadow.
   const std::vector<double> steps = NiceTicks(0.0, 1.1 * extent, 5);

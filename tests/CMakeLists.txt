@@ -188,13 +188,14 @@ add_test(NAME include_layers_self_test
 set_tests_properties(include_layers include_layers_self_test
   PROPERTIES LABELS unit)
 
-# pivot_app --report as a browser shows it: the shared real recording's
-# page rendered by headless Chromium is not blank (skipped without the
+# pivot_app --report: its refusals, and the shared real recording's page
+# as headless Chromium renders it is not blank (skipped without the
 # recording or Chromium).
 add_test(NAME report_screenshot_test
   COMMAND Python3::Interpreter
           ${CMAKE_CURRENT_SOURCE_DIR}/report_screenshot_test.py
           --pivot_app $<TARGET_FILE:pivot_app>
+          --small_recording ${PROJECT_SOURCE_DIR}/data/poses/pivot-matrices.txt
           --recording ${PROJECT_SOURCE_DIR}/../shared/data/real/sksurgery-pivot-1151
           --work_dir ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot)
 set_tests_properties(report_screenshot_test PROPERTIES

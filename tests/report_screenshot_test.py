@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """pivot_app --report as a browser shows it.
 
-Writes the HTML report of the shared real recording, renders it and a blank
+First the flag's refusals on the repository's small recording (data/poses):
+with --pivots, over the input, over --output, into a missing folder; none
+writes anything. Then writes the HTML report of the shared real recording, renders it and a blank
 page with headless Chromium, and checks the report's screenshot is not
 blank: many colours, the plots' fills present, and far more ink than the
 blank page. Exits 77 (ctest's SKIP_RETURN_CODE) without the recording or
@@ -92,13 +94,55 @@ def near(pixel, colour, tolerance=6):
     return all(abs(p - c) <= tolerance for p, c in zip(pixel, colour))
 
 
+def check_refusals(pivot_app, poses, work_dir):
+    """The refusals of --report: exit 1 with the reason, no file written."""
+    os.makedirs(work_dir, exist_ok=True)
+    page = os.path.join(work_dir, "small.html")
+    other = os.path.join(work_dir, "small.xml")
+    for path in (page, other):
+        if os.path.exists(path):
+            os.remove(path)
+    with open(poses, "rb") as f:
+        recording = f.read()
+    cases = [
+        (["--pivots=auto", "--report=" + page], "--report is the report of "
+         "one pivot"),
+        (["--report=" + poses], "refusing to overwrite it"),
+        (["--output=" + other, "--report=" + other], "name the same file"),
+        (["--report=" + os.path.join(work_dir, "missing", "x.html")],
+         "no folder"),
+    ]
+    for flags, reason in cases:
+        run = subprocess.run([pivot_app, "--poses=" + poses] + flags,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             timeout=120)
+        error = run.stderr.decode(errors="replace")
+        if run.returncode != 1 or reason not in error:
+            sys.exit("pivot_app %s: exit %d, %r (expected exit 1 with %r)" %
+                     (" ".join(flags), run.returncode, error, reason))
+    with open(poses, "rb") as f:
+        if f.read() != recording:
+            sys.exit("the input was changed")
+    for path in (page, other):
+        if os.path.exists(path):
+            sys.exit(path + " was written by a refused run")
+    run = subprocess.run([pivot_app, "--poses=" + poses, "--report=" + page],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         timeout=120)
+    with open(page, encoding="utf-8") as f:
+        if run.returncode != 0 or not f.read().startswith("<!DOCTYPE html>"):
+            sys.exit("no report of " + poses)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--pivot_app", required=True)
+    parser.add_argument("--small_recording", required=True)
     parser.add_argument("--recording", required=True)
     parser.add_argument("--work_dir", required=True)
     parser.add_argument("--window_size", default="900,1800")
     args = parser.parse_args()
+    check_refusals(args.pivot_app, args.small_recording, args.work_dir)
     if not os.path.isdir(args.recording):
         print("SKIP: no shared real recording at " + args.recording)
         return SKIP

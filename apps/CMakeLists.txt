@@ -76,7 +76,7 @@ else()
 endif()
 # Point registration: register_app.
 add_executable(register_app register_app.cc)
-target_link_libraries(register_app PRIVATE ciscal_app_main ciscal_solvers
+target_link_libraries(register_app PRIVATE ciscal_app_main ciscal_calib
                       ciscal_warnings)
 install(TARGETS register_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_executable(synth_landmarks_app synth_landmarks_app.cc)

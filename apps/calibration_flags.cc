@@ -1,7 +1,5 @@
 #include <gflags/gflags.h>
 
-#include <cstdlib>
-
 #include "apps/pivot_flags.h"
 #include "ciscal/core/error.h"
 #include "ciscal/solvers/uncertainty/tracker_error_model.h"
@@ -64,27 +62,14 @@ CalibrationOptions CalibrationOptionsFromFlags() {
   PivotCalibrationOptions& pivot = options.pivot;
   pivot.registration = ParseRegistrationMethod(FLAGS_registration);
   pivot.refine.loss.type = ParseLossType(FLAGS_loss);
-  pivot.robust.auto_scale = FLAGS_loss_scale == "auto";
-  if (!pivot.robust.auto_scale) {
-    char* end = nullptr;
-    pivot.refine.loss.scale_mm = std::strtod(FLAGS_loss_scale.c_str(), &end);
-    if (FLAGS_loss_scale.empty() || *end != '\0') {
-      throw InputError("--loss_scale must be auto or a number of mm, got \"" +
-                       FLAGS_loss_scale + "\"");
-    }
-  }
+  SetLossScale(FLAGS_loss_scale, &options);
   pivot.robust.seed = FLAGS_seed;
   pivot.refine.loss.scale2_mm = FLAGS_loss_scale2;
   pivot.refine.noise_sigma_mm = FLAGS_noise_sigma;
   pivot.refine.max_iterations = FLAGS_max_iterations;
   pivot.pivot.min_rotation_deg = FLAGS_min_rotation_deg;
   options.tracker = FLAGS_tracker;
-  // NaN too, which Validate then refuses.
-  if (!(FLAGS_tracker_accuracy_mm < 0.0)) {
-    if (FLAGS_tracker != "auto") TrackerAccuracyMm(FLAGS_tracker);  // a name
-    options.tracker.clear();
-    pivot.tracker.accuracy_mm = FLAGS_tracker_accuracy_mm;
-  }
+  OverrideTrackerAccuracy(FLAGS_tracker_accuracy_mm, &options);
   pivot.tracker.correlation_length_mm = FLAGS_tracker_correlation_mm;
   options.min_translation_mm = FLAGS_min_translation_mm;
   return options;

@@ -13,6 +13,7 @@
 #include "apps/app_main.h"
 #include "apps/pivot_flags.h"
 #include "ciscal/calib/digitization_report.h"
+#include "ciscal/calib/landmark_options.h"
 #include "ciscal/calib/pivot_report.h"
 #include "ciscal/calib/pivot_report_html.h"
 #include "ciscal/core/calibration_writers.h"
@@ -35,12 +36,14 @@ DEFINE_string(pivots, "",
 DEFINE_string(tip, "",
               "x,y,z: the tip (tool frame, mm) already known; with it the "
               "posts of a --pivots recording are just digitized.");
-DEFINE_double(frame_rate_hz, 20.0,
+DEFINE_double(frame_rate_hz,
+              ciscal::DigitizationOptions().episodes.frame_rate_hz,
               "--pivots: the recording's frame rate (poses carry no time).");
-DEFINE_double(pivot_gate_mm, 1.5,
+DEFINE_double(pivot_gate_mm, ciscal::DigitizationOptions().episodes.gate_mm,
               "--pivots: the tip stays within max(this, the 99.9% radius of "
               "its noise) of a point during an episode (PLUS: 1.5 mm).");
-DEFINE_double(min_shaft_motion_mm, 30.0,
+DEFINE_double(min_shaft_motion_mm,
+              ciscal::DigitizationOptions().episodes.min_shaft_motion_mm,
               "--pivots: the tool origin moves at least this far during an "
               "episode of at least 1 s (PLUS: 30 mm).");
 
@@ -51,19 +54,7 @@ namespace {
 // loss from the shared flags.
 DigitizationOptions DigitizationOptionsFromFlags(
     const CalibrationOptions& calibration, bool pose_recording) {
-  if (calibration.method != "robust") {
-    throw InputError(
-        "--pivots runs the robust pose model (--model=pose) or marker model "
-        "(--model=markers); it takes no --method");
-  }
   DigitizationOptions options;
-  // The single pivot's default: markers for marker recordings; a known tip
-  // goes with the pose model.
-  options.model =
-      !calibration.model.empty()
-          ? ParseDigitizationModel(calibration.model)
-          : (!pose_recording && FLAGS_tip.empty() ? DigitizationModel::kMarkers
-                                                  : DigitizationModel::kPose);
   if (FLAGS_pivots != "auto" && !FLAGS_pivots.empty()) {
     uint64_t n = 0;
     if (!ParseUnsignedInteger(FLAGS_pivots, &n) || n < 1 || n > 10000) {
@@ -87,12 +78,7 @@ DigitizationOptions DigitizationOptionsFromFlags(
   options.episodes.frame_rate_hz = FLAGS_frame_rate_hz;
   options.episodes.gate_mm = FLAGS_pivot_gate_mm;
   options.episodes.min_shaft_motion_mm = FLAGS_min_shaft_motion_mm;
-  const PivotCalibrationOptions resolved =
-      MethodOptions(calibration, pose_recording);
-  options.solve.loss = resolved.refine.loss;
-  options.solve.auto_scale = resolved.robust.auto_scale;
-  options.solve.tracker = resolved.tracker;
-  options.Validate();
+  ApplyCalibrationToDigitization(calibration, pose_recording, &options);
   return options;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "apps/app_main.h"
+#include "ciscal/calib/landmark_options.h"
 #include "ciscal/core/calibration_writers.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/json_util.h"
@@ -19,37 +20,44 @@
 #include "ciscal/solvers/optim/robust_loss.h"
 #include "ciscal/solvers/registration/landmark_registration.h"
 
+namespace {
+const ciscal::RegistrationRequest kRequest;
+}  // namespace
+
 DEFINE_string(moving, "",
               "Landmarks to move (e.g. digitized with a tracked stylus): CSV "
               "x,y,z or label,x,y,z; 3D Slicer .fcsv or .mrk.json; or a JSON "
               "with \"posts\": [[x,y,z], ...].");
 DEFINE_string(fixed, "", "The same landmarks in the fixed (model) frame.");
-DEFINE_string(registration, "horn", "Closed form: horn or svd.");
-DEFINE_bool(refine, false,
+DEFINE_string(registration, kRequest.registration.c_str(),
+              "Closed form: horn or svd.");
+DEFINE_bool(refine, kRequest.refine,
             "Refine the closed form with Ceres: the robust --loss, weighted "
             "by --covariances when given.");
-DEFINE_string(loss, "trivial",
+DEFINE_string(loss, kRequest.loss.c_str(),
               "Loss of --refine: trivial, huber, softl1, cauchy, arctan, "
               "tolerant, tukey.");
-DEFINE_double(loss_scale, 1.0,
+DEFINE_double(loss_scale, kRequest.loss_scale_mm,
               "Residual (mm) at which --loss departs from least squares.");
 DEFINE_string(covariances, "",
               "Per-pair localisation covariances: per line [label,] sigma | "
               "sx,sy,sz | xx,xy,xz,yy,yz,zz (mm, mm^2; fixed coordinates; "
               "both points' errors together).");
-DEFINE_double(fle_mm, 0.0,
+DEFINE_double(fle_mm, kRequest.fle_mm,
               "RMS fiducial localisation error (sqrt(3) sigma) for the "
               "isotropic TRE; 0 estimates it from the FRE.");
 DEFINE_string(targets, "",
               "Points (any --moving format) at which to predict the TRE.");
-DEFINE_string(targets_frame, "fixed", "Frame of --targets: fixed or moving.");
+DEFINE_string(targets_frame, kRequest.targets_frame.c_str(),
+              "Frame of --targets: fixed or moving.");
 DEFINE_bool(
-    exclude_outliers, false,
+    exclude_outliers, kRequest.exclude_outliers,
     "Exclude, one at a time, the pair whose leave-one-out residual "
     "(scaled by its expected size for the geometry) exceeds "
     "--outlier_factor times the median, while 5 or more pairs "
     "remain (ciscal/solvers/registration/registration_leave_one_out.h).");
-DEFINE_double(outlier_factor, 3.0, "Factor of --exclude_outliers.");
+DEFINE_double(outlier_factor, kRequest.outlier_factor,
+              "Factor of --exclude_outliers.");
 DEFINE_string(format, "text", "Output: text (for people) or json.");
 DEFINE_string(output, "",
               "Write the moving-to-fixed transform to FILE: a 4x4 matrix "
@@ -297,26 +305,17 @@ int Run(const std::vector<std::string>& args) {
     throw InputError("unknown --format \"" + FLAGS_format +
                      "\"; valid: text, json");
   }
-  if (FLAGS_targets_frame != "fixed" && FLAGS_targets_frame != "moving") {
-    throw InputError("unknown --targets_frame \"" + FLAGS_targets_frame +
-                     "\"; valid: fixed, moving");
-  }
-  if (!FLAGS_refine && (FLAGS_loss != "trivial")) {
-    throw InputError("--loss goes with --refine");
-  }
-  if (!(FLAGS_outlier_factor > 1.0)) {
-    throw InputError("--outlier_factor must be above 1");
-  }
-  LandmarkRegistrationOptions options;
-  options.registration.method = ParseRegistrationMethod(FLAGS_registration);
-  options.registration.refine = FLAGS_refine;
-  options.registration.refine_options.loss.type = ParseLossType(FLAGS_loss);
-  options.registration.refine_options.loss.scale_mm = FLAGS_loss_scale;
-  options.exclude_outliers = FLAGS_exclude_outliers;
-  options.outlier_rule.factor = FLAGS_outlier_factor;
-  options.fle_rms_mm = FLAGS_fle_mm;
-  options.targets_in_moving = FLAGS_targets_frame == "moving";
-  options.registration.Validate();
+  RegistrationRequest request;
+  request.registration = FLAGS_registration;
+  request.refine = FLAGS_refine;
+  request.loss = FLAGS_loss;
+  request.loss_scale_mm = FLAGS_loss_scale;
+  request.exclude_outliers = FLAGS_exclude_outliers;
+  request.outlier_factor = FLAGS_outlier_factor;
+  request.fle_mm = FLAGS_fle_mm;
+  request.targets_frame = FLAGS_targets_frame;
+  const LandmarkRegistrationOptions options =
+      MakeLandmarkRegistrationOptions(request);
 
   std::vector<std::string> inputs = {FLAGS_moving, FLAGS_fixed};
   for (const std::string* flag : {&FLAGS_covariances, &FLAGS_targets}) {

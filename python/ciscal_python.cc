@@ -18,6 +18,7 @@
 
 #include "ciscal/calib/calibration_output.h"
 #include "ciscal/calib/digitization_report.h"
+#include "ciscal/calib/landmark_options.h"
 #include "ciscal/calib/pivot_calibration.h"
 #include "ciscal/calib/pivot_recording.h"
 #include "ciscal/calib/pivot_report.h"
@@ -193,7 +194,7 @@ int64_t Integer(const py::handle& value, const std::string& name) {
 // method_flags.cc and recording_flags.cc map them; defaults are
 // CalibrationOptions{}'s (the fields left alone).
 CalibrationOptions OptionsFromKeywords(const py::dict& keywords,
-                                       const std::string& function) {
+                                       const std::string& /*function*/) {
   CalibrationOptions options;
   PivotCalibrationOptions& pivot = options.pivot;
   std::optional<double> tracker_accuracy_mm;
@@ -210,20 +211,11 @@ CalibrationOptions OptionsFromKeywords(const py::dict& keywords,
       pivot.refine.loss.type = ParseLossType(String(value, key));
     } else if (key == "loss_scale") {
       // A number, or text as pivot_app's flag takes it.
-      const std::string text = py::isinstance<py::str>(value)
-                                   ? value.cast<std::string>()
-                                   : std::string();
-      pivot.robust.auto_scale = text == "auto";
-      if (!py::isinstance<py::str>(value)) {
+      if (py::isinstance<py::str>(value)) {
+        SetLossScale(value.cast<std::string>(), &options);
+      } else {
+        pivot.robust.auto_scale = false;
         pivot.refine.loss.scale_mm = Number(value, key);
-      } else if (!pivot.robust.auto_scale) {
-        char* end = nullptr;
-        pivot.refine.loss.scale_mm = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0') {
-          throw InputError(
-              "--loss_scale must be auto or a number of mm, got \"" + text +
-              "\"");
-        }
       }
     } else if (key == "loss_scale2") {
       pivot.refine.loss.scale2_mm = Number(value, key);
@@ -258,10 +250,8 @@ CalibrationOptions OptionsFromKeywords(const py::dict& keywords,
           key + "'");
     }
   }
-  if (tracker_accuracy_mm && *tracker_accuracy_mm >= 0.0) {
-    TrackerAccuracyMm(options.tracker);  // still a valid name
-    options.tracker.clear();
-    pivot.tracker.accuracy_mm = *tracker_accuracy_mm;
+  if (tracker_accuracy_mm) {
+    OverrideTrackerAccuracy(*tracker_accuracy_mm, &options);
   }
   options.Validate();
   return options;
@@ -456,17 +446,7 @@ PyDigitization Digitize(const py::object& input, const py::object& posts,
     read = RecordingFromPoses(PosesFromArray(input));
   }
   const bool pose_recording = read.is_pose_recording();
-  if (calibration.method != "robust") {
-    throw InputError(
-        "--pivots runs the robust pose model (--model=pose) or marker model "
-        "(--model=markers); it takes no --method");
-  }
   DigitizationOptions& options = out.options;
-  options.model =
-      !calibration.model.empty()
-          ? ParseDigitizationModel(calibration.model)
-          : (!pose_recording && tip.is_none() ? DigitizationModel::kMarkers
-                                              : DigitizationModel::kPose);
   if (!(py::isinstance<py::str>(posts) &&
         posts.cast<std::string>() == "auto")) {
     const int64_t n =
@@ -497,12 +477,7 @@ PyDigitization Digitize(const py::object& input, const py::object& posts,
     options.episodes.min_shaft_motion_mm =
         Number(min_shaft_motion_mm, "min_shaft_motion_mm");
   }
-  const PivotCalibrationOptions resolved =
-      MethodOptions(calibration, pose_recording);
-  options.solve.loss = resolved.refine.loss;
-  options.solve.auto_scale = resolved.robust.auto_scale;
-  options.solve.tracker = resolved.tracker;
-  options.Validate();
+  ApplyCalibrationToDigitization(calibration, pose_recording, &options);
   py::gil_scoped_release release;
   const bool markers = options.model == DigitizationModel::kMarkers;
   if (pose_recording) CheckPoseRecordingQuality(read.poses, calibration);
@@ -571,26 +546,17 @@ LandmarkRegistration RegisterPointLists(
     const std::string& registration, bool refine, const std::string& loss,
     double loss_scale, double fle_mm, const std::string& targets_frame,
     bool exclude_outliers, double outlier_factor) {
-  if (targets_frame != "fixed" && targets_frame != "moving") {
-    throw InputError("unknown --targets_frame \"" + targets_frame +
-                     "\"; valid: fixed, moving");
-  }
-  if (!refine && loss != "trivial") {
-    throw InputError("--loss goes with --refine");
-  }
-  if (!(outlier_factor > 1.0)) {
-    throw InputError("--outlier_factor must be above 1");
-  }
-  LandmarkRegistrationOptions options;
-  options.registration.method = ParseRegistrationMethod(registration);
-  options.registration.refine = refine;
-  options.registration.refine_options.loss.type = ParseLossType(loss);
-  options.registration.refine_options.loss.scale_mm = loss_scale;
-  options.exclude_outliers = exclude_outliers;
-  options.outlier_rule.factor = outlier_factor;
-  options.fle_rms_mm = fle_mm;
-  options.targets_in_moving = targets_frame == "moving";
-  options.registration.Validate();
+  RegistrationRequest request;
+  request.registration = registration;
+  request.refine = refine;
+  request.loss = loss;
+  request.loss_scale_mm = loss_scale;
+  request.exclude_outliers = exclude_outliers;
+  request.outlier_factor = outlier_factor;
+  request.fle_mm = fle_mm;
+  request.targets_frame = targets_frame;
+  const LandmarkRegistrationOptions options =
+      MakeLandmarkRegistrationOptions(request);
   const PointList moving_list = PointListOf(moving, moving_labels, "moving");
   const PointList fixed_list = PointListOf(fixed, fixed_labels, "fixed");
   std::optional<PointList> target_list;
@@ -933,21 +899,17 @@ PYBIND11_MODULE(_ciscal, m) {
       py::arg("pivot_gate_mm") = py::none(),
       py::arg("min_shaft_motion_mm") = py::none());
   {
-    const LandmarkRegistrationOptions d;
-    m.def(
-        "register", &RegisterPointLists, py::arg("moving"), py::arg("fixed"),
-        py::arg("targets") = py::none(), py::arg("covariances") = py::none(),
-        py::arg("moving_labels") = py::none(),
-        py::arg("fixed_labels") = py::none(),
-        py::arg("registration") = RegistrationMethodName(d.registration.method),
-        py::arg("refine") = d.registration.refine,
-        py::arg("loss") =
-            LossTypeToString(d.registration.refine_options.loss.type),
-        py::arg("loss_scale") = d.registration.refine_options.loss.scale_mm,
-        py::arg("fle_mm") = d.fle_rms_mm,
-        py::arg("targets_frame") = d.targets_in_moving ? "moving" : "fixed",
-        py::arg("exclude_outliers") = d.exclude_outliers,
-        py::arg("outlier_factor") = d.outlier_rule.factor);
+    const RegistrationRequest d;  // register_app's defaults
+    m.def("register", &RegisterPointLists, py::arg("moving"), py::arg("fixed"),
+          py::arg("targets") = py::none(), py::arg("covariances") = py::none(),
+          py::arg("moving_labels") = py::none(),
+          py::arg("fixed_labels") = py::none(),
+          py::arg("registration") = d.registration,
+          py::arg("refine") = d.refine, py::arg("loss") = d.loss,
+          py::arg("loss_scale") = d.loss_scale_mm, py::arg("fle_mm") = d.fle_mm,
+          py::arg("targets_frame") = d.targets_frame,
+          py::arg("exclude_outliers") = d.exclude_outliers,
+          py::arg("outlier_factor") = d.outlier_factor);
   }
   m.def("_sksurgery_ransac", &SksurgeryRansac, py::arg("matrices"),
         py::arg("iterations"), py::arg("threshold_mm"),

@@ -4,6 +4,7 @@
 add_library(ciscal_calib
   calibration_output.cc
   digitization_report.cc
+  landmark_options.cc
   pivot_calibration.cc
   pivot_recording.cc
   pivot_report.cc

@@ -1,6 +1,7 @@
 #include "ciscal/calib/pivot_calibration.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -54,6 +55,26 @@ void CalibrationOptions::Validate() const {
   spin.Validate();
   CalibrationMethod(*this, /*pose_recording=*/false);
   MethodOptions(*this, /*pose_recording=*/true).Validate();
+}
+
+void SetLossScale(const std::string& text, CalibrationOptions* options) {
+  options->pivot.robust.auto_scale = text == "auto";
+  if (options->pivot.robust.auto_scale) return;
+  char* end = nullptr;
+  options->pivot.refine.loss.scale_mm = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') {
+    throw InputError("--loss_scale must be auto or a number of mm, got \"" +
+                     text + "\"");
+  }
+}
+
+void OverrideTrackerAccuracy(double accuracy_mm, CalibrationOptions* options) {
+  if (accuracy_mm < 0.0) return;
+  if (!options->tracker.empty() && options->tracker != "auto") {
+    TrackerAccuracyMm(options->tracker);  // a valid name all the same
+  }
+  options->tracker.clear();
+  options->pivot.tracker.accuracy_mm = accuracy_mm;
 }
 
 const PivotMethodInfo& CalibrationMethod(const CalibrationOptions& options,

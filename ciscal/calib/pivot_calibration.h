@@ -52,6 +52,16 @@ struct CalibrationOptions {
   void Validate() const;
 };
 
+// The loss scale as the user gives it (pivot_app --loss_scale): "auto"
+// chooses it from the data, else a number of mm. Throws InputError
+// otherwise.
+void SetLossScale(const std::string& text, CalibrationOptions* options);
+
+// A tracker accuracy in mm given by the user, which overrides the named
+// tracker's (pivot_app --tracker_accuracy_mm): negative keeps the name's; a
+// NaN is kept for Validate to refuse. Throws InputError on an unknown name.
+void OverrideTrackerAccuracy(double accuracy_mm, CalibrationOptions* options);
+
 // The registry method `options` name for a recording of this kind.
 const PivotMethodInfo& CalibrationMethod(const CalibrationOptions& options,
                                          bool pose_recording);

@@ -134,19 +134,14 @@ def test_options_are_pivot_apps_flags(real_dir, pivot_app, keywords, flags):
     assert cal.to_dict() == app_json(pivot_app, "--poses=" + real_dir, *flags)
 
 
-def test_tracker_accuracy_with_the_default_tracker_as_pivot_app(real_dir):
-    # pivot_app checks --tracker's name first, and "auto" is none.
-    app = os.environ.get("CISCAL_PIVOT_APP", "")
-    if not app:
-        pytest.skip("no pivot_app")
-    done = subprocess.run([app, "--poses=" + real_dir,
-                           "--tracker_accuracy_mm=0.1"], capture_output=True,
-                          text=True, check=False)
-    assert done.returncode != 0
-    with pytest.raises(ValueError) as error:
-        ciscal.pivot_calibration(ciscal.read_poses(real_dir),
-                                 tracker_accuracy_mm=0.1)
-    assert str(error.value) in done.stderr
+def test_tracker_accuracy_with_the_default_tracker_as_pivot_app(real_dir,
+                                                                pivot_app):
+    # An accuracy alone overrides the default tracker ("auto").
+    rec = ciscal.read_poses(real_dir)
+    cal = ciscal.pivot_calibration(rec, tracker_accuracy_mm=0.1)
+    assert cal.to_dict() == app_json(pivot_app, "--poses=" + real_dir,
+                                     "--tracker_accuracy_mm=0.1")
+    assert cal.to_dict()["tracker_accuracy_mm"] == 0.1
 
 
 def test_defaults_are_the_librarys(real_dir):

@@ -22,6 +22,7 @@
 #include "ciscal/calib/pivot_calibration.h"
 #include "ciscal/calib/pivot_recording.h"
 #include "ciscal/calib/pivot_report.h"
+#include "ciscal/calib/pivot_report_html.h"
 #include "ciscal/core/calibration_writers.h"
 #include "ciscal/core/error.h"
 #include "ciscal/core/point_list_io.h"
@@ -716,6 +717,27 @@ PYBIND11_MODULE(_ciscal, m) {
             return PivotReportText(c.recording, c.calibration);
           },
           "pivot_app's report for people.")
+      .def(
+          "report_html",
+          [](const PyCalibration& c) {
+            return PivotReportHtml(c.recording, c.calibration);
+          },
+          "pivot_app --report's page: one self-contained HTML document.")
+      .def_property_readonly(
+          "frame_numbers",
+          [](const PyCalibration& c) {
+            std::vector<int> numbers = c.recording.frame_numbers;
+            if (numbers.empty()) {
+              numbers.resize(
+                  c.calibration.estimate.pivot.frame_residuals_mm.size());
+              for (size_t k = 0; k < numbers.size(); ++k) {
+                numbers[k] = static_cast<int>(k);
+              }
+            }
+            return ToArray(numbers);
+          },
+          "The source's number of each frame of residuals_mm (rejected, "
+          "static and transit are numbered so).")
       .def(
           "to_dict",
           [](const PyCalibration& c) {

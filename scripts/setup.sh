@@ -27,7 +27,7 @@ else
   # The tests, benchmarks, live streaming and their checks.
   packages+=(libgtest-dev libbenchmark-dev gnuplot-nox libopenigtlink-dev
              python3 python3-dev pybind11-dev python3-pybind11 python3-numpy
-             python3-pytest chromium)
+             python3-pytest python3-matplotlib chromium)
   cmake_args=(-DCISCAL_BUILD_TESTS=ON -DCISCAL_BUILD_BENCH=ON "${cmake_args[@]}")
 fi
 # The fuzz targets (fuzz/run.sh) need clang and its libFuzzer runtime.

@@ -112,3 +112,32 @@ def register(moving, fixed, targets=None, covariances=None,
     kept, excluded, pairs, fle_rms_mm, predicted_fre_rms_mm, targets."""
     return _ciscal.register(moving, fixed, targets, covariances,
                             moving_labels, fixed_labels, **options)
+
+
+def _plot(calibration, ax=None):
+    """The residual per frame, rejected, static and transit frames marked,
+    the loss scale dashed (matplotlib; pivot_app --report draws the same).
+    Returns the matplotlib Axes."""
+    import numpy as np
+    if ax is None:
+        import matplotlib.pyplot as plt
+        ax = plt.figure(figsize=(8, 3)).add_subplot()
+    frames = calibration.frame_numbers
+    residuals = calibration.residuals_mm
+    ax.plot(frames, residuals, ".", markersize=3, label="frame")
+    for which, style, name in ((calibration.rejected, "o", "rejected"),
+                               (calibration.static, "s", "static"),
+                               (calibration.transit, "D", "transit")):
+        at = np.isin(frames, which)
+        if at.any():
+            ax.plot(frames[at], residuals[at], style, fillstyle="none",
+                    label="%s (%d)" % (name, at.sum()))
+    ax.axhline(calibration.loss_scale_mm, linestyle="--", linewidth=1,
+               label="loss scale %.3f mm" % calibration.loss_scale_mm)
+    ax.set_xlabel("frame")
+    ax.set_ylabel("residual (mm)")
+    ax.legend(fontsize="small")
+    return ax
+
+
+PivotCalibration.plot = _plot

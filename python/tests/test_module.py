@@ -183,3 +183,22 @@ def test_write_refuses_the_input_and_bad_names(ndi_csv, tmp_path):
         ciscal.write_calibration(cal, str(tmp_path / "x.xml"),
                                  format="nope")
     assert not os.path.exists(tmp_path / "x.xml")
+
+
+def test_report_html_is_pivot_apps_page(real_dir, pivot_app, tmp_path):
+    rec = ciscal.read_poses(real_dir)
+    cal = ciscal.pivot_calibration(rec)
+    page = tmp_path / "r.html"
+    pivot_app("--poses=" + real_dir, "--report=" + str(page))
+    assert cal.report_html() == page.read_text()
+
+
+def test_plot_marks_the_rejected_frames(real_dir):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    cal = ciscal.pivot_calibration(ciscal.read_poses(real_dir))
+    ax = cal.plot()
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert "rejected (%d)" % len(cal.rejected) in labels
+    assert "static (%d)" % len(cal.static) in labels
+    assert len(cal.frame_numbers) == len(cal.residuals_mm)

@@ -269,10 +269,14 @@ int Run(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);  // a server gone makes Send fail instead
-  // No SA_RESTART: Ctrl-C also ends a wait for data at once.
+  // No SA_RESTART: a signal also ends a wait for data at once. TERM and HUP
+  // (a session manager, a closed terminal) stop collecting as Ctrl-C does,
+  // so that the report and the record still come.
   struct sigaction interrupt = {};
   interrupt.sa_handler = ciscal::OnInterrupt;
-  sigaction(SIGINT, &interrupt, nullptr);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+    sigaction(signal, &interrupt, nullptr);
+  }
   return ciscal::AppMain(
       argc, argv,
       "Live pivot calibration from an OpenIGTLink tracker server.\n"

@@ -321,19 +321,28 @@ TEST(PivotLiveTest, ReportsWhatArrivedWhenTheServerGoesAway) {
 }
 
 // Ctrl-C once an estimate is on the terminal: the report still comes.
-TEST(PivotLiveTest, CtrlCStopsAndReports) {
-  TempDir dir;
-  const std::string source = SynthRecording(dir, 1000);
-  const std::string err = dir.path() + "/live.err";
-  const LiveRun run =
-      RunLive(dir, "'" + source + "' --rate_hz=100 --linger_seconds=0",
-              "--transform=StylusToReference --target_r95_mm=0 2>'" + err +
-                  "' & L=$!; for i in $(seq 1200); do grep -q 'radius' '" +
-                  err + "' && break; sleep 0.05; done; kill -INT $L; wait $L");
-  ASSERT_EQ(run.live.exit_code, 0) << run.live.output() << run.replay;
-  EXPECT_NE(run.live.out.find("stopped  interrupted"), std::string::npos)
-      << run.live.out << ReadFileToString(err);
-  EXPECT_NE(run.live.out.find("post "), std::string::npos);
+// Ctrl-C, and the signals a session manager or a closed terminal sends
+// (TERM, HUP, which used to end it with nothing saved): the report comes,
+// and the record is written.
+TEST(PivotLiveTest, CtrlCTermAndHupStopAndReport) {
+  for (const char* signal : {"INT", "TERM", "HUP"}) {
+    TempDir dir;
+    const std::string source = SynthRecording(dir, 1000);
+    const std::string err = dir.path() + "/live.err";
+    const std::string record = dir.path() + "/live.igs.mha";
+    const LiveRun run = RunLive(
+        dir, "'" + source + "' --rate_hz=100 --linger_seconds=0",
+        "--transform=StylusToReference --target_r95_mm=0 --record='" + record +
+            "' 2>'" + err +
+            "' & L=$!; for i in $(seq 1200); do grep -q 'radius' '" + err +
+            "' && break; sleep 0.05; done; kill -" + signal + " $L; wait $L");
+    ASSERT_EQ(run.live.exit_code, 0)
+        << signal << run.live.output() << run.replay;
+    EXPECT_NE(run.live.out.find("stopped  interrupted"), std::string::npos)
+        << signal << run.live.out << ReadFileToString(err);
+    EXPECT_NE(run.live.out.find("post "), std::string::npos) << signal;
+    EXPECT_TRUE(PathExists(record)) << signal;
+  }
 }
 
 // The tip goes back to the server as a TRANSFORM (igtl_replay prints it).

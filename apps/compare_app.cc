@@ -112,7 +112,7 @@ int Run(const std::vector<std::string>& args) {
   if (args.size() > 1) {
     throw InputError("expected at most one file root (see --help)");
   }
-  if (FLAGS_timing_runs < 1) throw InputError("--timing_runs must be >= 1");
+  CheckFlagRange("timing_runs", FLAGS_timing_runs, 1, 1000);
   CalibrationOptions calibration = CalibrationOptionsFromFlags();
   RecordingOptionsFromFlags(&calibration);
   calibration.Validate();

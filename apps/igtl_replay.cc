@@ -154,6 +154,10 @@ int Run(const std::vector<std::string>& args) {
   if (args.size() != 1) {
     throw InputError("expected one recording FILE (see --help)");
   }
+  // A port beyond 16 bits was served modulo 2^16; 0 s of waiting waited
+  // forever.
+  CheckFlagRange("port", FLAGS_port, 0, 65535);
+  CheckFlagRange("accept_seconds", FLAGS_accept_seconds, 0.001, 86400.0);
   const std::vector<std::string> faults = {"none", "wrong_type", "bad_crc",
                                            "nan",  "truncate",   "silent"};
   if (std::find(faults.begin(), faults.end(), FLAGS_fault) == faults.end()) {

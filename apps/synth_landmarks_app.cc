@@ -33,6 +33,7 @@ int Run(const std::vector<std::string>& args) {
     throw InputError(
         "--landmarks must be 3 to 1000 and --slip_landmark 0 to it");
   }
+  CheckFlagRange("slip_mm", FLAGS_slip_mm, 0.0, 1000.0);
   LandmarkScenario scenario;
   scenario.num_landmarks = FLAGS_landmarks;
   scenario.slip_landmark = FLAGS_slip_landmark - 1;

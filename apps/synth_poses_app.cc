@@ -225,11 +225,17 @@ int Run(const std::vector<std::string>& args) {
                 .c_str(),
       static_cast<unsigned long long>(FLAGS_seed), summary.c_str());
   if (FLAGS_posts == 0) {
-    const PivotResult result = SolvePivotAlgebraic(recording.poses);
-    std::printf(
-        "algebraic post %.4f %.4f %.4f, tip %.4f %.4f %.4f, rms %.4f mm, ",
-        result.post.x(), result.post.y(), result.post.z(), result.tip.x(),
-        result.tip.y(), result.tip.z(), result.rms_mm);
+    // A recording pivot calibration refuses (too little rotation) is a
+    // valid output too: the summary says why instead of failing.
+    try {
+      const PivotResult result = SolvePivotAlgebraic(recording.poses);
+      std::printf(
+          "algebraic post %.4f %.4f %.4f, tip %.4f %.4f %.4f, rms %.4f mm, ",
+          result.post.x(), result.post.y(), result.post.z(), result.tip.x(),
+          result.tip.y(), result.tip.z(), result.rms_mm);
+    } catch (const InputError& refused) {
+      std::printf("algebraic pivot refuses it (%s), ", refused.what());
+    }
   }
   std::printf("%zu frames kept\n", recording.poses.size());
   if (FLAGS_spin_frames > 0) {

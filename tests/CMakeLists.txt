@@ -132,7 +132,8 @@ ciscal_add_test(determinism_test LABEL app PROGRAMS pa1_app synth_app)
 ciscal_add_test(pivot_app_test LABEL app SOURCES ndi_fixture.cc
   PROGRAMS pa1_app synth_app pivot_app compare_app)
 ciscal_add_test(hardening_app_test LABEL app
-  PROGRAMS pa1_app synth_app pivot_app compare_app synth_poses_app)
+  PROGRAMS pa1_app synth_app pivot_app compare_app synth_poses_app
+           synth_landmarks_app)
 ciscal_add_test(bad_input_catalogue_test LABEL app
   SOURCES input_catalogue.cc ndi_fixture.cc
   PROGRAMS pa1_app synth_app pivot_app compare_app pa2_app register_app)

@@ -252,6 +252,20 @@ TEST_F(HardeningAppTest, FlagsOutOfRangeAreRefusedWithAMessage) {
        "--em_noise"},
       {std::string(CISCAL_PIVOT_APP) + empivot + " --loss_scale=nan",
        "loss scale"},
+      // These aborted with a core dump, or were taken silently (NaN).
+      {std::string(CISCAL_PIVOT_APP) + empivot + " --tracker_accuracy_mm=1e60",
+       "tracker accuracy must be between 0 and 100 mm"},
+      {std::string(CISCAL_PIVOT_APP) + empivot + " --tracker_accuracy_mm=nan",
+       "tracker accuracy must be between 0 and 100 mm"},
+      {std::string(CISCAL_PIVOT_APP) + empivot +
+           " --tracker_correlation_mm=1e-100",
+       "correlation length must be between 1 and 1e6 mm"},
+      {std::string(CISCAL_COMPARE_APP) + " " + Quoted(root_) +
+           " --timing_runs=2000000000",
+       "--timing_runs"},
+      {std::string(CISCAL_SYNTH_LANDMARKS_APP) +
+           " --slip_mm=nan --out_dir=" + Quoted(dir_.path() + "/p"),
+       "--slip_mm"},
   };
   for (const auto& [command, names] : cases) {
     SCOPED_TRACE(command);
@@ -261,6 +275,18 @@ TEST_F(HardeningAppTest, FlagsOutOfRangeAreRefusedWithAMessage) {
     EXPECT_THAT(run.err, Not(HasSubstr("Check failed")));
   }
   EXPECT_FALSE(PathExists(dir_.path() + "/p"));
+}
+
+// A recording pivot calibration refuses (too little rotation) is written,
+// and the summary says why: it used to write all four files, then exit 1.
+TEST_F(HardeningAppTest, ARecordingWithTooLittleRotationIsWrittenWithoutError) {
+  const CommandResult run = RunCommand(
+      std::string(CISCAL_SYNTH_POSES_APP) +
+      " --pivot_angle_deg=0 --out_dir=" + Quoted(dir_.path() + "/p"));
+  EXPECT_EQ(run.exit_code, 0) << run.output();
+  EXPECT_THAT(run.out, HasSubstr("algebraic pivot refuses it (too little "
+                                 "rotation"));
+  EXPECT_TRUE(PathExists(dir_.path() + "/p/pivot.igs.mha"));
 }
 
 }  // namespace

@@ -480,6 +480,21 @@ TEST(PivotLiveTest, ARefusedConnectionIsAOneLineError) {
   EXPECT_EQ(run.out, "");
 }
 
+// A port beyond 16 bits was served modulo 2^16, and --accept_seconds=0
+// waited forever: both are refused.
+TEST(PivotLiveTest, TheReplayServerChecksItsPortAndWait) {
+  TempDir dir;
+  const std::string source = SynthRecording(dir, 50);
+  for (const std::string& flag : {"--port=70000", "--accept_seconds=0"}) {
+    const CommandResult run =
+        RunCommand("timeout 20 " + std::string(CISCAL_IGTL_REPLAY) + " '" +
+                   source + "' " + flag);
+    EXPECT_EQ(run.exit_code, 1) << flag << run.output();
+    EXPECT_NE(run.err.find(flag.substr(0, flag.find('='))), std::string::npos)
+        << run.err;
+  }
+}
+
 // --record is the only copy of the session: an --output naming the same
 // file is refused before anything is received (it used to replace the
 // recording with the JSON report).

@@ -36,13 +36,6 @@ UnusedFrames Unused(const LandmarkDigitization& result) {
   return unused;
 }
 
-// Frames by the source's numbering (pose recordings skip frames).
-std::vector<int> Source(const PivotRecording& input, std::vector<int> frames) {
-  if (input.frame_numbers.empty()) return frames;
-  for (int& frame : frames) frame = input.frame_numbers[frame];
-  return frames;
-}
-
 std::string Triple(const Vec3& v) {
   return StringPrintf("%10.4f %10.4f %10.4f", v.x(), v.y(), v.z());
 }
@@ -116,7 +109,7 @@ std::string DigitizationReportText(const PivotRecording& input,
       if (result.post_of_episode[j] != static_cast<int>(p)) continue;
       const PivotEpisode& e = result.segmentation.episodes[j];
       const std::vector<int> ends =
-          Source(input, {e.first_frame, e.last_frame});
+          input.SourceFrames({e.first_frame, e.last_frame});
       episodes +=
           StringPrintf("%s%zu (frames %d-%d)", episodes.empty() ? "" : ", ",
                        j + 1, ends[0], ends[1]);
@@ -136,12 +129,13 @@ std::string DigitizationReportText(const PivotRecording& input,
       estimate.bandwidth_frames, estimate.lag1_autocorrelation,
       estimate.tracker_accuracy_mm);
   const UnusedFrames unused = Unused(result);
-  out << "unused   transit " << FormatFrameRanges(Source(input, unused.transit))
-      << "; still " << FormatFrameRanges(Source(input, unused.still))
+  out << "unused   transit "
+      << FormatFrameRanges(input.SourceFrames(unused.transit)) << "; still "
+      << FormatFrameRanges(input.SourceFrames(unused.still))
       << "; slipped off the point "
-      << FormatFrameRanges(Source(input, unused.slip))
+      << FormatFrameRanges(input.SourceFrames(unused.slip))
       << "; rejected by the loss "
-      << FormatFrameRanges(Source(input, unused.rejected)) << "\n";
+      << FormatFrameRanges(input.SourceFrames(unused.rejected)) << "\n";
   out << StringPrintf(
       "quality  %zu episodes, %zu posts; tip-post RMS %.4f mm "
       "over the frames kept\n",
@@ -210,22 +204,23 @@ std::string DigitizationReportJson(const PivotRecording& input,
   std::vector<std::string> episodes;
   for (size_t j = 0; j < result.segmentation.episodes.size(); ++j) {
     const PivotEpisode& e = result.segmentation.episodes[j];
-    const std::vector<int> ends = Source(input, {e.first_frame, e.last_frame});
+    const std::vector<int> ends =
+        input.SourceFrames({e.first_frame, e.last_frame});
     episodes.push_back(StringPrintf(
         "{\"post_index\": %d, \"first_frame\": %d, \"last_frame\": %d, "
         "\"slip_frames\": %s}",
         result.post_of_episode[j], ends[0], ends[1],
-        JsonArray(Source(input, e.slip_frames)).c_str()));
+        JsonArray(input.SourceFrames(e.slip_frames)).c_str()));
   }
   field("episodes", "[\n    " + Join(episodes, ",\n    ") + "\n  ]");
   const UnusedFrames unused = Unused(result);
   field("unused_frames",
         StringPrintf("{\"transit\": %s, \"still\": %s, \"slip\": %s, "
                      "\"rejected\": %s}",
-                     JsonArray(Source(input, unused.transit)).c_str(),
-                     JsonArray(Source(input, unused.still)).c_str(),
-                     JsonArray(Source(input, unused.slip)).c_str(),
-                     JsonArray(Source(input, unused.rejected)).c_str()));
+                     JsonArray(input.SourceFrames(unused.transit)).c_str(),
+                     JsonArray(input.SourceFrames(unused.still)).c_str(),
+                     JsonArray(input.SourceFrames(unused.slip)).c_str(),
+                     JsonArray(input.SourceFrames(unused.rejected)).c_str()));
   field("rms_mm", JsonNumber(DigitizationRmsMm(input, result)));
   std::vector<std::string> notes;
   for (const std::string& note : input.notes) notes.push_back(JsonString(note));

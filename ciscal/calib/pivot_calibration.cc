@@ -14,14 +14,6 @@
 namespace ciscal {
 namespace {
 
-// Frames by the source's numbering (pose recordings skip frames).
-std::vector<int> SourceFrames(const PivotRecording& recording,
-                              std::vector<int> frames) {
-  if (recording.frame_numbers.empty()) return frames;
-  for (int& frame : frames) frame = recording.frame_numbers[frame];
-  return frames;
-}
-
 std::optional<RecordingHygiene> Hygiene(const PivotRecording& recording,
                                         const PivotEstimate& estimate) {
   if (estimate.residual != PivotResidual::kTipToPost ||
@@ -33,8 +25,8 @@ std::optional<RecordingHygiene> Hygiene(const PivotRecording& recording,
   RecordingHygiene hygiene = CheckRecordingHygiene(
       estimate.poses, estimate.pivot.tip, estimate.pivot.post, noise.sigma_mm,
       noise.Radius(0.999));
-  hygiene.static_frames = SourceFrames(recording, hygiene.static_frames);
-  hygiene.transit_frames = SourceFrames(recording, hygiene.transit_frames);
+  hygiene.static_frames = recording.SourceFrames(hygiene.static_frames);
+  hygiene.transit_frames = recording.SourceFrames(hygiene.transit_frames);
   return hygiene;
 }
 

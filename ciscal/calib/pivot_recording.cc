@@ -67,6 +67,12 @@ PivotRecording ReadMarkerRecording(const PivotRecordingSource& source,
 
 }  // namespace
 
+std::vector<int> PivotRecording::SourceFrames(std::vector<int> indices) const {
+  if (frame_numbers.empty()) return indices;
+  for (int& frame : indices) frame = frame_numbers[frame];
+  return indices;
+}
+
 std::vector<std::string> PivotRecordingSource::Paths() const {
   std::vector<std::string> paths;
   for (const std::string* path :

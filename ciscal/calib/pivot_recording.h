@@ -43,6 +43,9 @@ struct PivotRecording {
   std::optional<SpinRecording> spin;
 
   bool is_pose_recording() const { return !poses.empty(); }
+  // Frame indices into `poses` as the source numbers them (pose recordings
+  // skip frames; without frame_numbers, the indices themselves).
+  std::vector<int> SourceFrames(std::vector<int> indices) const;
 };
 
 // Where a pivot recording comes from: exactly one of `empivot` (optionally
